@@ -1,0 +1,41 @@
+# exorehab — two commands for a fresh Debian 12 machine: `make demo` and `make test`.
+BUILD_DIR ?= build
+JOBS      ?= $(shell nproc)
+CMAKE_FLAGS ?=
+ifeq ($(CI),true)
+  CMAKE_FLAGS += -DEXOREHAB_WERROR=ON
+endif
+
+.PHONY: all deps configure build demo test bench fuzz format clean
+
+all: build
+
+deps:
+	@bash scripts/setup-deps.sh
+
+configure: deps
+	@cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS) >/dev/null
+
+build: configure
+	@cmake --build $(BUILD_DIR) -j $(JOBS)
+
+demo: build
+	@$(BUILD_DIR)/exorehab demo
+
+test: build
+	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
+
+bench: build
+	@$(BUILD_DIR)/exorehab bench plan
+
+fuzz: deps
+	@cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DEXOREHAB_BUILD_FUZZ=ON \
+	  -DEXOREHAB_BUILD_TESTS=OFF -DEXOREHAB_BUILD_BENCH=OFF -DEXOREHAB_BUILD_APPS=OFF >/dev/null
+	@cmake --build $(BUILD_DIR)-fuzz -j $(JOBS)
+	@$(BUILD_DIR)-fuzz/fuzz/fuzz_planner -max_total_time=60 fuzz/corpus
+
+format:
+	@clang-format -i $$(git ls-files '*.hpp' '*.cpp')
+
+clean:
+	@rm -rf $(BUILD_DIR) $(BUILD_DIR)-fuzz

@@ -1,0 +1,79 @@
+// The minimum-energy CoP of one axis for a fixed duration (inner problem of Problem 1).
+#pragma once
+
+#include <array>
+
+#include "exorehab/lip/pendulum.hpp"
+#include "exorehab/planning/axis_problem.hpp"
+
+namespace exorehab::planning {
+
+/// Status of one minimum-energy solve.
+enum class EnergyStatus {
+  converged,    ///< Newton converged: terminal state reached to kTerminalTolerance
+  bang_bang,    ///< duration on the boundary of TT: the unique control is one-switch bang-bang
+  not_converged,///< iteration cap reached; the best iterate is kept
+  infeasible,   ///< the duration is not in TT
+};
+
+/// Accuracy asked of the terminal state of a plan [m].
+inline constexpr double kTerminalTolerance = 1e-10;
+
+/// Cap on the Newton iterations of one minimum-energy solve.
+inline constexpr int kMaxNewtonIterations = 60;
+
+/// One piece of an axis plan on which the CoP is either saturated (constant) or free
+/// (u = a e^{-omega t} + b e^{omega t}); the state at its start is stored so that the plan
+/// evaluates in O(1).
+struct PlanPiece {
+  double t_begin = 0.0;        ///< [s]
+  double t_end = 0.0;          ///< [s]
+  bool saturated = false;      ///< u constant = level on this piece
+  double level = 0.0;          ///< CoP when saturated [m]
+  double xi_begin = 0.0;       ///< DCM at t_begin, propagated backward from x_f [m]
+  double zeta_begin = 0.0;     ///< convergent component at t_begin, propagated forward [m]
+};
+
+/// The minimum-energy CoP of one axis and the trajectory it produces, ready to evaluate.
+struct AxisPlan {
+  static constexpr int kMaxPieces = 5;
+  double omega = 0.0;               ///< [rad/s]
+  double duration = 0.0;            ///< T [s]
+  lip::SaturatedExponentialCop cop; ///< u(t) = clip(a e^{-omega t} + b e^{omega t}) [m]
+  bool bang_bang = false;           ///< u is one-switch bang-bang (boundary of TT)
+  double switch_time = 0.0;         ///< switch of the bang-bang control [s]
+  double first_level = 0.0;         ///< CoP before the switch [m]
+  double second_level = 0.0;        ///< CoP after the switch [m]
+  std::array<PlanPiece, kMaxPieces> piece{};
+  int piece_count = 0;
+  lip::AxisState start;             ///< x_0
+  lip::AxisState goal;              ///< x_f
+  double cost = 0.0;                ///< int_0^T u^2 dt [m^2 s]
+  double terminal_error = 0.0;      ///< |x(T) - x_f| of the forward-propagated plan [m]
+};
+
+/// Sample of a plan at one instant.
+struct AxisSample {
+  double com = 0.0;       ///< c*(t) [m]
+  double velocity = 0.0;  ///< c*'(t) [m/s]
+  double cop = 0.0;       ///< u*(t) [m]
+  double dcm = 0.0;       ///< xi*(t) [m]
+};
+
+/// argmin_{u in Omega(x0, xf, T)} int_0^T u^2 dt for one axis (SYSTEM.md section 6).
+/// Pontryagin: u(t) = clip(l1 e^{-omega t} + l2 e^{omega t}, u_min, u_max); (l1, l2) solve the
+/// two moment equations, found by Newton's method on the concave dual with backtracking, from
+/// the unconstrained solution or from `warm` (the previous tick's plan) when given.
+/// Integrals and Jacobians are closed form on the pieces where u is free or saturated.
+/// On the boundary of TT the control is the unique one-switch bang-bang one.
+/// No allocation; at most kMaxNewtonIterations iterations. Writes `plan`.
+/// Cost: about 20 exponentials per iteration, typically 2-5 iterations warm.
+EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration,
+                                  const AxisPlan* warm, AxisPlan& plan) noexcept;
+
+/// c*(t), c*'(t), u*(t), xi*(t) of a plan at t [s] (clamped to [0, T]). O(1): locates the piece
+/// among at most five and evaluates its closed form; xi is propagated backward from x_f and
+/// zeta forward from x_0, the numerically stable directions of each component.
+AxisSample evaluatePlan(const AxisPlan& plan, double t) noexcept;
+
+}  // namespace exorehab::planning

@@ -1,0 +1,33 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Tests of exorehab::core: link the core only, proving it needs nothing else.
+file(GLOB EXOREHAB_CORE_TESTS CONFIGURE_DEPENDS core/*_test.cpp)
+foreach(src ${EXOREHAB_CORE_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE exorehab_core GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  exorehab_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Tests of model, gait, sim, io and the command line.
+file(GLOB EXOREHAB_FULL_TESTS CONFIGURE_DEPENDS full/*_test.cpp)
+foreach(src ${EXOREHAB_FULL_TESTS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE exorehab_full GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  exorehab_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# Shell-level tests (CLI, consumer project); each script is one ctest.
+file(GLOB EXOREHAB_SCRIPT_TESTS CONFIGURE_DEPENDS scripts/*.sh)
+foreach(script ${EXOREHAB_SCRIPT_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME script_${name} COMMAND bash ${script})
+  set_tests_properties(script_${name} PROPERTIES ENVIRONMENT
+    "EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};EXOREHAB_BUILD_DIR=${PROJECT_BINARY_DIR}")
+endforeach()
