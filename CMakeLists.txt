@@ -47,6 +47,7 @@ if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
   find_package(mujoco REQUIRED)
   file(GLOB EXOREHAB_FULL_SOURCES CONFIGURE_DEPENDS
     src/model/*.cpp src/gait/*.cpp src/sim/*.cpp src/io/*.cpp)
+  list(APPEND EXOREHAB_FULL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
   add_library(exorehab_full ${EXOREHAB_FULL_SOURCES})
   add_library(exorehab::full ALIAS exorehab_full)
   target_link_libraries(exorehab_full PUBLIC exorehab_core nlohmann_json::nlohmann_json
@@ -62,6 +63,8 @@ if(EXOREHAB_BUILD_BENCH)
   pkg_check_modules(IPOPT REQUIRED IMPORTED_TARGET ipopt)
   find_package(benchmark REQUIRED)
   file(GLOB EXOREHAB_BASELINE_SOURCES CONFIGURE_DEPENDS bench/baseline/*.cpp)
+  # An interface stub keeps the build configurable before the baseline has sources.
+  list(APPEND EXOREHAB_BASELINE_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
   add_library(exorehab_baseline ${EXOREHAB_BASELINE_SOURCES})
   target_include_directories(exorehab_baseline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/bench)
   target_link_libraries(exorehab_baseline PUBLIC exorehab_core PkgConfig::IPOPT)
@@ -98,6 +101,7 @@ install(TARGETS exorehab_core EXPORT exorehabTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/exorehab/lip include/exorehab/planning include/exorehab/guide
+  include/exorehab/detail
   include/exorehab/control DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/exorehab)
 install(EXPORT exorehabTargets NAMESPACE exorehab::
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/exorehab)

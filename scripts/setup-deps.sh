@@ -9,7 +9,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev libyaml-cpp-dev
   coinor-libipopt-dev      # comparison baseline of `exorehab bench plan`
-  libmujoco-dev libmujoco-samples
+  libmujoco-dev libmujoco-samples libqhull-dev  # mujocoConfig.cmake names libqhull_r headers
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev # libFuzzer target
 )

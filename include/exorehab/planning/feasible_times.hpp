@@ -25,11 +25,11 @@ inline constexpr double kBoundaryTolerance = 1e-9;
 
 /// The feasible-time set TT of one axis on the horizon (0, horizon] [s], as intervals.
 /// Every residual of reachabilityMargin is a polynomial of degree <= 2 in E = e^{-omega T},
-/// so the boundaries are found in closed form (stable quadratic roots, at most 12 of them),
+/// so the boundaries are found in closed form (stable quadratic roots, at most 8 of them),
 /// each bracketed by a sign change of the margin and refined by bisection to
 /// kBoundaryTolerance when the closed form alone does not bracket it. Isolated feasible
 /// points (tangencies) are dropped. Returns false when the capacity of `out` is exceeded.
-/// No allocation. Cost: about 12 square roots and logarithms, plus 2 margin tests per boundary.
+/// No allocation. Cost: at most 8 square roots and logarithms, one margin test per piece, 2 per boundary.
 bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& out) noexcept;
 
 }  // namespace exorehab::planning

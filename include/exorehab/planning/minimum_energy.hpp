@@ -3,6 +3,7 @@
 
 #include <array>
 
+#include "exorehab/lip/cop_pieces.hpp"
 #include "exorehab/lip/pendulum.hpp"
 #include "exorehab/planning/axis_problem.hpp"
 
@@ -10,13 +11,14 @@ namespace exorehab::planning {
 
 /// Status of one minimum-energy solve.
 enum class EnergyStatus {
-  converged,    ///< Newton converged: terminal state reached to kTerminalTolerance
+  converged,    ///< terminal state reached to kTerminalTolerance, or to the rounding floor
+                ///< 64 eps |moments| e^{omega T} where that is larger (long horizons)
   bang_bang,    ///< duration on the boundary of TT: the unique control is one-switch bang-bang
   not_converged,///< iteration cap reached; the best iterate is kept
   infeasible,   ///< the duration is not in TT
 };
 
-/// Accuracy asked of the terminal state of a plan [m].
+/// Accuracy asked of the open-loop terminal state of a plan [m].
 inline constexpr double kTerminalTolerance = 1e-10;
 
 /// Cap on the Newton iterations of one minimum-energy solve.
@@ -26,12 +28,11 @@ inline constexpr int kMaxNewtonIterations = 60;
 /// (u = a e^{-omega t} + b e^{omega t}); the state at its start is stored so that the plan
 /// evaluates in O(1).
 struct PlanPiece {
-  double t_begin = 0.0;        ///< [s]
-  double t_end = 0.0;          ///< [s]
-  bool saturated = false;      ///< u constant = level on this piece
-  double level = 0.0;          ///< CoP when saturated [m]
-  double xi_begin = 0.0;       ///< DCM at t_begin, propagated backward from x_f [m]
-  double zeta_begin = 0.0;     ///< convergent component at t_begin, propagated forward [m]
+  double t_begin = 0.0;    ///< [s]
+  double t_end = 0.0;      ///< [s]
+  lip::CopRegime regime = lip::CopRegime::free;  ///< at u_min, at u_max, or free
+  double xi_end = 0.0;     ///< DCM at t_end, propagated backward from x_f [m]
+  double zeta_begin = 0.0; ///< convergent component at t_begin, propagated forward from x_0 [m]
 };
 
 /// The minimum-energy CoP of one axis and the trajectory it produces, ready to evaluate.
@@ -40,6 +41,7 @@ struct AxisPlan {
   double omega = 0.0;               ///< [rad/s]
   double duration = 0.0;            ///< T [s]
   lip::SaturatedExponentialCop cop; ///< u(t) = clip(a e^{-omega t} + b e^{omega t}) [m]
+  lip::AnchoredExponentialCop anchored;  ///< the same profile, anchored at 0 and T
   bool bang_bang = false;           ///< u is one-switch bang-bang (boundary of TT)
   double switch_time = 0.0;         ///< switch of the bang-bang control [s]
   double first_level = 0.0;         ///< CoP before the switch [m]
@@ -49,7 +51,11 @@ struct AxisPlan {
   lip::AxisState start;             ///< x_0
   lip::AxisState goal;              ///< x_f
   double cost = 0.0;                ///< int_0^T u^2 dt [m^2 s]
-  double terminal_error = 0.0;      ///< |x(T) - x_f| of the forward-propagated plan [m]
+  /// Open-loop terminal error of the plan [m]: the largest of |xi(T) - xi_f| and
+  /// |zeta(T) - zeta_f| when u* is played forward from x_0 (bounds |c(T) - c_f| and
+  /// |c'(T) - c'_f| / omega). Grows as e^{omega T} times the rounding of the moments.
+  double terminal_error = 0.0;
+  int iterations = 0;               ///< Newton iterations spent
 };
 
 /// Sample of a plan at one instant.

@@ -28,6 +28,11 @@ struct SupportPolygon {
   double y_max = 0.0;
 };
 
+/// A target time within this distance of a boundary of TT is planned on the boundary [s]
+/// (still reported granted): the control there is bang-bang and exact, while just inside it
+/// is numerically ill-posed. Well below the 1e-6 s that any caller can resolve at 1 kHz.
+inline constexpr double kBoundarySnap = 1e-7;
+
 /// Fixed data of the planner. Built once, at configuration time.
 struct PlannerModel {
   double omega = 3.4;    ///< LIP natural frequency sqrt(g / c_z) [rad/s]
