@@ -66,13 +66,14 @@ int rootsIn(double c2, double c1, double c0, double e_low, double e_high, double
   return n;
 }
 
-/// Bisection on the margin between t_feasible (margin >= 0) and t_infeasible, to tolerance.
+/// Bisection on the margin between t_feasible (margin >= -slack) and t_infeasible, to
+/// kBoundaryTolerance; returns the feasible end.
 double bisectBoundary(const FeasibilityPolynomials& p, double omega, double t_feasible,
                       double t_infeasible) noexcept {
   for (int i = 0; i < kMaxBisectionSteps && std::abs(t_infeasible - t_feasible) > kBoundaryTolerance;
        ++i) {
     const double mid = 0.5 * (t_feasible + t_infeasible);
-    if (p.margin(std::exp(-omega * mid)) >= 0.0) {
+    if (p.margin(std::exp(-omega * mid)) >= -kFeasibilitySlack) {
       t_feasible = mid;
     } else {
       t_infeasible = mid;
@@ -103,53 +104,71 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
   out.count = 0;
   const double w = problem.omega;
   const FeasibilityPolynomials p = feasibilityPolynomials(problem);
-  // Candidate boundaries as times, sorted, with the ends of the horizon.
-  double e_roots[FeasibilityPolynomials::kMaxCandidates];
-  const int n = p.boundaryCandidates(std::exp(-w * horizon), 1.0, e_roots);
-  double knot[FeasibilityPolynomials::kMaxCandidates + 2];
+  // Work in E = e^{-omega T}, where every residual is a polynomial. The roots split (0, horizon]
+  // into pieces of constant feasibility: each piece is tested at its middle in E (no
+  // exponential), and each root itself too, so that a run can be a single instant (the state
+  // sits on a corner of the reachable set, as on the tail of a bang-bang plan). Only the
+  // boundaries that are kept are turned into times (one logarithm each).
+  const double e_horizon = std::exp(-w * horizon);
+  constexpr int kMaxKnots = FeasibilityPolynomials::kMaxCandidates + 2;
+  double knot[kMaxKnots];  // E, increasing: knot[0] = E(horizon), knot[k-1] = 1 (T = 0)
   int k = 0;
-  knot[k++] = 0.0;
-  for (int i = 0; i < n; ++i) knot[k++] = -std::log(e_roots[i]) / w;
+  knot[k++] = e_horizon;
+  k += p.boundaryCandidates(e_horizon, 1.0, knot + 1);
   detail::insertionSort(knot + 1, k - 1);
-  knot[k++] = horizon;
+  knot[k++] = 1.0;
+  const auto time_of = [w](double e) { return -std::log(e) / w; };
+  const auto feasible_at = [&p](double e) { return p.margin(e) >= -kFeasibilitySlack; };
 
-  // Each piece between consecutive knots is entirely feasible or entirely not: test its middle.
+  // Sweep from short to long durations (E from 1 down to E(horizon)) over the alternating
+  // sequence knot, piece, knot, ...; a run of feasible elements is one interval.
   bool ok = true;
-  bool open = false;     // inside a feasible run
-  double run_begin = 0.0;
-  double previous_mid = 0.0;
-  bool previous_feasible = false;
-  for (int i = 0; i + 1 < k; ++i) {
-    const double t0 = knot[i];
-    const double t1 = knot[i + 1];
-    if (!(t1 > t0)) continue;
-    const double mid = 0.5 * (t0 + t1);
-    const bool feasible = p.margin(std::exp(-w * mid)) >= 0.0;
-    if (feasible && !open) {
-      // Rising boundary at t0; confirm the sign change around it, else bisect.
-      run_begin = t0;
-      if (i > 0 && !previous_feasible) {
-        const double inside = t0 + kBoundaryTolerance;
-        const double outside = t0 - kBoundaryTolerance;
-        const bool clean = p.margin(std::exp(-w * std::min(inside, mid))) >= 0.0 &&
-                           p.margin(std::exp(-w * std::max(outside, previous_mid))) < 0.0;
-        if (!clean) run_begin = bisectBoundary(p, w, mid, previous_mid);
+  bool open = false;
+  double run_lower = 0.0;       // [s]
+  double last_feasible = 0.0;   // E of the last feasible element, for bisection
+  double last_time = 0.0;       // T at which the open run currently ends [s]
+  for (int i = k - 1; i >= 1; --i) {
+    const double e_short = knot[i];
+    const double e_long = knot[i - 1];
+    if (!(e_short > e_long)) continue;
+    // The knot at e_short (T = 0 excluded: the horizon is (0, T_max]).
+    if (i < k - 1) {
+      const bool knot_feasible = feasible_at(e_short);
+      if (knot_feasible && !open) {
+        open = true;
+        run_lower = time_of(e_short);
+      } else if (!knot_feasible && open) {
+        // The run ended inside the previous piece, short of this root: locate it.
+        ok = out.append(run_lower, bisectBoundary(p, w, time_of(last_feasible),
+                                                  time_of(e_short))) && ok;
+        open = false;
       }
+      if (knot_feasible) {
+        last_feasible = e_short;
+        last_time = time_of(e_short);
+      }
+    }
+    // The piece (e_long, e_short).
+    const double mid = 0.5 * (e_short + e_long);
+    const bool piece_feasible = feasible_at(mid);
+    if (piece_feasible && !open) {
       open = true;
-    } else if (!feasible && open) {
-      double run_end = t0;
-      const double inside = t0 - kBoundaryTolerance;
-      const double outside = t0 + kBoundaryTolerance;
-      const bool clean = p.margin(std::exp(-w * std::max(inside, previous_mid))) >= 0.0 &&
-                         p.margin(std::exp(-w * std::min(outside, mid))) < 0.0;
-      if (!clean) run_end = bisectBoundary(p, w, previous_mid, mid);
-      if (run_end - run_begin > kBoundaryTolerance) ok = out.append(run_begin, run_end) && ok;
+      run_lower = i == k - 1 ? 0.0 : bisectBoundary(p, w, time_of(mid), time_of(e_short));
+    } else if (!piece_feasible && open) {
+      ok = out.append(run_lower, last_time) && ok;
       open = false;
     }
-    previous_mid = mid;
-    previous_feasible = feasible;
+    if (piece_feasible) {
+      last_feasible = mid;
+      last_time = time_of(e_long);
+    }
   }
-  if (open && horizon - run_begin > kBoundaryTolerance) ok = out.append(run_begin, horizon) && ok;
+  if (open) {
+    // The run reaches the horizon knot (E = knot[0]) if that is feasible.
+    const double end = feasible_at(knot[0]) ? horizon
+                                            : bisectBoundary(p, w, time_of(last_feasible), horizon);
+    ok = out.append(run_lower, std::min(end, horizon)) && ok;
+  }
   return ok;
 }
 

@@ -176,7 +176,9 @@ EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration,
                         std::isfinite(warm->anchored.start_coefficient) &&
                         std::isfinite(warm->anchored.end_coefficient);
   if (has_warm) {
-    warm_start = warm->anchored.start_coefficient;
+    // The previous plan ended at the same instant if the duration shrank by the elapsed time:
+    // keep its end coefficient, and move the start one to the new origin, e^{-omega shift}.
+    warm_start = warm->anchored.start_coefficient * std::exp(-w * (warm->duration - T));
     warm_end = warm->anchored.end_coefficient;
   }
 

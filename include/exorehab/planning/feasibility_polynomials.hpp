@@ -6,6 +6,11 @@
 
 namespace exorehab::planning {
 
+/// Rounding allowance of the margin (dimensionless: a fraction of the polygon's width) when
+/// TT is built: a state that sits exactly on the boundary of the reachable set (the tail of a
+/// bang-bang plan) must not be declared infeasible by one ulp.
+inline constexpr double kFeasibilitySlack = 1e-12;
+
 /// Cap on bisection steps refining one boundary of TT (5 s / 2^33 < 1e-9 s).
 inline constexpr int kMaxBisectionSteps = 40;
 

@@ -26,9 +26,11 @@ inline constexpr double kBoundaryTolerance = 1e-9;
 /// The feasible-time set TT of one axis on the horizon (0, horizon] [s], as intervals.
 /// Every residual of reachabilityMargin is a polynomial of degree <= 2 in E = e^{-omega T},
 /// so the boundaries are found in closed form (stable quadratic roots, at most 8 of them),
-/// each bracketed by a sign change of the margin and refined by bisection to
-/// kBoundaryTolerance when the closed form alone does not bracket it. Isolated feasible
-/// points (tangencies) are dropped. Returns false when the capacity of `out` is exceeded.
+/// and each piece between them tested once; the roots themselves are tested too, so a run may
+/// be a single instant [T, T] (a corner of the reachable set, as on the tail of a bang-bang
+/// plan). A boundary that the closed form does not bracket (margin below -kFeasibilitySlack
+/// at the root) is refined by bisection to kBoundaryTolerance. Returns false when the capacity
+/// of `out` is exceeded.
 /// No allocation. Cost: at most 8 square roots and logarithms, one margin test per piece, 2 per boundary.
 bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& out) noexcept;
 
