@@ -32,7 +32,8 @@ fuzz: deps
 	@cmake -S . -B $(BUILD_DIR)-fuzz -DCMAKE_CXX_COMPILER=clang++ -DEXOREHAB_BUILD_FUZZ=ON \
 	  -DEXOREHAB_BUILD_TESTS=OFF -DEXOREHAB_BUILD_BENCH=OFF -DEXOREHAB_BUILD_APPS=OFF >/dev/null
 	@cmake --build $(BUILD_DIR)-fuzz -j $(JOBS)
-	@$(BUILD_DIR)-fuzz/fuzz/fuzz_planner -max_total_time=60 fuzz/corpus
+	@mkdir -p $(BUILD_DIR)-fuzz/corpus $(BUILD_DIR)-fuzz/artifacts
+	@$(BUILD_DIR)-fuzz/fuzz/fuzz_planner -max_total_time=60 -artifact_prefix=$(BUILD_DIR)-fuzz/artifacts/ $(BUILD_DIR)-fuzz/corpus
 
 format:
 	@clang-format -i $$(git ls-files '*.hpp' '*.cpp')

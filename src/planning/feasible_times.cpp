@@ -66,6 +66,9 @@ int rootsIn(double c2, double c1, double c0, double e_low, double e_high, double
   return n;
 }
 
+/// Distance of the normalised moments to a corner of the lens that still counts as on it.
+constexpr double kCornerTolerance = 1e-9;
+
 /// Bisection on the margin between t_feasible (margin >= -slack) and t_infeasible, to
 /// kBoundaryTolerance; returns the feasible end.
 double bisectBoundary(const FeasibilityPolynomials& p, double omega, double t_feasible,
@@ -100,6 +103,24 @@ int FeasibilityPolynomials::boundaryCandidates(double e_low, double e_high,
   return n;
 }
 
+/// Appends a run to the set, unless it is a single instant that is not a corner of the lens:
+/// a tangency of the moment curve to the reachable set from outside is numerically fragile
+/// and of no use, while a corner (u held at one bound for the whole remaining time, the tail of
+/// a bang-bang plan) is the only way left to reach x_f and must be kept.
+bool appendRun(const FeasibilityPolynomials& p, double omega, double lower, double upper,
+               TimeIntervals& out) noexcept {
+  if (upper - lower <= kBoundaryTolerance) {
+    const double E = std::exp(-omega * 0.5 * (lower + upper));
+    const double a = p.a0 + p.a1 * E;
+    const double b = p.b0 + p.b1 * E;
+    const bool at_lower_corner = std::max(std::abs(a), std::abs(b)) <= kCornerTolerance;
+    const bool at_upper_corner =
+        std::max(std::abs(1.0 - E - a), std::abs(1.0 - E - b)) <= kCornerTolerance;
+    if (!at_lower_corner && !at_upper_corner) return true;
+  }
+  return out.append(lower, upper);
+}
+
 bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& out) noexcept {
   out.count = 0;
   const double w = problem.omega;
@@ -109,18 +130,20 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
   // exponential), and each root itself too, so that a run can be a single instant (the state
   // sits on a corner of the reachable set, as on the tail of a bang-bang plan). Only the
   // boundaries that are kept are turned into times (one logarithm each).
+  if (!(horizon > kMinimumDuration)) return true;
   const double e_horizon = std::exp(-w * horizon);
+  const double e_shortest = std::exp(-w * kMinimumDuration);
   constexpr int kMaxKnots = FeasibilityPolynomials::kMaxCandidates + 2;
-  double knot[kMaxKnots];  // E, increasing: knot[0] = E(horizon), knot[k-1] = 1 (T = 0)
+  double knot[kMaxKnots];  // E, increasing: knot[0] = E(horizon), knot[k-1] = E(T_min)
   int k = 0;
   knot[k++] = e_horizon;
-  k += p.boundaryCandidates(e_horizon, 1.0, knot + 1);
+  k += p.boundaryCandidates(e_horizon, e_shortest, knot + 1);
   detail::insertionSort(knot + 1, k - 1);
-  knot[k++] = 1.0;
+  knot[k++] = e_shortest;
   const auto time_of = [w](double e) { return -std::log(e) / w; };
   const auto feasible_at = [&p](double e) { return p.margin(e) >= -kFeasibilitySlack; };
 
-  // Sweep from short to long durations (E from 1 down to E(horizon)) over the alternating
+  // Sweep from short to long durations (E from E(T_min) down to E(horizon)) over the alternating
   // sequence knot, piece, knot, ...; a run of feasible elements is one interval.
   bool ok = true;
   bool open = false;
@@ -131,7 +154,7 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
     const double e_short = knot[i];
     const double e_long = knot[i - 1];
     if (!(e_short > e_long)) continue;
-    // The knot at e_short (T = 0 excluded: the horizon is (0, T_max]).
+    // The knot at e_short (T_min itself belongs to the first piece).
     if (i < k - 1) {
       const bool knot_feasible = feasible_at(e_short);
       if (knot_feasible && !open) {
@@ -139,8 +162,9 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
         run_lower = time_of(e_short);
       } else if (!knot_feasible && open) {
         // The run ended inside the previous piece, short of this root: locate it.
-        ok = out.append(run_lower, bisectBoundary(p, w, time_of(last_feasible),
-                                                  time_of(e_short))) && ok;
+        ok = appendRun(p, w, run_lower,
+                       bisectBoundary(p, w, time_of(last_feasible), time_of(e_short)), out) &&
+             ok;
         open = false;
       }
       if (knot_feasible) {
@@ -153,9 +177,10 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
     const bool piece_feasible = feasible_at(mid);
     if (piece_feasible && !open) {
       open = true;
-      run_lower = i == k - 1 ? 0.0 : bisectBoundary(p, w, time_of(mid), time_of(e_short));
+      run_lower = i == k - 1 ? kMinimumDuration
+                             : bisectBoundary(p, w, time_of(mid), time_of(e_short));
     } else if (!piece_feasible && open) {
-      ok = out.append(run_lower, last_time) && ok;
+      ok = appendRun(p, w, run_lower, last_time, out) && ok;
       open = false;
     }
     if (piece_feasible) {
@@ -167,7 +192,7 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
     // The run reaches the horizon knot (E = knot[0]) if that is feasible.
     const double end = feasible_at(knot[0]) ? horizon
                                             : bisectBoundary(p, w, time_of(last_feasible), horizon);
-    ok = out.append(run_lower, std::min(end, horizon)) && ok;
+    ok = appendRun(p, w, run_lower, std::min(end, horizon), out) && ok;
   }
   return ok;
 }

@@ -31,8 +31,14 @@ bool findInvalidInput(const PlannerModel& model, const PlanRequest& r, PlanResul
     setMessage(result, "omega must be finite and > 0 [rad/s], got %g", model.omega);
     return true;
   }
-  if (!std::isfinite(model.horizon) || !(model.horizon > 0.0)) {
-    setMessage(result, "horizon must be finite and > 0 [s], got %g", model.horizon);
+  if (!std::isfinite(model.horizon) || !(model.horizon > kMinimumDuration)) {
+    setMessage(result, "horizon must be finite and > %g [s], got %g", kMinimumDuration,
+               model.horizon);
+    return true;
+  }
+  if (model.omega * model.horizon > kMaxOmegaHorizon) {
+    setMessage(result, "omega * horizon = %g exceeds %g: e^{omega T} would overflow",
+               model.omega * model.horizon, kMaxOmegaHorizon);
     return true;
   }
   const double x0[4] = {r.start.x.position, r.start.y.position, r.start.x.velocity,
@@ -40,19 +46,22 @@ bool findInvalidInput(const PlannerModel& model, const PlanRequest& r, PlanResul
   const double xf[4] = {r.goal.x.position, r.goal.y.position, r.goal.x.velocity,
                         r.goal.y.velocity};
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(x0[i])) {
-      setMessage(result, "x0[%d] is not finite (%g)", i, x0[i]);
+    if (!std::isfinite(x0[i]) || std::abs(x0[i]) > kMaxMagnitude) {
+      setMessage(result, "x0[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude,
+                 x0[i]);
       return true;
     }
-    if (!std::isfinite(xf[i])) {
-      setMessage(result, "xf[%d] is not finite (%g)", i, xf[i]);
+    if (!std::isfinite(xf[i]) || std::abs(xf[i]) > kMaxMagnitude) {
+      setMessage(result, "xf[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude,
+                 xf[i]);
       return true;
     }
   }
   const double polygon[4] = {r.polygon.x_min, r.polygon.x_max, r.polygon.y_min, r.polygon.y_max};
   for (int i = 0; i < 4; ++i) {
-    if (!std::isfinite(polygon[i])) {
-      setMessage(result, "polygon[%d] is not finite (%g)", i, polygon[i]);
+    if (!std::isfinite(polygon[i]) || std::abs(polygon[i]) > kMaxMagnitude) {
+      setMessage(result, "polygon[%d] must be finite and within +-%g m, got %g", i,
+                 kMaxMagnitude, polygon[i]);
       return true;
     }
   }
@@ -84,19 +93,20 @@ void fillBand(const TimeIntervals& feasible, double remaining, VelocityBand& ban
     const double lower = feasible.interval[i].lower;
     const double upper = feasible.interval[i].upper;
     band.range[band.count++] = {remaining / upper,
-                                lower > 0.0 ? remaining / lower
+                                lower > kMinimumDuration ? remaining / lower
                                             : std::numeric_limits<double>::infinity()};
   }
 }
 
-/// A duration within kBoundarySnap of a boundary of TT is moved onto it: there the
+/// A duration within kBoundarySnap of a true boundary of TT (not the ends of the search range,
+/// where the control is an ordinary one) is moved onto it: there the
 /// minimum-energy control is the unique bang-bang one, while just inside it is a nearly
 /// bang-bang control whose multipliers blow up (Newton then needs many iterations).
-double snapToBoundary(const TimeIntervals& feasible, double t) noexcept {
+double snapToBoundary(const TimeIntervals& feasible, double horizon, double t) noexcept {
   for (int i = 0; i < feasible.count; ++i) {
     const TimeInterval& iv = feasible.interval[i];
-    if (iv.lower > 0.0 && std::abs(t - iv.lower) <= kBoundarySnap) return iv.lower;
-    if (std::abs(t - iv.upper) <= kBoundarySnap) return iv.upper;
+    if (iv.lower > kMinimumDuration && std::abs(t - iv.lower) <= kBoundarySnap) return iv.lower;
+    if (iv.upper < horizon && std::abs(t - iv.upper) <= kBoundarySnap) return iv.upper;
   }
   return t;
 }
@@ -140,7 +150,7 @@ PlanStatus solve(const PlannerModel& model, const PlanRequest& request,
     return result.status;
   }
   const bool granted = result.feasible.contains(request.target_time);
-  const double T = snapToBoundary(result.feasible, result.feasible.nearest(request.target_time));
+  const double T = snapToBoundary(result.feasible, model.horizon, result.feasible.nearest(request.target_time));
 
   const bool warm = data.has_plan;
   const EnergyStatus sx = minimumEnergyControl(px, T, warm ? &data.plan_x : nullptr, data.plan_x);

@@ -11,10 +11,12 @@ namespace exorehab::planning {
 
 /// What a solve decided about the patient's requested duration.
 enum class PlanStatus {
-  granted,     ///< the target time is feasible: T_opt = T_t
+  granted,     ///< the target time is feasible: T_opt = T_t (moved by at most kBoundarySnap
+               ///< onto a boundary of TT when that close to it)
   overridden,  ///< the target time is not feasible: T_opt is the nearest feasible duration
   infeasible,  ///< TT is empty on the horizon: the caller keeps its previous plan
-  invalid,     ///< NaN/Inf, omega <= 0, empty or inverted polygon, or target time <= 0
+  invalid,     ///< NaN/Inf, omega <= 0, empty or inverted polygon, target time <= 0, a
+               ///< magnitude beyond kMaxMagnitude, or omega * horizon beyond kMaxOmegaHorizon
 };
 
 /// Lower-case name of a status ("granted", ...), as written in logs and JSON.
@@ -32,6 +34,13 @@ struct SupportPolygon {
 /// (still reported granted): the control there is bang-bang and exact, while just inside it
 /// is numerically ill-posed. Well below the 1e-6 s that any caller can resolve at 1 kHz.
 inline constexpr double kBoundarySnap = 1e-7;
+
+/// Largest magnitude accepted for a position [m] or velocity [m/s] of a request: far beyond
+/// any walking robot, and far below where squares of it overflow.
+inline constexpr double kMaxMagnitude = 1e4;
+
+/// Largest omega * horizon accepted: e^{omega T} must stay far from overflow (e^709).
+inline constexpr double kMaxOmegaHorizon = 300.0;
 
 /// Fixed data of the planner. Built once, at configuration time.
 struct PlannerModel {

@@ -1,0 +1,375 @@
+// `exorehab bench`: the experiment tables of SYSTEM.md section 7 that are timings.
+//   bench plan — E3, the online planner's computation time per tick on the query stream of a
+//                real walk, side by side with a generic optimiser (Ipopt) on the same queries.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "command_registry.hpp"
+#include "exorehab/gait/lip_walk.hpp"
+#include "exorehab/planning/online_planner.hpp"
+#ifdef EXOREHAB_HAVE_IPOPT
+#include "baseline/ipopt_transcription.hpp"
+#endif
+
+namespace exorehab::apps {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// Goals of issue 2 for the benchmark (reported, never enforced).
+constexpr double kGoalMeanUs = 2.0;
+constexpr double kGoalMaxUs = 20.0;
+constexpr double kGoalSpeedup = 1e4;
+
+/// T_max of both solvers: the query stream's default [s].
+const double kHorizon = gait::QueryStreamOptions{}.horizon;
+
+struct BenchPlanOptions {
+  std::vector<double> paces{0.3, 0.5, 0.7, 1.0, 1.3, 1.6, 2.0};
+  int steps = 10;
+  int ipopt_every = 50;  // 0: no Ipopt
+  int cells = 50;
+  double weight = 1e5;
+  int repeats = 3;
+  bool json = false;
+};
+
+/// Summary of a sample of solve times [us].
+struct TimingStats {
+  double min_us = 0.0;
+  double mean_us = 0.0;
+  double p99_us = 0.0;
+  double max_us = 0.0;
+  std::size_t solves = 0;
+};
+
+TimingStats summarise(std::vector<double> us) {
+  TimingStats s;
+  s.solves = us.size();
+  if (us.empty()) return s;
+  double sum = 0.0;
+  for (double v : us) sum += v;
+  s.mean_us = sum / static_cast<double>(us.size());
+  const auto [lo, hi] = std::minmax_element(us.begin(), us.end());
+  s.min_us = *lo;
+  s.max_us = *hi;
+  const auto rank = static_cast<std::size_t>(std::ceil(0.99 * static_cast<double>(us.size()))) - 1;
+  std::nth_element(us.begin(), us.begin() + static_cast<std::ptrdiff_t>(rank), us.end());
+  s.p99_us = us[rank];
+  return s;
+}
+
+nlohmann::json toJson(const TimingStats& s) {
+  return {{"min_us", s.min_us},
+          {"mean_us", s.mean_us},
+          {"p99_us", s.p99_us},
+          {"max_us", s.max_us},
+          {"solves", s.solves}};
+}
+
+double microseconds(Clock::duration d) {
+  return std::chrono::duration<double, std::micro>(d).count();
+}
+
+/// One pace of the benchmark: its query stream and the OP timings on it.
+struct PaceRun {
+  double pace = 1.0;
+  gait::QueryStream stream;
+  std::vector<double> op_us;  // every timed solve, all repeats
+  int granted = 0;
+  int overridden = 0;
+  int kept = 0;
+  int mismatches = 0;  // replay answers differing from the generation's (should be 0)
+};
+
+/// Replays a stream on a fresh planner, in order (warm starts as in the walk); times each
+/// solve with steady_clock when `times` is given.
+int replay(const gait::LipWalk& walk, const gait::QueryStream& stream, std::vector<double>* times) {
+  planning::OnlinePlanner planner(planning::PlannerModel{walk.omega, kHorizon});
+  int mismatches = 0;
+  for (std::size_t i = 0; i < stream.requests.size(); ++i) {
+    const Clock::time_point begin = Clock::now();
+    const planning::PlanResult& result = planner.solve(stream.requests[i]);
+    const Clock::time_point end = Clock::now();
+    if (times != nullptr) times->push_back(microseconds(end - begin));
+    if (result.status != stream.answers[i].status || result.time != stream.answers[i].time) {
+      ++mismatches;
+    }
+  }
+  return mismatches;
+}
+
+/// Smallest and mean cost of reading the clock twice back to back [us]: the floor under every
+/// OP timing.
+TimingStats clockOverhead() {
+  std::vector<double> us;
+  us.reserve(100000);
+  for (int i = 0; i < 100000; ++i) {
+    const Clock::time_point a = Clock::now();
+    const Clock::time_point b = Clock::now();
+    us.push_back(microseconds(b - a));
+  }
+  return summarise(std::move(us));
+}
+
+struct IpoptComparison {
+  TimingStats stats;
+  int failures = 0;
+  int acceptable = 0;                     // converged only to Ipopt's "acceptable" level
+  int compared = 0;                       // converged and OP had a plan
+  double max_disagreement = 0.0;          // |T_ipopt - T_op| [s]
+  double max_disagreement_granted = 0.0;  // among queries OP granted [s]
+  double max_disagreement_overridden = 0.0;
+  double worst_pace = 0.0;
+  double worst_op_time = 0.0;
+  double worst_ipopt_time = 0.0;
+  double max_terminal_error = 0.0;  // [m]
+  long iterations = 0;              // Ipopt iterations, all solves
+  bool ran = false;
+};
+
+IpoptComparison compareWithIpopt(const gait::LipWalk& walk, const std::vector<PaceRun>& runs,
+                                 const BenchPlanOptions& options) {
+  IpoptComparison c;
+#ifdef EXOREHAB_HAVE_IPOPT
+  if (options.ipopt_every <= 0) return c;
+  c.ran = true;
+  baseline::TranscriptionOptions to;
+  to.cells = options.cells;
+  to.time_weight = options.weight;
+  to.horizon = kHorizon;
+  baseline::IpoptTranscription ipopt(walk.omega, to);
+  (void)ipopt.solve(runs.front().stream.requests.front());  // warm-up: first-call set-up
+  std::vector<double> us;
+  std::size_t global = 0;
+  for (const PaceRun& run : runs) {
+    const auto& requests = run.stream.requests;
+    for (std::size_t i = 0; i < requests.size(); ++i, ++global) {
+      if (global % static_cast<std::size_t>(options.ipopt_every) != 0) continue;
+      const Clock::time_point begin = Clock::now();
+      const baseline::TranscriptionResult r = ipopt.solve(requests[i]);
+      us.push_back(microseconds(Clock::now() - begin));
+      c.iterations += r.iterations;
+      if (!r.converged) {
+        ++c.failures;
+        continue;
+      }
+      if (r.ipopt_status != 0) ++c.acceptable;
+      c.max_terminal_error = std::max(c.max_terminal_error, r.terminal_error);
+      const gait::QueryAnswer& op = run.stream.answers[i];
+      if (op.status != planning::PlanStatus::granted &&
+          op.status != planning::PlanStatus::overridden) {
+        continue;
+      }
+      ++c.compared;
+      const double d = std::abs(r.time - op.time);
+      double& by_status = op.status == planning::PlanStatus::granted
+                              ? c.max_disagreement_granted
+                              : c.max_disagreement_overridden;
+      by_status = std::max(by_status, d);
+      if (d > c.max_disagreement) {
+        c.max_disagreement = d;
+        c.worst_pace = run.pace;
+        c.worst_op_time = op.time;
+        c.worst_ipopt_time = r.time;
+      }
+    }
+  }
+  c.stats = summarise(std::move(us));
+#else
+  (void)walk;
+  (void)runs;
+  (void)options;
+#endif
+  return c;
+}
+
+/// Per query, the fastest of its timed repeats [us]: the solve's own cost, without the
+/// preemptions and interrupts that a shared machine adds to single samples.
+std::vector<double> bestOfRepeats(const std::vector<PaceRun>& runs, int repeats) {
+  std::vector<double> best;
+  for (const PaceRun& run : runs) {
+    const std::size_t n = run.stream.requests.size();
+    for (std::size_t i = 0; i < n; ++i) {
+      double b = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < repeats; ++r)
+        b = std::min(b, run.op_us[static_cast<std::size_t>(r) * n + i]);
+      best.push_back(b);
+    }
+  }
+  return best;
+}
+
+const char* verdict(bool met) {
+  return met ? "met" : "NOT met";
+}
+
+void printText(const std::vector<PaceRun>& runs, const TimingStats& op,
+               const IpoptComparison& ipopt, const TimingStats& overhead,
+               const BenchPlanOptions& options, double speedup) {
+  std::printf("E3: online planner (OP) per 1 kHz tick, %d-step LIP walk, single-support phases\n",
+              options.steps);
+  std::printf("    OP timed %d times over the stream after a warm-up, feasible band included\n\n",
+              options.repeats);
+  std::printf("%6s %8s %8s %10s %5s | %9s %9s %9s %9s\n", "pace", "queries", "granted",
+              "overridden", "kept", "min us", "mean us", "p99 us", "max us");
+  for (const PaceRun& run : runs) {
+    const TimingStats s = summarise(run.op_us);
+    std::printf("%5.2fx %8zu %8d %10d %5d | %9.3f %9.3f %9.3f %9.3f\n", run.pace,
+                run.stream.requests.size(), run.granted, run.overridden, run.kept, s.min_us,
+                s.mean_us, s.p99_us, s.max_us);
+  }
+  std::printf("\n%-22s %8s | %11s %11s %11s %11s\n", "solver", "solves", "min us", "mean us",
+              "p99 us", "max us");
+  std::printf("%-22s %8zu | %11.3f %11.3f %11.3f %11.3f\n", "OP (closed form)", op.solves,
+              op.min_us, op.mean_us, op.p99_us, op.max_us);
+  if (options.repeats > 1) {
+    const TimingStats best = summarise(bestOfRepeats(runs, options.repeats));
+    std::printf("%-22s %8zu | %11.3f %11.3f %11.3f %11.3f\n", "OP, best of repeats", best.solves,
+                best.min_us, best.mean_us, best.p99_us, best.max_us);
+  }
+  if (ipopt.ran) {
+    char name[64];
+    std::snprintf(name, sizeof name, "Ipopt (N=%d, every %d)", options.cells, options.ipopt_every);
+    std::printf("%-22s %8zu | %11.1f %11.1f %11.1f %11.1f\n", name, ipopt.stats.solves,
+                ipopt.stats.min_us, ipopt.stats.mean_us, ipopt.stats.p99_us, ipopt.stats.max_us);
+    std::printf(
+        "\nIpopt: %.1f iterations per solve on average (cold start, exact Hessian, MUMPS)\n",
+        ipopt.stats.solves > 0
+            ? static_cast<double>(ipopt.iterations) / static_cast<double>(ipopt.stats.solves)
+            : 0.0);
+    const TimingStats best = summarise(bestOfRepeats(runs, options.repeats));
+    std::printf("speedup (mean Ipopt / mean OP): %.0fx; against OP's best of repeats: %.0fx\n",
+                speedup, best.mean_us > 0.0 ? ipopt.stats.mean_us / best.mean_us : 0.0);
+    std::printf("Ipopt failures to converge: %d of %zu (%d more only to the acceptable level)\n",
+                ipopt.failures, ipopt.stats.solves, ipopt.acceptable);
+    std::printf(
+        "largest |T_opt Ipopt - T_opt OP| over %d converged queries: %.3g s "
+        "(granted %.3g s, overridden %.3g s)\n",
+        ipopt.compared, ipopt.max_disagreement, ipopt.max_disagreement_granted,
+        ipopt.max_disagreement_overridden);
+    if (ipopt.compared > 0) {
+      std::printf(
+          "  worst at pace %.2fx: OP %.6f s, Ipopt %.6f s; Ipopt terminal error <= %.2g m\n",
+          ipopt.worst_pace, ipopt.worst_op_time, ipopt.worst_ipopt_time, ipopt.max_terminal_error);
+    }
+  }
+  std::printf("\nclock: two back-to-back steady_clock reads cost %.3f us (min), %.3f us (mean)\n",
+              overhead.min_us, overhead.mean_us);
+  int mismatches = 0;
+  for (const PaceRun& run : runs) mismatches += run.mismatches;
+  if (mismatches > 0) {
+    std::printf("WARNING: %d replayed answers differ from the stream's generation\n", mismatches);
+  }
+  const TimingStats best = summarise(bestOfRepeats(runs, options.repeats));
+  std::printf("goals: OP mean <= %.0f us %s, OP max <= %.0f us %s (best of repeats: %s, %s)",
+              kGoalMeanUs, verdict(op.mean_us <= kGoalMeanUs), kGoalMaxUs,
+              verdict(op.max_us <= kGoalMaxUs), verdict(best.mean_us <= kGoalMeanUs),
+              verdict(best.max_us <= kGoalMaxUs));
+  if (ipopt.ran) {
+    std::printf(", speedup >= %.0fx %s", kGoalSpeedup, verdict(speedup >= kGoalSpeedup));
+  }
+  std::printf("\n");
+}
+
+int runBenchPlan(const BenchPlanOptions& options) {
+  gait::LipWalkParameters parameters;
+  parameters.steps = options.steps;
+  const gait::LipWalk walk = gait::makeLipWalk(parameters);
+
+  std::vector<PaceRun> runs;
+  std::size_t total = 0;
+  for (double pace : options.paces) {
+    PaceRun run;
+    run.pace = pace;
+    const std::vector<double> one{pace};
+    run.stream = gait::makeQueryStream(walk, one);
+    for (const gait::QueryStreamStep& s : run.stream.steps) {
+      run.granted += s.granted;
+      run.overridden += s.overridden;
+      run.kept += s.kept;
+    }
+    total += run.stream.requests.size();
+    runs.push_back(std::move(run));
+  }
+
+  // Warm-up: one untimed pass over every stream (caches, branch predictors, CPU clock).
+  for (const PaceRun& run : runs) (void)replay(walk, run.stream, nullptr);
+  for (PaceRun& run : runs) {
+    run.op_us.reserve(run.stream.requests.size() * static_cast<std::size_t>(options.repeats));
+  }
+  for (int r = 0; r < options.repeats; ++r) {
+    for (PaceRun& run : runs) run.mismatches += replay(walk, run.stream, &run.op_us);
+  }
+  std::vector<double> all;
+  all.reserve(total * static_cast<std::size_t>(options.repeats));
+  for (const PaceRun& run : runs) all.insert(all.end(), run.op_us.begin(), run.op_us.end());
+  const TimingStats op = summarise(std::move(all));
+  const TimingStats overhead = clockOverhead();
+
+  const IpoptComparison ipopt = compareWithIpopt(walk, runs, options);
+  const double speedup = ipopt.ran && op.mean_us > 0.0 ? ipopt.stats.mean_us / op.mean_us : 0.0;
+
+  if (options.json) {
+    nlohmann::json out;
+    out["op"] = toJson(op);
+    out["ipopt"] = ipopt.ran ? toJson(ipopt.stats) : nlohmann::json(nullptr);
+    out["speedup"] = speedup;
+    out["max_time_disagreement_s"] = ipopt.max_disagreement;
+    out["ipopt_failures"] = ipopt.failures;
+    std::cout << out.dump() << '\n';
+  } else {
+    printText(runs, op, ipopt, overhead, options, speedup);
+  }
+  return 0;
+}
+
+void setupBenchPlan(CLI::App& plan, BenchPlanOptions& options) {
+  plan.add_option("--paces", options.paces,
+                  "Pace factors of the walks, comma-separated (1 = nominal 0.9 s single support)")
+      ->delimiter(',')
+      ->check(CLI::Number)
+      ->check(CLI::Range(0.05, 20.0))
+      ->capture_default_str();
+  plan.add_option("--steps", options.steps, "Steps of each walk")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  plan.add_option("--repeats", options.repeats, "Timed passes of OP over each stream")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  plan.add_option("--ipopt-every", options.ipopt_every,
+                  "Solve every N-th query with Ipopt too (0: skip Ipopt)")
+      ->check(CLI::Range(0, 100000000))
+      ->capture_default_str();
+  plan.add_option("--cells", options.cells, "CoP cells per axis of the Ipopt transcription")
+      ->check(CLI::Range(2, 5000))
+      ->capture_default_str();
+  plan.add_option("--weight", options.weight,
+                  "Weight W of W (T - T_t)^2 in the Ipopt objective [m^2/s]")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  plan.add_flag("--json", options.json,
+                "Print one JSON object: op, ipopt, speedup, max_time_disagreement_s, "
+                "ipopt_failures");
+  plan.callback([&options] { runBenchPlan(options); });
+}
+
+void setupBench(CLI::App& bench) {
+  bench.require_subcommand(1);
+  static BenchPlanOptions plan_options;
+  CLI::App* plan = bench.add_subcommand(
+      "plan", "E3: planner time per tick on a real walk's query stream, against Ipopt");
+  setupBenchPlan(*plan, plan_options);
+}
+
+const RegisterCommand registered{{"bench", "Timing experiments (E3): bench plan", setupBench}};
+
+}  // namespace
+}  // namespace exorehab::apps

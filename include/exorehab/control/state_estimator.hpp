@@ -1,0 +1,70 @@
+// State estimation from the sensors (SYSTEM.md section 5 and issue 4): base orientation from the
+// IMU, base position and velocity by leg odometry from the support sole, CoM and its velocity
+// from the model, measured CoP from the sole force/torque sensors.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "exorehab/control/robot_model.hpp"
+#include "exorehab/control/sensor_readings.hpp"
+
+namespace exorehab::control {
+
+/// Fixed data of the estimator. Built once from the model at configuration time.
+struct EstimatorModel {
+  std::array<int, 2> sole_frame{-1, -1};  ///< RobotModel frame ids of left_sole, right_sole
+  int pelvis_frame = -1;                  ///< frame id of the pelvis origin
+  double sensor_height = 0.02;            ///< F/T sensor origin above the sole bottom [m]
+  double contact_force = 30.0;            ///< vertical force above which a sole is loaded [N]
+};
+
+/// Builds the estimator's model from a RobotModel (frame ids, sensor height from the distance
+/// between the `<side>_ft` and `<side>_sole` frames at q). Throws std::invalid_argument when a
+/// frame is missing. Configuration time.
+EstimatorModel makeEstimatorModel(RobotModel& model, const Eigen::VectorXd& q);
+
+/// What the estimator believes, refreshed every tick.
+struct EstimatedState {
+  Eigen::VectorXd q;  ///< 19: pelvis position [m], quaternion, joints [rad]
+  Eigen::VectorXd v;  ///< 18: pelvis linear velocity (world) [m/s], angular (pelvis) [rad/s], joints
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< [m]
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();  ///< measured CoP in the world, ground plane [m]
+  std::array<Eigen::Vector2d, 2> sole_cop{};      ///< each sole's CoP in the world [m]
+  std::array<double, 2> normal_force{};           ///< each sole's vertical force [N]
+  std::array<bool, 2> loaded{};                   ///< normal force above contact_force
+  std::array<FramePlacement, 2> sole{};           ///< sole placements in the world (estimated)
+  bool valid = false;                             ///< false when a reading was NaN or Inf
+};
+
+/// Working memory of the estimator, sized once.
+struct EstimatorData {
+  EstimatedState state;
+  Eigen::VectorXd q_local;   ///< q with the pelvis at the origin
+  Eigen::MatrixXd jacobian;  ///< 6 x nv
+  Eigen::MatrixXd com_jacobian;  ///< 3 x nv
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world position of the support sole [m]
+  Side anchor_side = Side::left;
+};
+
+/// Sizes the data for `model` and anchors the odometry at the sole `side`, whose world position
+/// is `sole_position` [m] (e.g. from the standing posture). Configuration time.
+EstimatorData makeEstimatorData(const RobotModel& model, Side side,
+                                const Eigen::Vector3d& sole_position);
+
+/// Moves the odometry anchor to `side` (a new support sole), keeping the current estimate of
+/// its position. Call at touch-down, after estimate(). No allocation.
+void reanchor(const EstimatorModel& estimator, EstimatorData& data, Side side) noexcept;
+
+/// One tick: base orientation from the IMU quaternion; joints from the encoders; base
+/// position p_b = p_anchor - p_sole(q with the pelvis at the origin); base velocity from the
+/// support sole at rest, J_sole,lin v = 0 with the IMU's angular velocity; CoM and
+/// c' = J_com v from the model; each sole's CoP from its wrench,
+///   p_x = (-tau_y - h f_x) / f_z,  p_y = (tau_x - h f_y) / f_z  (h: sensor height),
+/// mapped to the world and averaged by normal force. A non-finite reading leaves the previous
+/// estimate in place with valid = false. No allocation. Cost: two model updates.
+bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
+              EstimatorData& data) noexcept;
+
+}  // namespace exorehab::control

@@ -1,0 +1,166 @@
+// The walking controller of SYSTEM.md sections 4-6 at 1 kHz: estimation -> phase machine ->
+// pace -> reference (TR or OP) -> DCM admittance -> stack of tasks -> joint PD and virtual guide.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "exorehab/control/dcm_admittance.hpp"
+#include "exorehab/control/robot_model.hpp"
+#include "exorehab/control/sensor_readings.hpp"
+#include "exorehab/control/stack_of_tasks.hpp"
+#include "exorehab/control/state_estimator.hpp"
+#include "exorehab/control/walk_reference.hpp"
+#include "exorehab/guide/virtual_guide.hpp"
+#include "exorehab/planning/online_planner.hpp"
+
+namespace exorehab::control {
+
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+
+/// The reference strategy of SYSTEM.md section 6.
+enum class Strategy {
+  time_rescaling,   ///< TR: the nominal CoM replayed at the patient's pace
+  online_planning,  ///< OP: Problem 1 re-solved every tick in single support
+};
+
+/// From which LIP state OP plans each tick.
+enum class PlanningStart {
+  estimated_state,  ///< the estimated CoM state (feedback through re-planning)
+  previous_plan,    ///< the previous plan evaluated one tick later (feedback by the admittance)
+};
+
+/// Gains of the tasks of the stack (accelerations [1/s^2] and [1/s]).
+struct TaskGains {
+  double foot_stiffness = 400.0, foot_damping = 40.0;
+  double swing_stiffness = 400.0, swing_damping = 40.0;
+  double com_stiffness = 100.0, com_damping = 20.0;
+  double pelvis_stiffness = 100.0, pelvis_damping = 20.0;
+  double posture_stiffness = 25.0, posture_damping = 10.0;
+};
+
+/// Configuration of the controller (all of it can come from configs/controller.yaml).
+struct WalkControllerConfig {
+  Strategy strategy = Strategy::online_planning;
+  PlanningStart planning_start = PlanningStart::previous_plan;
+  double period = 0.001;                  ///< control period [s]
+  guide::VirtualGuideGains guide;         ///< eq. (1) on the swing leg
+  Vector12 support_stiffness = Vector12::Constant(3000.0);  ///< Kp_sp of eq. (5) [N m/rad]
+  Vector12 support_damping = Vector12::Constant(60.0);      ///< Kd_sp [N m s/rad]
+  AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
+  TaskGains tasks;
+  double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
+  double pace_max = 3.0;   ///< [-]
+  double polygon_margin = 0.01;  ///< shrink of the sole for the planner and u_d [m]
+  double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
+  double max_step_extension = 2.0; ///< SS ends at the latest after this x nominal duration [-]
+  double planner_horizon = 5.0;    ///< T_max [s]
+};
+
+/// Status of one tick.
+enum class TickStatus {
+  ok,
+  held_invalid_sensors,  ///< a reading was NaN/Inf: the last safe torques are held
+  finished,              ///< the walk is over, the robot stands
+};
+
+/// Everything one tick decided, for the tick log.
+struct TickLog {
+  double time = 0.0;
+  PhaseKind phase = PhaseKind::double_support;
+  Side support = Side::left;
+  int step = -1;
+  double sigma = 0.0;           ///< the patient's progress, int v_t [rad]
+  double sigma_ref = 0.0;       ///< sigma* [rad]
+  double target_velocity = 0.0; ///< v_t [rad/s]
+  double granted_velocity = 0.0;  ///< sigma*' [rad/s]
+  double target_time = 0.0;     ///< T_t [s]
+  double planned_time = 0.0;    ///< T_opt [s]
+  double band_min = 0.0, band_max = 0.0;  ///< feasible-velocity band [rad/s] (first range)
+  Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();      ///< measured [m]
+  Eigen::Vector2d cop_cmd = Eigen::Vector2d::Zero();  ///< u_d [m]
+  Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();  ///< u* [m]
+  planning::SupportPolygon polygon;                   ///< world frame [m]
+  planning::PlanStatus planner_status = planning::PlanStatus::invalid;
+  double solve_us = 0.0;  ///< planner solve time [us] (filled by the caller's clock)
+  TickStatus status = TickStatus::ok;
+};
+
+/// The controller. Construction sizes everything (may allocate and throw); tick() allocates
+/// nothing and never throws.
+class WalkController {
+ public:
+  WalkController(const WalkControllerConfig& config, RobotModel& model,
+                 const WalkReference& reference, const Eigen::VectorXd& initial_q);
+
+  /// One control tick on the sensor readings: returns the 12 joint torques [N m].
+  /// `pace_override` [rad/s], when finite, replaces the estimate (2) (pre-recorded profile).
+  const Vector12& tick(const SensorReadings& sensors, double pace_override) noexcept;
+
+  const TickLog& log() const noexcept { return log_; }
+  bool finished() const noexcept { return finished_; }
+  int stepsCompleted() const noexcept { return steps_completed_; }
+  /// Measured single-support durations so far [s] (fixed capacity: one per step).
+  const std::vector<double>& singleSupportDurations() const noexcept { return ss_durations_; }
+  /// CoM error to the nominal end-of-step state at each touch-down [m].
+  const std::vector<double>& endOfStepComErrors() const noexcept { return end_errors_; }
+  const EstimatedState& estimate() const noexcept { return estimator_data_.state; }
+  /// Target configuration of the kinematic integration (19) [m, -, rad].
+  const Eigen::VectorXd& targetConfiguration() const noexcept { return q_target_; }
+
+  /// Cost of the last planner solve measured inside tick() [us].
+  double lastSolveMicroseconds() const noexcept { return log_.solve_us; }
+
+ private:
+  void startPhase(int index, double now) noexcept;
+  void updatePhase(double now) noexcept;
+  void referenceSingleSupport(double now, double v_t) noexcept;
+  void referenceDoubleSupport(double now) noexcept;
+  void fillTasks(double now) noexcept;
+  void computeTorques(const SensorReadings& sensors) noexcept;
+  double nominalTime(double now) const noexcept;
+
+  WalkControllerConfig config_;
+  RobotModel& model_;
+  const WalkReference& reference_;
+  EstimatorModel estimator_model_;
+  EstimatorData estimator_data_;
+  StackOfTasks stack_;
+  planning::OnlinePlanner planner_;
+  planning::PlannerData ds_plan_;
+  AdmittanceState admittance_x_, admittance_y_;
+
+  Eigen::VectorXd q_target_, v_target_, acceleration_;
+  Eigen::MatrixXd jacobian_, com_jacobian_;
+  std::array<FramePlacement, 2> foot_reference_{};
+  Vector12 torque_ = Vector12::Zero();
+  Vector12 posture_ = Vector12::Zero();
+
+  int phase_index_ = 0;
+  double phase_start_ = 0.0;      ///< actual start of the current phase [s]
+  double phase_duration_ = 0.0;   ///< planned duration of the current phase [s]
+  double nominal_offset_ = 0.0;   ///< nominal time - actual time [s]
+  bool finished_ = false;
+  int steps_completed_ = 0;
+  double sigma_ = 0.0, sigma_ref_ = 0.0, sigma_rate_ = 0.0;
+  double previous_step_mean_rate_ratio_ = 1.0;  ///< mean pace of the previous step / nominal
+  Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
+  double plan_age_ = 0.0;     ///< time since the stored plan was solved [s]
+  double ds_plan_age_ = 0.0;
+  bool ds_has_plan_ = false;
+  double tau_ = 0.0, tau_rate_ = 0.0;  ///< TR: nominal time within the step and its rate
+  Eigen::Vector2d com_ref_ = Eigen::Vector2d::Zero(), com_ref_velocity_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d cop_ref_ = Eigen::Vector2d::Zero(), dcm_ref_ = Eigen::Vector2d::Zero();
+  std::vector<double> ss_durations_;
+  std::vector<double> end_errors_;
+  TickLog log_;
+};
+
+/// Lower-case names for logs.
+const char* toString(Strategy strategy) noexcept;
+const char* toString(PhaseKind phase) noexcept;
+
+}  // namespace exorehab::control

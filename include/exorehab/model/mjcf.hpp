@@ -1,0 +1,55 @@
+// MJCF (MuJoCo XML) generation of the patient-exoskeleton for Debian's MuJoCo 2.2.2, and
+// loading of MJCF text into an mjModel. Configuration time: these functions allocate and throw.
+//
+// Names in the generated model (left_ shown; right_ mirrors it):
+//   bodies  pelvis, patient_head_arms_trunk, left_hip_flexion_link, left_hip_abduction_link,
+//           left_thigh, left_thigh_patient, left_shank, left_shank_patient, left_ankle_link,
+//           left_foot, left_foot_patient, left_sole_plate
+//   joints  root (free), left_hip_flexion, left_hip_abduction, left_hip_rotation, left_knee,
+//           left_ankle_flexion, left_ankle_inversion (actuators: same names, torque motors)
+//   sites   pelvis (pelvis body origin), imu (pelvis), left_ankle (ankle axes' intersection),
+//           left_ft (top of the sole plate, below the ankle: F/T sensor between foot and sole),
+//           left_sole (bottom of the sole, below the ankle; x forward, z up)
+//   geoms   floor, left_sole_plate (the only geoms meant to touch the floor while walking)
+//   sensors <joint>_pos, <joint>_vel, imu_quat, imu_gyro, imu_accel, left_ft_force,
+//           left_ft_torque (all noise-free)
+//   keyframe standing
+#pragma once
+
+#include <mujoco/mujoco.h>
+
+#include <memory>
+#include <string>
+
+#include "exorehab/model/model_parameters.hpp"
+
+namespace exorehab::model {
+
+/// Validates `parameters` and returns the MJCF text of the model. Throws std::invalid_argument
+/// naming a parameter when one is out of range. Cost: builds a ~20 kB string.
+std::string generateMjcf(const ModelParameters& parameters);
+
+/// Writes generateMjcf(parameters) to `path` atomically (a temporary file in the same
+/// directory, then a rename). Throws std::invalid_argument (bad parameter) or
+/// std::runtime_error (I/O).
+void writeMjcfFile(const ModelParameters& parameters, const std::string& path);
+
+/// Frees an mjModel.
+struct MjModelDeleter {
+  void operator()(mjModel* model) const noexcept;
+};
+/// Frees an mjData.
+struct MjDataDeleter {
+  void operator()(mjData* data) const noexcept;
+};
+using MjModelPtr = std::unique_ptr<mjModel, MjModelDeleter>;
+using MjDataPtr = std::unique_ptr<mjData, MjDataDeleter>;
+
+/// Compiles MJCF text with MuJoCo (through its in-memory file system). Throws
+/// std::runtime_error carrying MuJoCo's message if the text does not compile.
+MjModelPtr loadMjcfString(const std::string& mjcf);
+
+/// Compiles an MJCF file. Throws std::runtime_error carrying MuJoCo's message.
+MjModelPtr loadMjcfFile(const std::string& path);
+
+}  // namespace exorehab::model

@@ -1,0 +1,144 @@
+// The simulated plant: the full-body MuJoCo patient-exoskeleton with real contacts and sensors
+// (SYSTEM.md section 2). The controller sees only SensorReadings; truth() is for logs and tests.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+#include "exorehab/control/sensor_readings.hpp"
+#include "exorehab/model/mjcf.hpp"
+#include "exorehab/model/model_parameters.hpp"
+
+namespace exorehab::sim {
+
+/// Standard deviations of the seeded Gaussian noise added to the sensors (MuJoCo's own sensor
+/// noise is not used, so that runs are reproducible from `seed`).
+struct SensorNoise {
+  double joint_position = 0.0;        ///< [rad]
+  double joint_velocity = 0.0;        ///< [rad/s]
+  double imu_orientation = 0.0;       ///< small-angle rotation noise [rad]
+  double imu_angular_velocity = 0.0;  ///< [rad/s]
+  double imu_linear_acceleration = 0.0;  ///< [m/s^2]
+  double force = 0.0;                 ///< [N]
+  double torque = 0.0;                ///< [N m]
+  std::uint64_t seed = 1;
+};
+
+/// The practitioner's light help: a horizontal spring-damper at the pelvis handles toward the
+/// nominal pelvis path, saturated. Off unless enabled.
+struct PractitionerHelp {
+  bool enabled = false;
+  double stiffness = 400.0;  ///< [N/m]
+  double damping = 80.0;     ///< [N s/m]
+  double force_cap = 20.0;   ///< saturation of the horizontal force [N]
+};
+
+/// A push: a constant horizontal force on the pelvis over a short time (an impulse).
+struct Push {
+  double start_time = 0.0;                        ///< [s]
+  double duration = 0.1;                          ///< [s]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< world frame [N]
+};
+
+/// When the robot counts as fallen.
+struct FallCriteria {
+  double pelvis_height_ratio = 0.7;  ///< fall below this fraction of the initial pelvis height
+  double pelvis_tilt_deg = 30.0;     ///< fall above this tilt of the pelvis z axis [deg]
+};
+
+/// Configuration of one simulator.
+struct SimulatorConfig {
+  double control_period = 0.001;  ///< one step() [s]; physics runs at the model's timestep
+  SensorNoise noise;
+  PractitionerHelp practitioner;
+  std::vector<Push> pushes;
+  FallCriteria fall;
+};
+
+/// Why the robot counts as fallen (none while it stands or walks).
+enum class FallReason { none, pelvis_low, pelvis_tilted, body_on_ground };
+
+/// Lower-case name of a fall reason.
+const char* toString(FallReason reason) noexcept;
+
+/// Ground truth, for logs and tests only: never fed to the controller.
+struct TruthState {
+  double time = 0.0;                                   ///< [s]
+  Eigen::VectorXd q;                                   ///< 19 [m, -, rad]
+  Eigen::VectorXd v;                                   ///< 18 [m/s, rad/s]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();       ///< whole-body CoM [m]
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+  std::array<Eigen::Vector3d, 2> sole_position{};      ///< sole frames [m]
+  std::array<bool, 2> sole_contact{};                  ///< sole touching the floor
+  Eigen::Vector3d practitioner_force = Eigen::Vector3d::Zero();  ///< applied this tick [N]
+};
+
+/// MuJoCo plant stepped with mj_step1 / mj_step2 so that efforts set between the two act on
+/// the same step. Construction compiles the model (allocates, may throw); step() and the
+/// accessors allocate nothing.
+class Simulator {
+ public:
+  /// Compiles the plant from `plant` (the real patient, which may differ from the controller's
+  /// belief). Throws std::invalid_argument / std::runtime_error at configuration time.
+  Simulator(const model::ModelParameters& plant, const SimulatorConfig& config);
+
+  /// Puts the robot at configuration q (19) with velocity v (18) and time 0; the nominal
+  /// pelvis height for fall detection is taken from q.
+  void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
+
+  /// Exoskeleton torques for the next step [N m] (clamped by the actuators' limits).
+  void setExoskeletonTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept;
+  /// Patient muscle torques tau_u for the next step [N m], added on the joints.
+  void setPatientTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept;
+  /// Where the practitioner guides the pelvis (world, horizontal used) [m, m/s].
+  void setPractitionerTarget(const Eigen::Vector3d& position,
+                             const Eigen::Vector3d& velocity) noexcept;
+
+  /// Advances the plant by one control period (physics substeps with mj_step1/mj_step2).
+  void step() noexcept;
+
+  /// Sensor readings at the current time, with the configured noise.
+  const control::SensorReadings& sensors() const noexcept { return readings_; }
+  /// Ground truth at the current time (refreshed by step()).
+  const TruthState& truth() const noexcept { return truth_; }
+  /// Fall check at the current time.
+  FallReason fallReason() const noexcept { return fall_; }
+  double time() const noexcept;
+
+  const mjModel& mujocoModel() const noexcept { return *model_; }
+  const mjData& mujocoData() const noexcept { return *data_; }
+
+ private:
+  void readSensors() noexcept;
+  void updateTruth() noexcept;
+  FallReason checkFall() const noexcept;
+  double gaussian(double sigma) noexcept;
+
+  SimulatorConfig config_;
+  model::MjModelPtr model_;
+  model::MjDataPtr data_;
+  int substeps_ = 1;
+  int pelvis_body_ = -1;
+  int floor_geom_ = -1;
+  std::array<int, 2> sole_geom_{-1, -1};
+  std::array<int, 2> sole_site_{-1, -1};
+  std::array<int, 12> joint_pos_sensor_{};
+  std::array<int, 12> joint_vel_sensor_{};
+  int imu_quat_sensor_ = -1, imu_gyro_sensor_ = -1, imu_accel_sensor_ = -1;
+  std::array<int, 2> force_sensor_{-1, -1};
+  std::array<int, 2> torque_sensor_{-1, -1};
+  double nominal_pelvis_height_ = 1.0;
+  Eigen::Matrix<double, 12, 1> exo_torque_ = Eigen::Matrix<double, 12, 1>::Zero();
+  Eigen::Matrix<double, 12, 1> patient_torque_ = Eigen::Matrix<double, 12, 1>::Zero();
+  Eigen::Vector3d practitioner_position_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d practitioner_velocity_ = Eigen::Vector3d::Zero();
+  std::mt19937_64 rng_;
+  std::normal_distribution<double> normal_{0.0, 1.0};
+  control::SensorReadings readings_;
+  TruthState truth_;
+  FallReason fall_ = FallReason::none;
+};
+
+}  // namespace exorehab::sim

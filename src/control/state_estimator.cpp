@@ -1,0 +1,111 @@
+#include "exorehab/control/state_estimator.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace exorehab::control {
+
+EstimatorModel makeEstimatorModel(RobotModel& model, const Eigen::VectorXd& q) {
+  EstimatorModel e;
+  const char* names[2] = {"left", "right"};
+  model.update(q, Eigen::VectorXd::Zero(model.velocitySize()));
+  for (int s = 0; s < 2; ++s) {
+    const std::string side = names[s];
+    e.sole_frame[s] = model.frameId(side + "_sole");
+    const int ft = model.frameId(side + "_ft");
+    if (e.sole_frame[s] < 0 || ft < 0) {
+      throw std::invalid_argument("estimator: the model needs frames " + side + "_sole and " +
+                                  side + "_ft");
+    }
+    e.sensor_height =
+        (model.framePlacement(ft).position - model.framePlacement(e.sole_frame[s]).position).norm();
+  }
+  e.pelvis_frame = model.frameId("pelvis");
+  if (e.pelvis_frame < 0) throw std::invalid_argument("estimator: the model needs frame pelvis");
+  return e;
+}
+
+EstimatorData makeEstimatorData(const RobotModel& model, Side side,
+                                const Eigen::Vector3d& sole_position) {
+  EstimatorData data;
+  data.state.q = Eigen::VectorXd::Zero(model.configurationSize());
+  data.state.q[3] = 1.0;
+  data.state.v = Eigen::VectorXd::Zero(model.velocitySize());
+  data.q_local = data.state.q;
+  data.jacobian = Eigen::MatrixXd::Zero(6, model.velocitySize());
+  data.com_jacobian = Eigen::MatrixXd::Zero(3, model.velocitySize());
+  data.anchor = sole_position;
+  data.anchor_side = side;
+  return data;
+}
+
+void reanchor(const EstimatorModel& /*estimator*/, EstimatorData& data, Side side) noexcept {
+  data.anchor_side = side;
+  data.anchor = data.state.sole[static_cast<int>(side)].position;
+}
+
+bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
+              EstimatorData& data) noexcept {
+  const bool finite = sensors.joint_position.allFinite() && sensors.joint_velocity.allFinite() &&
+                      sensors.imu_orientation.coeffs().allFinite() &&
+                      sensors.imu_angular_velocity.allFinite() &&
+                      sensors.sole[0].force.allFinite() && sensors.sole[0].torque.allFinite() &&
+                      sensors.sole[1].force.allFinite() && sensors.sole[1].torque.allFinite() &&
+                      sensors.imu_orientation.norm() > 0.5;
+  EstimatedState& s = data.state;
+  if (!finite) {
+    s.valid = false;
+    return false;
+  }
+  const Eigen::Quaterniond orientation = sensors.imu_orientation.normalized();
+  // Kinematics with the pelvis at the origin: where the support sole is relative to it.
+  Eigen::VectorXd& q = data.q_local;
+  q.head<3>().setZero();
+  q[3] = orientation.w();
+  q[4] = orientation.x();
+  q[5] = orientation.y();
+  q[6] = orientation.z();
+  q.tail<12>() = sensors.joint_position;
+  s.v.segment<3>(3) = sensors.imu_angular_velocity;
+  s.v.tail<12>() = sensors.joint_velocity;
+  s.v.head<3>().setZero();
+  model.update(q, s.v);
+  const int anchor = estimator.sole_frame[static_cast<int>(data.anchor_side)];
+  const Eigen::Vector3d base_position = data.anchor - model.framePlacement(anchor).position;
+  // Support sole at rest: its linear velocity J_lin v = v_base + J_lin[:, 3:] v[3:] = 0.
+  model.frameJacobian(anchor, data.jacobian);
+  s.v.head<3>().noalias() =
+      -(data.jacobian.topRows<3>().rightCols(s.v.size() - 3) * s.v.tail(s.v.size() - 3));
+  s.q = q;
+  s.q.head<3>() = base_position;
+  model.update(s.q, s.v);
+  s.com = model.centerOfMass();
+  model.centerOfMassJacobian(data.com_jacobian);
+  s.com_velocity.noalias() = data.com_jacobian * s.v;
+  // Centre of pressure.
+  double total = 0.0;
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  for (int side = 0; side < 2; ++side) {
+    s.sole[side] = model.framePlacement(estimator.sole_frame[side]);
+    const SoleWrench& w = sensors.sole[side];
+    const double fz = w.force.z();
+    s.normal_force[side] = fz;
+    s.loaded[side] = fz > estimator.contact_force;
+    if (fz > 1e-6) {
+      const double h = estimator.sensor_height;
+      const Eigen::Vector3d local((-w.torque.y() - h * w.force.x()) / fz,
+                                  (w.torque.x() - h * w.force.y()) / fz, 0.0);
+      const Eigen::Vector3d world = s.sole[side].position + s.sole[side].rotation * local;
+      s.sole_cop[side] = world.head<2>();
+      weighted += fz * s.sole_cop[side];
+      total += fz;
+    } else {
+      s.sole_cop[side] = s.sole[side].position.head<2>();
+    }
+  }
+  if (total > 1e-6) s.cop = weighted / total;
+  s.valid = true;
+  return true;
+}
+
+}  // namespace exorehab::control

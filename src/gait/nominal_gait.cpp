@@ -1,0 +1,227 @@
+// The nominal gait: plans, whole-body IK per sample, per-step data for planner and guide.
+#include "exorehab/gait/nominal_gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "exorehab/gait/whole_body_ik.hpp"
+
+namespace exorehab::gait {
+namespace {
+
+constexpr int kBaseConfiguration = 7;  // q: pelvis position (3) and quaternion (4), then joints
+constexpr int kBaseVelocity = 6;       // v: pelvis linear (3) and angular (3), then joints
+
+using Vector12d = Eigen::Matrix<double, 12, 1>;
+
+// Cubic Hermite basis at u in [0, 1] over an interval of length h: the value weights of
+// (y0, h m0, y1, h m1) and those of the derivative (divided by h).
+struct HermiteWeights {
+  double y0, m0, y1, m1;
+};
+HermiteWeights valueWeights(double u, double h) noexcept {
+  const double u2 = u * u;
+  const double u3 = u2 * u;
+  return {2 * u3 - 3 * u2 + 1, h * (u3 - 2 * u2 + u), -2 * u3 + 3 * u2, h * (u3 - u2)};
+}
+HermiteWeights rateWeights(double u, double h) noexcept {
+  const double u2 = u * u;
+  return {(6 * u2 - 6 * u) / h, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) / h, 3 * u2 - 2 * u};
+}
+
+std::string formatTime(double t) {
+  std::ostringstream out;
+  out << t << " s";
+  return out.str();
+}
+
+}  // namespace
+
+const std::vector<std::string>& jointNames() {
+  static const std::vector<std::string> names = [] {
+    const char* leg[] = {"hip_flexion", "hip_abduction", "hip_rotation",
+                         "knee",        "ankle_flexion", "ankle_inversion"};
+    std::vector<std::string> out;
+    for (const char* side : {"left_", "right_"}) {
+      for (const char* joint : leg) out.push_back(std::string(side) + joint);
+    }
+    return out;
+  }();
+  return names;
+}
+
+NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotModel& model,
+                               const Eigen::VectorXd& standing_q, const JointLimits& limits) {
+  validate(parameters);
+  if (standing_q.size() != model.configurationSize()) {
+    throw std::invalid_argument("gait: the standing configuration has " +
+                                std::to_string(standing_q.size()) + " entries, the model " +
+                                std::to_string(model.configurationSize()));
+  }
+  NominalGait gait;
+  gait.parameters_ = parameters;
+  gait.limits_ = limits;
+  WholeBodyIk ik(model, parameters.ik);  // checks the frames and sizes
+
+  // The model's own figures at its standing posture: hip width and CoM height.
+  const Eigen::VectorXd zero_v = Eigen::VectorXd::Zero(model.velocitySize());
+  model.update(standing_q, zero_v);
+  const Eigen::Vector3d left = model.framePlacement(model.frameId("left_sole")).position;
+  const Eigen::Vector3d right = model.framePlacement(model.frameId("right_sole")).position;
+  const double ground = 0.5 * (left.z() + right.z());
+  const double spacing = parameters.footsteps.lateral_spacing > 0.0
+                             ? parameters.footsteps.lateral_spacing
+                             : std::abs(left.y() - right.y());
+  const double com_height = model.centerOfMass().z() - ground - parameters.com.lowering;
+
+  gait.footsteps_ = planFootsteps(parameters, spacing);
+  gait.com_ = ComPlan::build(parameters, gait.footsteps_, com_height);
+
+  const double rate = parameters.timing.sample_rate;
+  gait.period_ = 1.0 / rate;
+  const auto count = static_cast<Eigen::Index>(std::lround(gait.footsteps_.duration * rate)) + 1;
+  gait.configurations_.resize(model.configurationSize(), count);
+  gait.velocities_.resize(model.velocitySize(), count);
+
+  Eigen::VectorXd q = standing_q;
+  Eigen::VectorXd v = zero_v;
+  IkTargets targets;
+  IkTargetVelocities rates;
+  long total_iterations = 0;
+  const auto& names = jointNames();
+  for (Eigen::Index k = 0; k < count; ++k) {
+    const double t = static_cast<double>(k) * gait.period_;
+    const ComSample com = gait.com_.sample(t);
+    const FeetState feet = gait.feet(t);
+    targets.com << com.position, com_height;
+    targets.left_sole = feet.left.position;
+    targets.right_sole = feet.right.position;
+    const IkResult result = ik.solve(targets, q);
+    if (!result.converged) {
+      throw std::runtime_error("gait: inverse kinematics failed at t = " + formatTime(t) +
+                               " (task error " + std::to_string(result.error) + " after " +
+                               std::to_string(result.iterations) +
+                               " iterations): the walk is out of the model's reach; try a "
+                               "larger com.lowering or a shorter footsteps.step_length");
+    }
+    const double com_error = (model.centerOfMass() - targets.com).norm();
+    for (int j = 0; j < control::RobotModel::kJointCount; ++j) {
+      const double angle = q(kBaseConfiguration + j);
+      if (angle < limits.lower(j) || angle > limits.upper(j)) {
+        throw std::runtime_error("gait: joint " + names[static_cast<std::size_t>(j)] + " at " +
+                                 std::to_string(angle) + " rad leaves its range [" +
+                                 std::to_string(limits.lower(j)) + ", " +
+                                 std::to_string(limits.upper(j)) + "] rad at t = " + formatTime(t));
+      }
+    }
+    rates.com << com.velocity, 0.0;
+    rates.left_sole = feet.left.velocity;
+    rates.right_sole = feet.right.velocity;
+    ik.velocity(q, rates, v);
+    gait.configurations_.col(k) = q;
+    gait.velocities_.col(k) = v;
+    IkStatistics& stats = gait.ik_statistics_;
+    stats.max_task_error = std::max(stats.max_task_error, result.error);
+    stats.max_com_error = std::max(stats.max_com_error, com_error);
+    stats.max_iterations = std::max(stats.max_iterations, result.iterations);
+    total_iterations += result.iterations;
+  }
+  gait.ik_statistics_.mean_iterations =
+      static_cast<double>(total_iterations) / static_cast<double>(count);
+
+  // Per single-support phase: the swing leg's path and the LIP boundary states.
+  for (const Step& step : gait.footsteps_.steps) {
+    StepGait s;
+    s.index = step.index;
+    s.support = step.support;
+    s.swing = step.swing;
+    s.take_off = step.take_off;
+    s.touch_down = step.touch_down;
+    s.support_sole = step.support_sole;
+    const Eigen::Index first = std::lround(step.take_off * rate);
+    const Eigen::Index last = std::lround(step.touch_down * rate);
+    const int leg = legOffset(step.swing);
+    const guide::JointSamples angles =
+        gait.configurations_.block(kBaseConfiguration + leg, first, 6, last - first + 1);
+    const guide::JointSamples angle_rates =
+        gait.velocities_.block(kBaseVelocity + leg, first, 6, last - first + 1);
+    s.swing_path = guide::ArcLengthPath::fromHermite(gait.period_, angles, angle_rates);
+    const auto local_state = [&](double t) {
+      const ComSample c = gait.com_.sample(t);
+      lip::PlanarState state;
+      state.x = {c.position.x() - step.support_sole.x(), c.velocity.x()};
+      state.y = {c.position.y() - step.support_sole.y(), c.velocity.y()};
+      return state;
+    };
+    s.start = local_state(step.take_off);
+    s.goal = local_state(step.touch_down);
+    s.polygon = parameters.sole;
+    gait.steps_.push_back(std::move(s));
+  }
+  return gait;
+}
+
+Eigen::Matrix<double, 12, 1> NominalGait::joints(double time) const noexcept {
+  const double h = period_;
+  const Eigen::Index last = configurations_.cols() - 1;
+  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
+  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
+  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
+  const HermiteWeights w = valueWeights(u, h);
+  return w.y0 * configurations_.col(k).segment<12>(kBaseConfiguration) +
+         w.m0 * velocities_.col(k).segment<12>(kBaseVelocity) +
+         w.y1 * configurations_.col(k + 1).segment<12>(kBaseConfiguration) +
+         w.m1 * velocities_.col(k + 1).segment<12>(kBaseVelocity);
+}
+
+Eigen::Matrix<double, 12, 1> NominalGait::jointVelocities(double time) const noexcept {
+  const double h = period_;
+  const Eigen::Index last = configurations_.cols() - 1;
+  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
+  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
+  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
+  const HermiteWeights w = rateWeights(u, h);
+  return w.y0 * configurations_.col(k).segment<12>(kBaseConfiguration) +
+         w.m0 * velocities_.col(k).segment<12>(kBaseVelocity) +
+         w.y1 * configurations_.col(k + 1).segment<12>(kBaseConfiguration) +
+         w.m1 * velocities_.col(k + 1).segment<12>(kBaseVelocity);
+}
+
+Eigen::VectorXd NominalGait::configuration(double time) const {
+  const double h = period_;
+  const Eigen::Index last = configurations_.cols() - 1;
+  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
+  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
+  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
+  const HermiteWeights w = valueWeights(u, h);
+  Eigen::VectorXd q = configurations_.col(k);
+  // Pelvis position: Hermite on the world-frame linear velocity.
+  q.head<3>() = w.y0 * configurations_.col(k).head<3>() + w.m0 * velocities_.col(k).head<3>() +
+                w.y1 * configurations_.col(k + 1).head<3>() +
+                w.m1 * velocities_.col(k + 1).head<3>();
+  // Pelvis orientation (level throughout, up to the IK tolerance): normalised blend.
+  const Eigen::Vector4d quaternion = (1.0 - u) * configurations_.col(k).segment<4>(3) +
+                                     u * configurations_.col(k + 1).segment<4>(3);
+  q.segment<4>(3) = quaternion.normalized();
+  q.tail<12>() = joints(t);
+  return q;
+}
+
+Eigen::Vector3d NominalGait::plannedCom(double time) const noexcept {
+  const ComSample c = com_.sample(time);
+  return {c.position.x(), c.position.y(), com_.height()};
+}
+
+FeetState NominalGait::feet(double time) const noexcept {
+  return feetAt(footsteps_, parameters_.swing, time);
+}
+
+const StepGait* NominalGait::stepAt(double time) const noexcept {
+  const GaitPhase& phase = footsteps_.phaseAt(time);
+  if (phase.kind != PhaseKind::single_support) return nullptr;
+  return &steps_[static_cast<std::size_t>(phase.step)];
+}
+
+}  // namespace exorehab::gait

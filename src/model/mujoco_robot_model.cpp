@@ -1,0 +1,106 @@
+#include "exorehab/model/mujoco_robot_model.hpp"
+
+#include <stdexcept>
+#include <string>
+
+namespace exorehab::model {
+namespace {
+
+constexpr int kConfigurationSize = 7 + control::RobotModel::kJointCount;
+constexpr int kVelocitySize = 6 + control::RobotModel::kJointCount;
+
+}  // namespace
+
+MujocoRobotModel::MujocoRobotModel(const ModelParameters& parameters)
+    : MujocoRobotModel(loadMjcfString(generateMjcf(parameters))) {}
+
+MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) {
+  if (!model_) throw std::invalid_argument("MujocoRobotModel: null model");
+  const mjModel& m = *model_;
+  if (m.nq != kConfigurationSize || m.nv != kVelocitySize || m.njnt < 1 ||
+      m.jnt_type[0] != mjJNT_FREE) {
+    throw std::invalid_argument(
+        "MujocoRobotModel: expected a free pelvis and 12 hinges (nq 19, nv 18), got nq " +
+        std::to_string(m.nq) + ", nv " + std::to_string(m.nv));
+  }
+  root_body_ = m.jnt_bodyid[0];
+  data_.reset(mj_makeData(model_.get()));
+  if (!data_) throw std::runtime_error("MujocoRobotModel: mj_makeData failed");
+  total_mass_ = m.body_subtreemass[root_body_];
+  velocity_ = Eigen::VectorXd::Zero(m.nv);
+  com_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
+  mass_matrix_ = RowMajorMatrix::Zero(m.nv, m.nv);
+  linear_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
+  angular_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
+  // A first pass at the model's default configuration, so that queries before the first
+  // update() return consistent numbers.
+  update(Eigen::Map<const Eigen::VectorXd>(m.qpos0, m.nq), velocity_);
+}
+
+int MujocoRobotModel::configurationSize() const noexcept {
+  return model_->nq;
+}
+
+int MujocoRobotModel::velocitySize() const noexcept {
+  return model_->nv;
+}
+
+int MujocoRobotModel::frameId(std::string_view name) const {
+  return mj_name2id(model_.get(), mjOBJ_SITE, std::string(name).c_str());
+}
+
+void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
+                              const Eigen::Ref<const Eigen::VectorXd>& v) noexcept {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = q;
+  Eigen::Map<Eigen::VectorXd>(d->qvel, m->nv) = v;
+  velocity_ = v;
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  mj_crb(m, d);
+  mj_fullM(m, mass_matrix_.data(), d->qM);
+  com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
+  mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
+}
+
+control::FramePlacement MujocoRobotModel::framePlacement(int frame) const noexcept {
+  control::FramePlacement placement;
+  const mjData* d = data_.get();
+  placement.position = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * frame);
+  placement.rotation =
+      Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(d->site_xmat + 9 * frame);
+  return placement;
+}
+
+void MujocoRobotModel::frameJacobian(int frame,
+                                     Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept {
+  mj_jacSite(model_.get(), data_.get(), linear_jacobian_.data(), angular_jacobian_.data(), frame);
+  jacobian.topRows<3>() = linear_jacobian_;
+  jacobian.bottomRows<3>() = angular_jacobian_;
+}
+
+Eigen::Vector3d MujocoRobotModel::centerOfMass() const noexcept {
+  return com_;
+}
+
+void MujocoRobotModel::centerOfMassJacobian(Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept {
+  jacobian = com_jacobian_;
+}
+
+void MujocoRobotModel::massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexcept {
+  mass = mass_matrix_;
+}
+
+double MujocoRobotModel::totalMass() const noexcept {
+  return total_mass_;
+}
+
+void MujocoRobotModel::integrate(const Eigen::Ref<const Eigen::VectorXd>& q,
+                                 const Eigen::Ref<const Eigen::VectorXd>& v, double dt,
+                                 Eigen::Ref<Eigen::VectorXd> q_out) const noexcept {
+  if (q_out.data() != q.data()) q_out = q;
+  mj_integratePos(model_.get(), q_out.data(), v.data(), dt);
+}
+
+}  // namespace exorehab::model

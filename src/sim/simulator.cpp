@@ -1,0 +1,256 @@
+#include "exorehab/sim/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+
+namespace exorehab::sim {
+
+const char* toString(FallReason reason) noexcept {
+  switch (reason) {
+    case FallReason::none: return "none";
+    case FallReason::pelvis_low: return "pelvis_low";
+    case FallReason::pelvis_tilted: return "pelvis_tilted";
+    case FallReason::body_on_ground: return "body_on_ground";
+  }
+  return "none";
+}
+
+namespace {
+
+int requireId(const mjModel* m, mjtObj type, const std::string& name) {
+  const int id = mj_name2id(m, type, name.c_str());
+  if (id < 0) throw std::runtime_error("simulator: the model has no '" + name + "'");
+  return id;
+}
+
+constexpr const char* kSideNames[2] = {"left", "right"};
+constexpr const char* kJointNames[6] = {"hip_flexion", "hip_abduction", "hip_rotation",
+                                        "knee",        "ankle_flexion", "ankle_inversion"};
+
+}  // namespace
+
+Simulator::Simulator(const model::ModelParameters& plant, const SimulatorConfig& config)
+    : config_(config), rng_(config.noise.seed) {
+  if (!(config.control_period > 0.0)) {
+    throw std::invalid_argument("simulator: control_period must be > 0 [s]");
+  }
+  model_ = model::loadMjcfString(model::generateMjcf(plant));
+  data_.reset(mj_makeData(model_.get()));
+  const double ratio = config.control_period / model_->opt.timestep;
+  substeps_ = static_cast<int>(std::lround(ratio));
+  if (substeps_ < 1 || std::abs(ratio - substeps_) > 1e-9 * ratio) {
+    throw std::invalid_argument("simulator: control_period " +
+                                std::to_string(config.control_period) +
+                                " s is not a multiple of the physics timestep " +
+                                std::to_string(model_->opt.timestep) + " s");
+  }
+  if (!(config.practitioner.force_cap >= 0.0)) {
+    throw std::invalid_argument("simulator: practitioner force_cap must be >= 0 [N]");
+  }
+  const mjModel* m = model_.get();
+  pelvis_body_ = requireId(m, mjOBJ_BODY, "pelvis");
+  floor_geom_ = requireId(m, mjOBJ_GEOM, "floor");
+  for (int s = 0; s < 2; ++s) {
+    const std::string side = kSideNames[s];
+    sole_geom_[s] = requireId(m, mjOBJ_GEOM, side + "_sole_plate");
+    sole_site_[s] = requireId(m, mjOBJ_SITE, side + "_sole");
+    force_sensor_[s] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, side + "_ft_force")];
+    torque_sensor_[s] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, side + "_ft_torque")];
+    for (int j = 0; j < 6; ++j) {
+      const std::string joint = side + "_" + kJointNames[j];
+      joint_pos_sensor_[6 * s + j] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, joint + "_pos")];
+      joint_vel_sensor_[6 * s + j] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, joint + "_vel")];
+    }
+  }
+  imu_quat_sensor_ = m->sensor_adr[requireId(m, mjOBJ_SENSOR, "imu_quat")];
+  imu_gyro_sensor_ = m->sensor_adr[requireId(m, mjOBJ_SENSOR, "imu_gyro")];
+  imu_accel_sensor_ = m->sensor_adr[requireId(m, mjOBJ_SENSOR, "imu_accel")];
+  truth_.q.setZero(m->nq);
+  truth_.v.setZero(m->nv);
+  if (m->nkey > 0) {
+    mj_resetDataKeyframe(m, data_.get(), 0);
+  }
+  reset(Eigen::Map<const Eigen::VectorXd>(data_->qpos, m->nq), Eigen::VectorXd::Zero(m->nv));
+}
+
+void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
+  const mjModel* m = model_.get();
+  if (q.size() != m->nq || v.size() != m->nv) {
+    throw std::invalid_argument("simulator: reset expects q of size " + std::to_string(m->nq) +
+                                " and v of size " + std::to_string(m->nv));
+  }
+  mj_resetData(m, data_.get());
+  Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
+  Eigen::Map<Eigen::VectorXd>(data_->qvel, m->nv) = v;
+  mj_forward(m, data_.get());
+  nominal_pelvis_height_ = data_->xpos[3 * pelvis_body_ + 2];
+  exo_torque_.setZero();
+  patient_torque_.setZero();
+  practitioner_position_ = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * pelvis_body_);
+  practitioner_velocity_.setZero();
+  readSensors();
+  updateTruth();
+  fall_ = checkFall();
+}
+
+void Simulator::setExoskeletonTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept {
+  exo_torque_ = torque;
+}
+
+void Simulator::setPatientTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept {
+  patient_torque_ = torque;
+}
+
+void Simulator::setPractitionerTarget(const Eigen::Vector3d& position,
+                                      const Eigen::Vector3d& velocity) noexcept {
+  practitioner_position_ = position;
+  practitioner_velocity_ = velocity;
+}
+
+double Simulator::time() const noexcept { return data_->time; }
+
+void Simulator::step() noexcept {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  for (int sub = 0; sub < substeps_; ++sub) {
+    mj_step1(m, d);  // positions, velocities, sensors of position/velocity stage
+    for (int i = 0; i < 12 && i < m->nu; ++i) {
+      d->ctrl[i] = std::isfinite(exo_torque_[i]) ? exo_torque_[i] : 0.0;
+    }
+    for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0.0;
+    for (int i = 0; i < 12; ++i) {
+      d->qfrc_applied[6 + i] = std::isfinite(patient_torque_[i]) ? patient_torque_[i] : 0.0;
+    }
+    // External forces on the pelvis: practitioner (horizontal, saturated) and pushes.
+    Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    if (config_.practitioner.enabled) {
+      const Eigen::Map<const Eigen::Vector3d> position(d->xpos + 3 * pelvis_body_);
+      const Eigen::Map<const Eigen::Vector3d> velocity(d->qvel);  // free joint: world linear
+      Eigen::Vector3d help = config_.practitioner.stiffness * (practitioner_position_ - position) +
+                             config_.practitioner.damping * (practitioner_velocity_ - velocity);
+      help.z() = 0.0;
+      const double norm = help.norm();
+      if (norm > config_.practitioner.force_cap) help *= config_.practitioner.force_cap / norm;
+      force += help;
+      truth_.practitioner_force = help;
+    }
+    for (const Push& push : config_.pushes) {
+      if (d->time >= push.start_time && d->time < push.start_time + push.duration) {
+        force += push.force;
+      }
+    }
+    double* wrench = d->xfrc_applied + 6 * pelvis_body_;
+    for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
+    for (int i = 0; i < 3; ++i) wrench[i] = force[i];
+    mj_step2(m, d);
+  }
+  mj_forward(m, d);  // sensors and kinematics at the new time, for the controller
+  readSensors();
+  updateTruth();
+  fall_ = checkFall();
+}
+
+double Simulator::gaussian(double sigma) noexcept {
+  return sigma > 0.0 ? sigma * normal_(rng_) : 0.0;
+}
+
+void Simulator::readSensors() noexcept {
+  const mjData* d = data_.get();
+  const SensorNoise& noise = config_.noise;
+  control::SensorReadings& r = readings_;
+  r.time = d->time;
+  for (int i = 0; i < 12; ++i) {
+    r.joint_position[i] = d->sensordata[joint_pos_sensor_[i]] + gaussian(noise.joint_position);
+    r.joint_velocity[i] = d->sensordata[joint_vel_sensor_[i]] + gaussian(noise.joint_velocity);
+  }
+  const double* q = d->sensordata + imu_quat_sensor_;
+  Eigen::Quaterniond orientation(q[0], q[1], q[2], q[3]);
+  if (noise.imu_orientation > 0.0) {
+    const Eigen::Vector3d tilt(gaussian(noise.imu_orientation), gaussian(noise.imu_orientation),
+                               gaussian(noise.imu_orientation));
+    orientation = orientation * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(),
+                                                   tilt.norm() > 0 ? tilt.normalized()
+                                                                   : Eigen::Vector3d::UnitZ()));
+  }
+  r.imu_orientation = orientation.normalized();
+  for (int i = 0; i < 3; ++i) {
+    r.imu_angular_velocity[i] =
+        d->sensordata[imu_gyro_sensor_ + i] + gaussian(noise.imu_angular_velocity);
+    r.imu_linear_acceleration[i] =
+        d->sensordata[imu_accel_sensor_ + i] + gaussian(noise.imu_linear_acceleration);
+  }
+  // MuJoCo's force/torque sensors give the wrench the child body (the sole plate, which holds
+  // the site) receives from its parent (the foot); the wrench the sole exerts on the foot is
+  // its opposite.
+  for (int s = 0; s < 2; ++s) {
+    for (int i = 0; i < 3; ++i) {
+      r.sole[s].force[i] = -d->sensordata[force_sensor_[s] + i] + gaussian(noise.force);
+      r.sole[s].torque[i] = -d->sensordata[torque_sensor_[s] + i] + gaussian(noise.torque);
+    }
+  }
+}
+
+void Simulator::updateTruth() noexcept {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  truth_.time = d->time;
+  truth_.q = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
+  truth_.v = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
+  truth_.com = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * pelvis_body_);
+  // CoM velocity: subtree linear momentum / mass (cvel-based, from mj_subtreeVel's inputs).
+  double mass = 0.0;
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  for (int b = 1; b < m->nbody; ++b) {
+    // Linear velocity of body b's CoM in the world: cvel is (angular, linear) at subtree_com of
+    // the root, expressed in the world frame.
+    const Eigen::Map<const Eigen::Vector3d> angular(d->cvel + 6 * b);
+    const Eigen::Map<const Eigen::Vector3d> linear(d->cvel + 6 * b + 3);
+    const Eigen::Map<const Eigen::Vector3d> body_com(d->xipos + 3 * b);
+    const Eigen::Map<const Eigen::Vector3d> reference(d->subtree_com + 3 * m->body_rootid[b]);
+    const Eigen::Vector3d velocity = linear + angular.cross(body_com - reference);
+    momentum += m->body_mass[b] * velocity;
+    mass += m->body_mass[b];
+  }
+  truth_.com_velocity = mass > 0.0 ? Eigen::Vector3d(momentum / mass) : Eigen::Vector3d::Zero();
+  for (int s = 0; s < 2; ++s) {
+    truth_.sole_position[s] = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * sole_site_[s]);
+    truth_.sole_contact[s] = false;
+  }
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& contact = d->contact[c];
+    for (int s = 0; s < 2; ++s) {
+      if ((contact.geom1 == sole_geom_[s] && contact.geom2 == floor_geom_) ||
+          (contact.geom2 == sole_geom_[s] && contact.geom1 == floor_geom_)) {
+        truth_.sole_contact[s] = true;
+      }
+    }
+  }
+}
+
+FallReason Simulator::checkFall() const noexcept {
+  const mjData* d = data_.get();
+  const double height = d->xpos[3 * pelvis_body_ + 2];
+  if (height < config_.fall.pelvis_height_ratio * nominal_pelvis_height_) {
+    return FallReason::pelvis_low;
+  }
+  // Pelvis z axis in the world: third column of its rotation matrix (row-major xmat).
+  const double cos_tilt = d->xmat[9 * pelvis_body_ + 8];
+  if (cos_tilt < std::cos(config_.fall.pelvis_tilt_deg * std::numbers::pi / 180.0)) {
+    return FallReason::pelvis_tilted;
+  }
+  for (int c = 0; c < d->ncon; ++c) {
+    const mjContact& contact = d->contact[c];
+    const int other = contact.geom1 == floor_geom_   ? contact.geom2
+                      : contact.geom2 == floor_geom_ ? contact.geom1
+                                                     : -1;
+    if (other >= 0 && other != sole_geom_[0] && other != sole_geom_[1]) {
+      return FallReason::body_on_ground;
+    }
+  }
+  return FallReason::none;
+}
+
+}  // namespace exorehab::sim

@@ -1,0 +1,114 @@
+// The simulated plant and the state estimator against the simulator's ground truth.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "exorehab/control/state_estimator.hpp"
+#include "exorehab/model/model_parameters.hpp"
+#include "exorehab/model/mujoco_robot_model.hpp"
+#include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/simulator.hpp"
+
+namespace {
+
+using namespace exorehab;
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+
+/// Joint PD holding q_ref, with a feedforward of gravity from the model (static torques).
+Vector12 holdPosture(const control::SensorReadings& s, const Eigen::VectorXd& q_ref) {
+  const Vector12 kp = Vector12::Constant(3000.0);
+  const Vector12 kd = Vector12::Constant(60.0);
+  return kp.cwiseProduct(q_ref.tail<12>() - s.joint_position) - kd.cwiseProduct(s.joint_velocity);
+}
+
+/// The true CoP: MuJoCo's contact forces with the floor, averaged by normal force.
+Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
+  const mjModel* m = &simulator.mujocoModel();
+  const mjData* d = &simulator.mujocoData();
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  double total = 0.0;
+  for (int c = 0; c < d->ncon; ++c) {
+    mjtNum wrench[6];
+    mj_contactForce(m, d, c, wrench);
+    // Contact frame: first row of frame is the normal; world normal force is along z.
+    const double normal_world = wrench[0] * d->contact[c].frame[2];
+    weighted += std::abs(normal_world) * Eigen::Vector2d(d->contact[c].pos[0], d->contact[c].pos[1]);
+    total += std::abs(normal_world);
+  }
+  return weighted / total;
+}
+
+struct Standing : ::testing::Test {
+  model::ModelParameters parameters;
+  Eigen::VectorXd q0 = model::standingConfiguration(parameters);
+  sim::Simulator simulator{parameters, sim::SimulatorConfig{}};
+};
+
+// The plant stands under a joint PD; the soles carry the weight and the fall detector is quiet.
+TEST_F(Standing, SolesCarryTheWeightAndNothingFalls) {
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  for (int i = 0; i < 2000; ++i) {
+    simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q0));
+    simulator.step();
+    ASSERT_EQ(simulator.fallReason(), sim::FallReason::none) << "t=" << simulator.time();
+  }
+  const auto& s = simulator.sensors();
+  double mass = 0.0;
+  const mjModel& m = simulator.mujocoModel();
+  for (int b = 0; b < m.nbody; ++b) mass += m.body_mass[b];
+  const double sole_mass = 2 * parameters.exo.sole.mass;  // below the sensors
+  const double expected = (mass - sole_mass) * parameters.simulation.gravity;
+  EXPECT_NEAR(s.sole[0].force.z() + s.sole[1].force.z(), expected, 0.01 * expected);
+  EXPECT_NEAR(s.sole[0].force.z(), s.sole[1].force.z(), 0.05 * expected);
+  EXPECT_TRUE(simulator.truth().sole_contact[0]);
+  EXPECT_TRUE(simulator.truth().sole_contact[1]);
+}
+
+// With no torque the robot collapses and the detector says so.
+TEST_F(Standing, LimpRobotIsDetectedAsFallen) {
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  sim::FallReason reason = sim::FallReason::none;
+  for (int i = 0; i < 5000 && reason == sim::FallReason::none; ++i) {
+    simulator.setExoskeletonTorques(Vector12::Zero());
+    simulator.step();
+    reason = simulator.fallReason();
+  }
+  EXPECT_NE(reason, sim::FallReason::none);
+}
+
+// Leg odometry, CoM and CoP of the estimator against the simulator's truth, while the robot
+// sways its pelvis forward and back on both feet (the rigid legs lean about the ankles: hip
+// extension and ankle dorsiflexion together keep the soles flat), anchored on the left sole.
+TEST_F(Standing, EstimatorMatchesTruth) {
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  model::MujocoRobotModel robot(parameters);
+  const control::EstimatorModel em = control::makeEstimatorModel(robot, q0);
+  robot.update(q0, Eigen::VectorXd::Zero(18));
+  control::EstimatorData ed = control::makeEstimatorData(
+      robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
+  double worst_base = 0, worst_com = 0, worst_velocity = 0, worst_cop = 0;
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::VectorXd q_ref = q0;
+    const double lean = 0.02 * (1.0 - std::cos(2.0 * M_PI * 0.5 * i * 1e-3));  // [rad], forward
+    for (int leg = 0; leg < 2; ++leg) {
+      q_ref[7 + 6 * leg + 0] -= lean;  // hip flexion
+      q_ref[7 + 6 * leg + 4] += lean;  // ankle flexion
+    }
+    simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
+    simulator.step();
+    ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
+    const auto& truth = simulator.truth();
+    if (i < 200) continue;  // settle
+    worst_base = std::max(worst_base, (ed.state.q.head<3>() - truth.q.head<3>()).norm());
+    worst_com = std::max(worst_com, (ed.state.com - truth.com).norm());
+    worst_velocity = std::max(worst_velocity, (ed.state.com_velocity - truth.com_velocity).norm());
+    worst_cop = std::max(worst_cop, (ed.state.cop - contactCop(simulator)).norm());
+  }
+  EXPECT_LT(worst_base, 2e-3) << "leg odometry error [m]";
+  EXPECT_LT(worst_com, 2e-3) << "CoM error [m]";
+  EXPECT_LT(worst_velocity, 2e-2) << "CoM velocity error [m/s]";
+  // The sole plates (below the sensors) add their weight to the true CoP: a few mm.
+  EXPECT_LT(worst_cop, 5e-3) << "CoP error against MuJoCo's contact forces [m]";
+}
+
+}  // namespace
