@@ -31,3 +31,9 @@ foreach(script ${EXOREHAB_SCRIPT_TESTS})
   set_tests_properties(script_${name} PROPERTIES ENVIRONMENT
     "EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};EXOREHAB_BUILD_DIR=${PROJECT_BINARY_DIR}")
 endforeach()
+
+# The Ipopt baseline's own test needs the baseline library.
+if(TARGET exorehab_baseline AND TARGET ipopt_baseline_test)
+  target_link_libraries(ipopt_baseline_test PRIVATE exorehab_baseline)
+  target_compile_definitions(ipopt_baseline_test PRIVATE EXOREHAB_HAVE_IPOPT=1)
+endif()

@@ -11,12 +11,12 @@ namespace exorehab::baseline {
 
 /// Size and weights of the transcription.
 struct TranscriptionOptions {
-  int cells = 50;              ///< N cells of piecewise-constant CoP per axis
-  double time_weight = 1e5;    ///< W of W (T - T_t)^2, far above the energy term [1/s^2 m^2 s]
-  double min_duration = 1e-3;  ///< lower bound of T [s]
-  double horizon = 5.0;        ///< upper bound of T, T_max [s]
-  int max_iterations = 500;    ///< Ipopt max_iter
-  double tolerance = 1e-9;     ///< Ipopt tol (overall NLP error)
+  int cells = 50;                       ///< N cells of piecewise-constant CoP per axis
+  double time_weight = 1e5;             ///< W of W (T - T_t)^2, far above the energy term [m^2/s]
+  double min_duration = 1e-3;           ///< lower bound of T [s]
+  double horizon = 5.0;                 ///< upper bound of T, T_max [s]
+  int max_iterations = 500;             ///< Ipopt max_iter
+  double tolerance = 1e-9;              ///< Ipopt tol (overall NLP error)
   double constraint_tolerance = 1e-10;  ///< Ipopt constr_viol_tol [m]
 };
 

@@ -201,26 +201,31 @@ EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration,
   const RequiredMoments m = requiredMoments(problem, T);
   lip::AnchoredExponentialCop cop{0.0, 0.0, problem.u_min, problem.u_max, T};
 
-  // Unconstrained minimum-energy solution: the Gram system of the two basis functions on [0, T].
-  {
+  // Start from the previous tick's multipliers when they are given (on a walk they usually
+  // solve the new problem already: the tail of an optimal plan is optimal), and otherwise, or
+  // when the unconstrained minimum-energy solution (the Gram system of the two basis functions
+  // on [0, T]) is better for the dual, from that one.
+  DualEvaluation current;
+  bool have_start = false;
+  if (has_warm) {
+    cop.start_coefficient = warm_start;
+    cop.end_coefficient = warm_end;
+    evaluateDual(cop, w, m, current);
+    have_start = residualError(m, current, E) <= kTerminalTolerance;
+  }
+  if (!have_start) {
+    lip::AnchoredExponentialCop gram_cop = cop;
     const double d2 = -std::expm1(-2.0 * w * T);
     const double g11 = 0.5 * d2;
     const double g12 = w * T * E;
     const double det = g11 * g11 - g12 * g12;
-    cop.start_coefficient = (g11 * m.first - g12 * m.second) / det;
-    cop.end_coefficient = (g11 * m.second - g12 * m.first) / det;
-  }
-  DualEvaluation current;
-  evaluateDual(cop, w, m, current);
-  if (has_warm) {
-    lip::AnchoredExponentialCop warm_cop = cop;
-    warm_cop.start_coefficient = warm_start;
-    warm_cop.end_coefficient = warm_end;
-    DualEvaluation warm_eval;
-    evaluateDual(warm_cop, w, m, warm_eval);
-    if (warm_eval.dual > current.dual) {
-      cop = warm_cop;
-      current = warm_eval;
+    gram_cop.start_coefficient = (g11 * m.first - g12 * m.second) / det;
+    gram_cop.end_coefficient = (g11 * m.second - g12 * m.first) / det;
+    DualEvaluation gram_eval;
+    evaluateDual(gram_cop, w, m, gram_eval);
+    if (!has_warm || gram_eval.dual > current.dual) {
+      cop = gram_cop;
+      current = gram_eval;
     }
   }
 

@@ -96,6 +96,18 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   fall_ = checkFall();
 }
 
+Eigen::VectorXd Simulator::placedOnGround(const Eigen::VectorXd& q) {
+  const mjModel* m = model_.get();
+  if (q.size() != m->nq) throw std::invalid_argument("simulator: q must have nq entries");
+  Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
+  mj_kinematics(m, data_.get());
+  const double lowest = std::min(data_->site_xpos[3 * sole_site_[0] + 2],
+                                 data_->site_xpos[3 * sole_site_[1] + 2]);
+  Eigen::VectorXd placed = q;
+  placed[2] -= lowest;
+  return placed;
+}
+
 void Simulator::setExoskeletonTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept {
   exo_torque_ = torque;
 }

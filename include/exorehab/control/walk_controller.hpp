@@ -80,6 +80,8 @@ struct TickLog {
   Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();  ///< CoM of the integrated targets [m]
+  double joint_error = 0.0;  ///< largest |q* - q| over the joints [rad]
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();      ///< measured [m]
   Eigen::Vector2d cop_cmd = Eigen::Vector2d::Zero();  ///< u_d [m]
   Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();  ///< u* [m]

@@ -88,6 +88,10 @@ class Simulator {
   /// pelvis height for fall detection is taken from q.
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
+  /// q with its pelvis height changed so that the lower sole touches the ground plane z = 0
+  /// (the same joint angles on a plant of other segment lengths). Configuration time.
+  Eigen::VectorXd placedOnGround(const Eigen::VectorXd& q);
+
   /// Exoskeleton torques for the next step [N m] (clamped by the actuators' limits).
   void setExoskeletonTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept;
   /// Patient muscle torques tau_u for the next step [N m], added on the joints.

@@ -1,0 +1,82 @@
+// One closed-loop walk in simulation: the nominal gait built on the controller's model, the
+// MuJoCo plant (possibly a different patient), the controller at 1 kHz, the pace source.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "exorehab/control/walk_controller.hpp"
+#include "exorehab/gait/gait_parameters.hpp"
+#include "exorehab/model/model_parameters.hpp"
+#include "exorehab/sim/simulator.hpp"
+
+namespace exorehab::sim {
+
+/// Where the patient's pace comes from.
+struct PaceProfile {
+  enum class Kind {
+    nominal,   ///< the nominal gait's timing (ratio 1)
+    square,    ///< ratio `magnitude` during the first `duration` of every single support
+    table,     ///< ratio from a (time since take-off, ratio) table, linear in between
+    estimate,  ///< eq. (2) on the measured swing leg (a patient must then drive it)
+  };
+  Kind kind = Kind::nominal;
+  double magnitude = 1.0;  ///< [-]
+  double duration = 0.0;   ///< [s]
+  std::vector<double> table_time;   ///< [s], increasing
+  std::vector<double> table_ratio;  ///< [-], > 0
+
+  /// Ratio to the nominal path speed at `time_in_step` [s] after take-off; NaN for estimate.
+  double ratioAt(double time_in_step) const noexcept;
+};
+
+/// Parses "nominal", "estimate", "square:MAGNITUDE,DURATION_MS" or a CSV file path with a header
+/// line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
+PaceProfile parsePace(const std::string& text);
+
+/// Everything one walk needs.
+struct WalkSetup {
+  model::ModelParameters controller_model;  ///< what the controller believes
+  model::ModelParameters plant_model;       ///< the simulated patient-exoskeleton
+  gait::GaitParameters gait;
+  control::WalkControllerConfig controller;
+  SimulatorConfig simulator;
+  PaceProfile pace;
+  double settle_time = 1.0;        ///< standing after the last phase [s]
+  double still_velocity = 0.05;    ///< CoM speed below which the robot stands still [m/s]
+  double time_limit_factor = 3.0;  ///< abort after this x the nominal duration [-]
+  bool keep_log = true;            ///< keep every tick in the result
+};
+
+/// One row of the tick log.
+struct TickRow {
+  control::TickLog log;
+  double tick_us = 0.0;   ///< whole controller tick [us]
+  bool fallen = false;
+  double help_force = 0.0;  ///< practitioner's horizontal force [N]
+};
+
+/// What a walk produced.
+struct WalkResult {
+  bool completed = false;        ///< all steps done and standing still at the end
+  FallReason fall = FallReason::none;
+  double fall_time = 0.0;        ///< [s]
+  int steps_completed = 0;
+  int steps_planned = 0;
+  std::vector<double> single_support_durations;  ///< [s]
+  std::vector<double> end_of_step_com_errors;    ///< [m]
+  double max_reference_cop_outside = 0.0;        ///< largest distance of u* outside U [m]
+  double max_help_force = 0.0;                   ///< [N]
+  double tick_min_us = 0.0, tick_mean_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
+  double simulated_time = 0.0;   ///< [s]
+  double wall_time = 0.0;        ///< [s]
+  std::vector<TickRow> rows;
+};
+
+/// Runs the walk. Configuration errors throw before anything runs.
+WalkResult runWalk(const WalkSetup& setup);
+
+/// Distance of p outside the polygon (0 inside) [m].
+double distanceOutside(const Eigen::Vector2d& p, const planning::SupportPolygon& polygon) noexcept;
+
+}  // namespace exorehab::sim

@@ -1,0 +1,504 @@
+#include "exorehab/control/walk_controller.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "exorehab/planning/feasible_times.hpp"
+
+namespace exorehab::control {
+
+const char* toString(Strategy strategy) noexcept {
+  return strategy == Strategy::time_rescaling ? "tr" : "op";
+}
+
+const char* toString(PhaseKind phase) noexcept {
+  return phase == PhaseKind::single_support ? "single_support" : "double_support";
+}
+
+namespace {
+
+constexpr int kLevelContacts = 0;
+constexpr int kLevelCom = 1;
+constexpr int kLevelPelvis = 2;
+constexpr int kLevelPosture = 3;
+
+/// Rotation error log(R_ref R^T) as a world-frame vector [rad] (axis-angle).
+Eigen::Vector3d rotationError(const Eigen::Matrix3d& reference, const Eigen::Matrix3d& current) {
+  const Eigen::AngleAxisd error(reference * current.transpose());
+  return error.angle() * error.axis();
+}
+
+/// A sole polygon (sole frame) placed at `origin` (world-aligned soles on flat ground).
+planning::SupportPolygon placed(const planning::SupportPolygon& sole, const Eigen::Vector3d& origin,
+                                double margin) noexcept {
+  return {origin.x() + sole.x_min + margin, origin.x() + sole.x_max - margin,
+          origin.y() + sole.y_min + margin, origin.y() + sole.y_max - margin};
+}
+
+planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,
+                                     const planning::SupportPolygon& b) noexcept {
+  return {std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min),
+          std::max(a.y_max, b.y_max)};
+}
+
+Eigen::Vector2d clampToPolygon(const Eigen::Vector2d& p, const planning::SupportPolygon& u) {
+  return {std::clamp(p.x(), u.x_min, u.x_max), std::clamp(p.y(), u.y_min, u.y_max)};
+}
+
+}  // namespace
+
+WalkController::WalkController(const WalkControllerConfig& config, RobotModel& model,
+                               const WalkReference& reference, const Eigen::VectorXd& initial_q)
+    : config_(config),
+      model_(model),
+      reference_(reference),
+      estimator_model_(makeEstimatorModel(model, initial_q)),
+      stack_(model.velocitySize(), {12, 3, 2, 12}),
+      planner_(planning::PlannerModel{reference.omega, config.planner_horizon}) {
+  if (reference.phases.empty() || reference.joints.cols() < 2) {
+    throw std::invalid_argument("walk controller: the reference has no phases or samples");
+  }
+  if (!(config.period > 0.0)) throw std::invalid_argument("walk controller: period must be > 0");
+  if (!(config.pace_min > 0.0) || !(config.pace_max > config.pace_min)) {
+    throw std::invalid_argument("walk controller: need 0 < pace_min < pace_max");
+  }
+  validate(config.admittance_x, reference.omega);
+  validate(config.admittance_y, reference.omega);
+  model_.update(initial_q, Eigen::VectorXd::Zero(model.velocitySize()));
+  estimator_data_ = makeEstimatorData(
+      model_, Side::left, model_.framePlacement(estimator_model_.sole_frame[0]).position);
+  // Until the first tick, the estimate is the initial configuration at rest.
+  estimator_data_.state.q = initial_q;
+  for (int side = 0; side < 2; ++side) {
+    estimator_data_.state.sole[side] = model_.framePlacement(estimator_model_.sole_frame[side]);
+  }
+  q_target_ = initial_q;
+  v_target_ = Eigen::VectorXd::Zero(model.velocitySize());
+  acceleration_ = Eigen::VectorXd::Zero(model.velocitySize());
+  jacobian_ = Eigen::MatrixXd::Zero(6, model.velocitySize());
+  com_jacobian_ = Eigen::MatrixXd::Zero(3, model.velocitySize());
+  ss_durations_.reserve(reference.steps.size());
+  end_errors_.reserve(reference.steps.size());
+  const Eigen::Vector3d com = model_.centerOfMass();
+  com_ref_ = com.head<2>();
+  cop_ref_ = com.head<2>();
+  dcm_ref_ = com.head<2>();
+  for (int side = 0; side < 2; ++side) {
+    foot_reference_[side] = model_.framePlacement(estimator_model_.sole_frame[side]);
+  }
+  startPhase(0, 0.0);
+}
+
+double WalkController::nominalTime(double now) const noexcept {
+  if (finished_) return reference_.duration();
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  if (phase.kind == PhaseKind::single_support) {
+    return reference_.steps[phase.step].take_off + tau_;
+  }
+  const double elapsed = now - phase_start_;
+  const double scale = phase_duration_ > 0.0 ? (phase.end - phase.start) / phase_duration_ : 1.0;
+  return std::min(phase.start + elapsed * scale, phase.end);
+}
+
+void WalkController::startPhase(int index, double now) noexcept {
+  phase_index_ = index;
+  phase_start_ = now;
+  const ReferencePhase& phase = reference_.phases[index];
+  phase_duration_ = phase.end - phase.start;
+  // Re-anchor the odometry and the target model on the foot that carries the weight now.
+  const Side anchor = phase.support;
+  reanchor(estimator_model_, estimator_data_, anchor);
+  model_.update(q_target_, v_target_);
+  const int anchor_frame = estimator_model_.sole_frame[static_cast<int>(anchor)];
+  const Eigen::Vector3d shift =
+      estimator_data_.anchor - model_.framePlacement(anchor_frame).position;
+  q_target_.head<3>() += shift;
+  model_.update(q_target_, v_target_);
+  for (int side = 0; side < 2; ++side) {
+    // Feet on the ground are held where they are (flat, at the estimated position).
+    FramePlacement placement = model_.framePlacement(estimator_model_.sole_frame[side]);
+    if (estimator_data_.state.valid) {
+      placement.position = estimator_data_.state.sole[side].position;
+      placement.position.z() = estimator_data_.anchor.z();
+    }
+    const double yaw = std::atan2(placement.rotation(1, 0), placement.rotation(0, 0));
+    placement.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+    foot_reference_[side] = placement;
+  }
+  if (phase.kind == PhaseKind::single_support) {
+    const ReferenceStep& step = reference_.steps[phase.step];
+    sigma_ = 0.0;
+    sigma_ref_ = 0.0;
+    sigma_rate_ = 0.0;
+    tau_ = 0.0;
+    tau_rate_ = 0.0;
+    sole_origin_ = estimator_data_.anchor;
+    plan_age_ = 0.0;
+    planner_.reset();
+    phase_duration_ = step.touch_down - step.take_off;
+  } else {
+    ds_has_plan_ = false;
+    ds_plan_age_ = 0.0;
+    referenceDoubleSupport(now);
+  }
+}
+
+void WalkController::updatePhase(double now) noexcept {
+  if (finished_) return;
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const double elapsed = now - phase_start_;
+  bool done = false;
+  if (phase.kind == PhaseKind::single_support) {
+    const ReferenceStep& step = reference_.steps[phase.step];
+    const double length = step.swing_path.length();
+    const int swing = static_cast<int>(opposite(step.support));
+    const bool path_done = sigma_ref_ >= length * (1.0 - 1e-9);
+    const bool touched =
+        estimator_data_.state.normal_force[swing] > config_.touch_down_force;
+    const double nominal = step.touch_down - step.take_off;
+    done = (path_done && touched) || (path_done && elapsed > nominal + 0.2) ||
+           elapsed > config_.max_step_extension * nominal;
+    if (done) {
+      ss_durations_.push_back(elapsed);
+      const Eigen::Vector2d goal(step.goal.x.position + sole_origin_.x(),
+                                 step.goal.y.position + sole_origin_.y());
+      end_errors_.push_back((estimator_data_.state.com.head<2>() - goal).norm());
+      previous_step_mean_rate_ratio_ = elapsed > 0.0 ? nominal / elapsed : 1.0;
+      ++steps_completed_;
+    }
+  } else {
+    done = elapsed >= phase_duration_;
+  }
+  if (!done) return;
+  if (phase_index_ + 1 >= static_cast<int>(reference_.phases.size())) {
+    finished_ = true;
+    return;
+  }
+  startPhase(phase_index_ + 1, now);
+}
+
+void WalkController::referenceSingleSupport(double now, double v_t) noexcept {
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const ReferenceStep& step = reference_.steps[phase.step];
+  const double length = step.swing_path.length();
+  const double dt = config_.period;
+  const double omega = reference_.omega;
+  const double remaining = std::max(length - sigma_ref_, 0.0);
+  log_.target_time = v_t > 0.0 ? remaining / v_t : 0.0;
+  if (config_.strategy == Strategy::time_rescaling) {
+    sigma_rate_ = v_t;
+    // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3).
+    const double tau_next = step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
+    const double rate = (tau_next - tau_) / dt;
+    const double tau_acceleration = (rate - tau_rate_) / dt;
+    tau_rate_ = rate;
+    double weight = 0.0;
+    const int k = reference_.sampleIndex(step.take_off + tau_, weight);
+    const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
+    const Eigen::Vector2d c = (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
+    const Eigen::Vector2d cd =
+        (1 - weight) * reference_.com_velocity.col(k) + weight * reference_.com_velocity.col(k1);
+    const Eigen::Vector2d u = (1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1);
+    const Eigen::Vector2d cdd = omega * omega * (c - u);
+    // c*(t) = C(tau(t)): c*' = C' tau', c*'' = C'' tau'^2 + C' tau''.
+    com_ref_ = c - step.support_sole.head<2>() + sole_origin_.head<2>();
+    com_ref_velocity_ = cd * tau_rate_;
+    const Eigen::Vector2d acceleration =
+        cdd * tau_rate_ * tau_rate_ + cd * std::clamp(tau_acceleration, -1e3, 1e3);
+    cop_ref_ = com_ref_ - acceleration / (omega * omega);
+    dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
+    log_.planned_time = log_.target_time;
+    log_.planner_status = planning::PlanStatus::granted;
+    log_.band_min = 0.0;
+    log_.band_max = 0.0;
+    log_.solve_us = 0.0;
+    tau_ = tau_next;
+  } else {
+    planning::PlanRequest request;
+    const EstimatedState& s = estimator_data_.state;
+    if (config_.planning_start == PlanningStart::previous_plan && planner_.data().has_plan) {
+      const planning::PlanSample next = planner_.sample(plan_age_ + dt);
+      request.start.x = {next.x.com, next.x.velocity};
+      request.start.y = {next.y.com, next.y.velocity};
+    } else {
+      request.start.x = {s.com.x() - sole_origin_.x(), s.com_velocity.x()};
+      request.start.y = {s.com.y() - sole_origin_.y(), s.com_velocity.y()};
+    }
+    request.goal = step.goal;
+    const planning::SupportPolygon& u = step.polygon;
+    const double m = config_.polygon_margin;
+    request.polygon = {u.x_min + m, u.x_max - m, u.y_min + m, u.y_max - m};
+    request.target_time = std::max(log_.target_time, planning::kMinimumDuration);
+    request.remaining_path = remaining;
+    const auto start = std::chrono::steady_clock::now();
+    const planning::PlanResult& result = planner_.solve(request);
+    const auto end = std::chrono::steady_clock::now();
+    log_.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
+    log_.planner_status = result.status;
+    log_.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
+    log_.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
+    if (result.status == planning::PlanStatus::granted ||
+        result.status == planning::PlanStatus::overridden) {
+      plan_age_ = 0.0;
+      log_.planned_time = result.time;
+      sigma_rate_ = result.time > 0.0 ? remaining / result.time : 0.0;
+    } else {
+      plan_age_ += dt;  // keep following the previous plan
+      log_.planned_time = std::max(log_.planned_time - dt, 0.0);
+    }
+    if (planner_.data().has_plan) {
+      const planning::PlanSample sample = planner_.sample(plan_age_);
+      com_ref_ = Eigen::Vector2d(sample.x.com, sample.y.com) + sole_origin_.head<2>();
+      com_ref_velocity_ = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+      cop_ref_ = Eigen::Vector2d(sample.x.cop, sample.y.cop) + sole_origin_.head<2>();
+      dcm_ref_ = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + sole_origin_.head<2>();
+    }
+  }
+  sigma_ref_ = std::min(sigma_ref_ + sigma_rate_ * dt, length);
+  if (config_.strategy == Strategy::online_planning) {
+    tau_ = step.swing_path.timeAt(sigma_ref_);
+  }
+  (void)now;
+}
+
+void WalkController::referenceDoubleSupport(double now) noexcept {
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const double omega = reference_.omega;
+  if (config_.strategy == Strategy::online_planning && !ds_has_plan_ && !finished_) {
+    // Once, at the phase start: from the current state to the nominal state at the phase end,
+    // in a duration scaled by the previous step's mean pace.
+    const EstimatedState& s = estimator_data_.state;
+    double weight = 0.0;
+    const int k = reference_.sampleIndex(phase.end, weight);
+    const Eigen::Vector2d goal_c = reference_.com.col(k);
+    const Eigen::Vector2d goal_v = reference_.com_velocity.col(k);
+    const planning::SupportPolygon left =
+        placed(reference_.sole_polygon, foot_reference_[0].position, config_.polygon_margin);
+    const planning::SupportPolygon right =
+        placed(reference_.sole_polygon, foot_reference_[1].position, config_.polygon_margin);
+    const planning::SupportPolygon box = boundingBox(left, right);
+    const Eigen::Vector2d origin(0.5 * (box.x_min + box.x_max), 0.5 * (box.y_min + box.y_max));
+    sole_origin_ = Eigen::Vector3d(origin.x(), origin.y(), 0.0);
+    planning::PlanRequest request;
+    request.start.x = {s.com.x() - origin.x(), s.com_velocity.x()};
+    request.start.y = {s.com.y() - origin.y(), s.com_velocity.y()};
+    request.goal.x = {goal_c.x() - origin.x(), goal_v.x()};
+    request.goal.y = {goal_c.y() - origin.y(), goal_v.y()};
+    request.polygon = {box.x_min - origin.x(), box.x_max - origin.x(), box.y_min - origin.y(),
+                       box.y_max - origin.y()};
+    request.target_time =
+        (phase.end - phase.start) / std::clamp(previous_step_mean_rate_ratio_, 0.25, 4.0);
+    planning::PlannerModel model{omega, config_.planner_horizon};
+    const planning::PlanStatus status = planning::solve(model, request, ds_plan_);
+    ds_has_plan_ = status == planning::PlanStatus::granted ||
+                   status == planning::PlanStatus::overridden;
+    if (ds_has_plan_) phase_duration_ = ds_plan_.result.time;
+    log_.planner_status = status;
+    log_.target_time = request.target_time;
+    log_.planned_time = ds_has_plan_ ? ds_plan_.result.time : 0.0;
+  }
+  const double elapsed = now - phase_start_;
+  if (ds_has_plan_) {
+    const planning::PlanSample sample = planning::samplePlan(ds_plan_, elapsed);
+    com_ref_ = Eigen::Vector2d(sample.x.com, sample.y.com) + sole_origin_.head<2>();
+    com_ref_velocity_ = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+    cop_ref_ = Eigen::Vector2d(sample.x.cop, sample.y.cop) + sole_origin_.head<2>();
+    dcm_ref_ = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + sole_origin_.head<2>();
+    return;
+  }
+  // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
+  double weight = 0.0;
+  const double t = finished_ ? reference_.duration() : nominalTime(now);
+  const int k = reference_.sampleIndex(t, weight);
+  const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
+  const double scale = finished_ ? 0.0
+                                 : (phase.end - phase.start) / std::max(phase_duration_, 1e-6);
+  com_ref_ = (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
+  com_ref_velocity_ =
+      scale * ((1 - weight) * reference_.com_velocity.col(k) + weight * reference_.com_velocity.col(k1));
+  cop_ref_ = finished_ ? com_ref_
+                       : Eigen::Vector2d((1 - weight) * reference_.cop.col(k) +
+                                         weight * reference_.cop.col(k1));
+  dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
+}
+
+void WalkController::fillTasks(double now) noexcept {
+  const TaskGains& g = config_.tasks;
+  const int nv = model_.velocitySize();
+  const double omega = reference_.omega;
+  model_.update(q_target_, v_target_);
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
+  const Side support = phase.support;
+
+  // L0: feet on the ground held in place; in single support, the swing leg on P(sigma*).
+  TaskLevel& contacts = stack_.level(kLevelContacts);
+  contacts.matrix.setZero();
+  contacts.target.setZero();
+  int row = 0;
+  for (int side = 0; side < 2; ++side) {
+    if (single && side != static_cast<int>(support)) continue;
+    const int frame = estimator_model_.sole_frame[side];
+    model_.frameJacobian(frame, jacobian_);
+    const FramePlacement current = model_.framePlacement(frame);
+    Eigen::Matrix<double, 6, 1> error;
+    error.head<3>() = foot_reference_[side].position - current.position;
+    error.tail<3>() = rotationError(foot_reference_[side].rotation, current.rotation);
+    Eigen::Matrix<double, 6, 1> velocity;
+    velocity.noalias() = jacobian_ * v_target_;
+    contacts.matrix.block(row, 0, 6, nv) = jacobian_;
+    contacts.target.segment<6>(row) = g.foot_stiffness * error - g.foot_damping * velocity;
+    row += 6;
+  }
+  if (single) {
+    const ReferenceStep& step = reference_.steps[phase.step];
+    guide::PathPoint point;
+    step.swing_path.evaluate(sigma_ref_, point);
+    const int offset = 6 + 6 * static_cast<int>(opposite(support));
+    for (int i = 0; i < 6; ++i) {
+      contacts.matrix(row + i, offset + i) = 1.0;
+      const double q = q_target_[offset + 1 + i];
+      const double v = v_target_[offset + i];
+      contacts.target[row + i] = g.swing_stiffness * (point.position[i] - q) +
+                                 g.swing_damping * (point.tangent[i] * sigma_rate_ - v);
+    }
+  }
+
+  // L1: CoM acceleration realising the LIP with the commanded CoP, c'' = omega^2 (c - u_d),
+  // around the reference, plus the constant height.
+  TaskLevel& com = stack_.level(kLevelCom);
+  model_.centerOfMassJacobian(com_jacobian_);
+  const Eigen::Vector3d c = model_.centerOfMass();
+  Eigen::Vector3d cd;
+  cd.noalias() = com_jacobian_ * v_target_;
+  com.matrix = com_jacobian_;
+  log_.com_target = c;
+  const Eigen::Vector2d lip = omega * omega * (com_ref_ - log_.cop_cmd);
+  com.target.head<2>() = lip + g.com_stiffness * (com_ref_ - c.head<2>()) +
+                         g.com_damping * (com_ref_velocity_ - cd.head<2>());
+  com.target[2] = g.com_stiffness * (reference_.com_height - c.z()) - g.com_damping * cd.z();
+
+  // L2: pelvis roll and pitch level (world x, y angular accelerations).
+  TaskLevel& pelvis = stack_.level(kLevelPelvis);
+  model_.frameJacobian(estimator_model_.pelvis_frame, jacobian_);
+  const FramePlacement pelvis_placement = model_.framePlacement(estimator_model_.pelvis_frame);
+  const Eigen::Vector3d up = pelvis_placement.rotation.col(2);
+  const Eigen::Vector3d tilt = up.cross(Eigen::Vector3d::UnitZ());  // rotate up onto z
+  Eigen::Vector3d angular;
+  angular.noalias() = jacobian_.bottomRows<3>() * v_target_;
+  pelvis.matrix = jacobian_.block(3, 0, 2, nv);
+  pelvis.target = g.pelvis_stiffness * tilt.head<2>() - g.pelvis_damping * angular.head<2>();
+
+  // L3: posture toward the nominal gait at the current nominal time.
+  TaskLevel& posture = stack_.level(kLevelPosture);
+  posture.matrix.setZero();
+  double weight = 0.0;
+  const int k = reference_.sampleIndex(nominalTime(now), weight);
+  const int k1 = std::min(k + 1, static_cast<int>(reference_.joints.cols()) - 1);
+  posture_ = (1 - weight) * reference_.joints.col(k) + weight * reference_.joints.col(k1);
+  for (int i = 0; i < 12; ++i) {
+    posture.matrix(i, 6 + i) = 1.0;
+    posture.target[i] = g.posture_stiffness * (posture_[i] - q_target_[7 + i]) -
+                        g.posture_damping * v_target_[6 + i];
+  }
+}
+
+void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
+  const Vector12 position_error = q_target_.tail<12>() - sensors.joint_position;
+  const Vector12 velocity_error = v_target_.tail<12>() - sensors.joint_velocity;
+  log_.joint_error = position_error.cwiseAbs().maxCoeff();
+  torque_ = config_.support_stiffness.cwiseProduct(position_error) +
+            config_.support_damping.cwiseProduct(velocity_error);
+  if (single) {
+    const ReferenceStep& step = reference_.steps[phase.step];
+    guide::PathPoint point;
+    step.swing_path.evaluate(sigma_ref_, point);
+    const int offset = 6 * static_cast<int>(opposite(phase.support));
+    torque_.segment<6>(offset) = guide::virtualGuideTorque(
+        config_.guide, point.position, point.tangent, sigma_rate_,
+        sensors.joint_position.segment<6>(offset), sensors.joint_velocity.segment<6>(offset));
+  }
+}
+
+const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_override) noexcept {
+  const double now = sensors.time;
+  const double dt = config_.period;
+  log_.time = now;
+  if (!control::estimate(estimator_model_, model_, sensors, estimator_data_)) {
+    log_.status = TickStatus::held_invalid_sensors;
+    return torque_;  // last safe torques
+  }
+  const EstimatedState& s = estimator_data_.state;
+  updatePhase(now);
+  const ReferencePhase& phase = reference_.phases[phase_index_];
+  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
+  const double omega = reference_.omega;
+
+  double v_t = 0.0;
+  if (single) {
+    const ReferenceStep& step = reference_.steps[phase.step];
+    const double nominal_speed = step.swing_path.length() / (step.touch_down - step.take_off);
+    if (std::isfinite(pace_override)) {
+      // The pre-recorded pace: a ratio to the nominal path speed at the current progress.
+      v_t = pace_override * step.swing_path.speed(step.swing_path.timeAt(sigma_ref_));
+    } else {
+      guide::PathPoint point;
+      step.swing_path.evaluate(sigma_ref_, point);
+      const int offset = 6 * static_cast<int>(opposite(step.support));
+      v_t = guide::targetVelocity(config_.guide, point.position, point.tangent,
+                                  sensors.joint_position.segment<6>(offset),
+                                  sensors.joint_velocity.segment<6>(offset));
+    }
+    v_t = std::clamp(v_t, config_.pace_min * nominal_speed, config_.pace_max * nominal_speed);
+    sigma_ = std::min(sigma_ + v_t * dt, step.swing_path.length());
+    referenceSingleSupport(now, v_t);
+    log_.polygon = placed(step.polygon, sole_origin_, 0.0);
+  } else {
+    referenceDoubleSupport(now);
+    log_.solve_us = 0.0;
+    log_.polygon = boundingBox(placed(reference_.sole_polygon, foot_reference_[0].position, 0.0),
+                               placed(reference_.sole_polygon, foot_reference_[1].position, 0.0));
+  }
+
+  // Eq. (4): DCM admittance per axis, then the commanded CoP kept inside the support.
+  const Eigen::Vector2d dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
+  Eigen::Vector2d cop_cmd(
+      commandedCop(config_.admittance_x, omega, cop_ref_.x(), dcm_ref_.x(), dcm.x(), dt,
+                   admittance_x_),
+      commandedCop(config_.admittance_y, omega, cop_ref_.y(), dcm_ref_.y(), dcm.y(), dt,
+                   admittance_y_));
+  cop_cmd = clampToPolygon(cop_cmd, log_.polygon);
+  log_.cop_cmd = cop_cmd;
+
+  // Stack of tasks -> joint accelerations, integrated into position and velocity targets.
+  fillTasks(now);
+  if (stack_.solve() == StackStatus::solved) {
+    acceleration_ = stack_.solution();
+    v_target_ += acceleration_ * dt;
+    model_.integrate(q_target_, v_target_, dt, q_target_);
+  }
+  computeTorques(sensors);
+
+  log_.phase = finished_ ? PhaseKind::double_support : phase.kind;
+  log_.support = phase.support;
+  log_.step = single ? phase.step : -1;
+  log_.sigma = sigma_;
+  log_.sigma_ref = sigma_ref_;
+  log_.target_velocity = v_t;
+  log_.granted_velocity = single ? sigma_rate_ : 0.0;
+  log_.com = s.com.head<2>();
+  log_.com_velocity = s.com_velocity.head<2>();
+  log_.dcm = dcm;
+  log_.dcm_ref = dcm_ref_;
+  log_.com_ref = com_ref_;
+  log_.cop = s.cop;
+  log_.cop_ref = cop_ref_;
+  log_.status = finished_ ? TickStatus::finished : TickStatus::ok;
+  return torque_;
+}
+
+}  // namespace exorehab::control

@@ -1,0 +1,205 @@
+#include "exorehab/sim/walk_runner.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "exorehab/gait/gait_model.hpp"
+#include "exorehab/gait/nominal_gait.hpp"
+#include "exorehab/model/mujoco_robot_model.hpp"
+#include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/walk_reference_builder.hpp"
+
+namespace exorehab::sim {
+
+double PaceProfile::ratioAt(double time_in_step) const noexcept {
+  switch (kind) {
+    case Kind::nominal: return 1.0;
+    case Kind::square: return time_in_step < duration ? magnitude : 1.0;
+    case Kind::estimate: return std::numeric_limits<double>::quiet_NaN();
+    case Kind::table: {
+      if (table_time.empty()) return 1.0;
+      if (time_in_step <= table_time.front()) return table_ratio.front();
+      if (time_in_step >= table_time.back()) return table_ratio.back();
+      const auto it = std::upper_bound(table_time.begin(), table_time.end(), time_in_step);
+      const std::size_t k = static_cast<std::size_t>(it - table_time.begin());
+      const double w = (time_in_step - table_time[k - 1]) / (table_time[k] - table_time[k - 1]);
+      return (1 - w) * table_ratio[k - 1] + w * table_ratio[k];
+    }
+  }
+  return 1.0;
+}
+
+PaceProfile parsePace(const std::string& text) {
+  PaceProfile pace;
+  if (text == "nominal") return pace;
+  if (text == "estimate") {
+    pace.kind = PaceProfile::Kind::estimate;
+    return pace;
+  }
+  if (text.rfind("square:", 0) == 0) {
+    const std::string body = text.substr(7);
+    const auto comma = body.find(',');
+    if (comma == std::string::npos) {
+      throw std::invalid_argument("--pace square:MAGNITUDE,DURATION_MS: missing ',' in '" +
+                                  text + "'");
+    }
+    std::size_t used = 0;
+    double magnitude = 0.0, duration_ms = 0.0;
+    try {
+      magnitude = std::stod(body.substr(0, comma), &used);
+      if (used != comma) throw std::invalid_argument("trailing");
+      const std::string d = body.substr(comma + 1);
+      duration_ms = std::stod(d, &used);
+      if (used != d.size()) throw std::invalid_argument("trailing");
+    } catch (const std::exception&) {
+      throw std::invalid_argument("--pace square:MAGNITUDE,DURATION_MS: not two numbers in '" +
+                                  text + "'");
+    }
+    if (!(magnitude > 0.0) || !std::isfinite(magnitude)) {
+      throw std::invalid_argument("--pace square: MAGNITUDE must be > 0, got " + body);
+    }
+    if (!(duration_ms >= 0.0) || !std::isfinite(duration_ms)) {
+      throw std::invalid_argument("--pace square: DURATION_MS must be >= 0, got " + body);
+    }
+    pace.kind = PaceProfile::Kind::square;
+    pace.magnitude = magnitude;
+    pace.duration = duration_ms * 1e-3;
+    return pace;
+  }
+  std::ifstream file(text);
+  if (!file) {
+    throw std::invalid_argument("--pace: '" + text +
+                                "' is neither nominal, estimate, square:M,D nor a readable file");
+  }
+  pace.kind = PaceProfile::Kind::table;
+  std::string line;
+  int number = 0;
+  bool header = true;
+  while (std::getline(file, line)) {
+    ++number;
+    if (line.empty()) continue;
+    if (header) {  // first non-empty line: the header "time_s,ratio"
+      header = false;
+      continue;
+    }
+    std::istringstream row(line);
+    double t = 0.0, r = 0.0;
+    char comma = 0;
+    if (!(row >> t >> comma >> r) || comma != ',' || !std::isfinite(t) || !std::isfinite(r)) {
+      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
+                                  ": expected 'time_s,ratio', got '" + line + "'");
+    }
+    if (!(r > 0.0)) {
+      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
+                                  ": ratio must be > 0");
+    }
+    if (!pace.table_time.empty() && !(t > pace.table_time.back())) {
+      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
+                                  ": times must increase");
+    }
+    pace.table_time.push_back(t);
+    pace.table_ratio.push_back(r);
+  }
+  if (pace.table_time.empty()) {
+    throw std::invalid_argument("pace file " + text + " has no row after its header");
+  }
+  return pace;
+}
+
+double distanceOutside(const Eigen::Vector2d& p, const planning::SupportPolygon& u) noexcept {
+  const double dx = std::max({u.x_min - p.x(), 0.0, p.x() - u.x_max});
+  const double dy = std::max({u.y_min - p.y(), 0.0, p.y() - u.y_max});
+  return std::hypot(dx, dy);
+}
+
+WalkResult runWalk(const WalkSetup& setup) {
+  // Configuration: every object built (and every error thrown) before the first tick.
+  model::MujocoRobotModel belief(setup.controller_model);
+  const Eigen::VectorXd standing = model::standingConfiguration(setup.controller_model);
+  const gait::NominalGait nominal =
+      gait::NominalGait::build(setup.gait, belief, standing, gait::jointLimits(belief));
+  const control::WalkReference reference = makeWalkReference(nominal);
+  // Both start at rest in the gait's first configuration (its CoM over the ankles), the plant's
+  // pelvis height adjusted to its own legs.
+  const Eigen::VectorXd start = nominal.configurations().col(0);
+  Simulator simulator(setup.plant_model, setup.simulator);
+  simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
+  control::WalkControllerConfig config = setup.controller;
+  config.period = setup.simulator.control_period;
+  control::WalkController controller(config, belief, reference, start);
+
+  WalkResult result;
+  result.steps_planned = static_cast<int>(reference.steps.size());
+  const double limit = setup.time_limit_factor * reference.duration() + setup.settle_time;
+  const auto wall_start = std::chrono::steady_clock::now();
+  std::vector<double> ticks;
+  ticks.reserve(static_cast<std::size_t>(limit / config.period) + 16);
+  if (setup.keep_log) result.rows.reserve(ticks.capacity());
+  double step_start = 0.0;
+  int last_step = -1;
+  double finished_at = -1.0;
+  while (simulator.time() < limit) {
+    const control::SensorReadings& sensors = simulator.sensors();
+    const double in_step = sensors.time - step_start;
+    const double pace = setup.pace.ratioAt(in_step);
+    const auto t0 = std::chrono::steady_clock::now();
+    const control::Vector12& torque = controller.tick(sensors, pace);
+    const auto t1 = std::chrono::steady_clock::now();
+    const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    ticks.push_back(tick_us);
+    const control::TickLog& log = controller.log();
+    if (log.step != last_step && log.step >= 0) step_start = sensors.time;
+    last_step = log.step;
+    if (log.phase == control::PhaseKind::single_support) {
+      result.max_reference_cop_outside =
+          std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
+    }
+    simulator.setExoskeletonTorques(torque);
+    // The practitioner guides the pelvis along its nominal path (at the nominal clock).
+    double weight = 0.0;
+    const int k = reference.sampleIndex(std::min(sensors.time, reference.duration()), weight);
+    simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
+    simulator.step();
+    const double help = simulator.truth().practitioner_force.head<2>().norm();
+    result.max_help_force = std::max(result.max_help_force, help);
+    if (setup.keep_log) {
+      result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help});
+    }
+    if (simulator.fallReason() != FallReason::none) {
+      result.fall = simulator.fallReason();
+      result.fall_time = simulator.time();
+      break;
+    }
+    if (controller.finished()) {
+      if (finished_at < 0.0) finished_at = simulator.time();
+      if (simulator.time() - finished_at >= setup.settle_time) break;
+    }
+  }
+  result.simulated_time = simulator.time();
+  result.wall_time =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.steps_completed = controller.stepsCompleted();
+  result.single_support_durations = controller.singleSupportDurations();
+  result.end_of_step_com_errors = controller.endOfStepComErrors();
+  const bool still = simulator.truth().com_velocity.head<2>().norm() < setup.still_velocity;
+  result.completed = result.fall == FallReason::none && controller.finished() &&
+                     result.steps_completed == result.steps_planned && still;
+  if (!ticks.empty()) {
+    std::vector<double> sorted = ticks;
+    std::sort(sorted.begin(), sorted.end());
+    double sum = 0.0;
+    for (const double t : sorted) sum += t;
+    result.tick_min_us = sorted.front();
+    result.tick_mean_us = sum / static_cast<double>(sorted.size());
+    result.tick_p99_us = sorted[std::min(sorted.size() - 1, sorted.size() * 99 / 100)];
+    result.tick_max_us = sorted.back();
+  }
+  return result;
+}
+
+}  // namespace exorehab::sim
