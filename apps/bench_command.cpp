@@ -1,10 +1,14 @@
 // `exorehab bench`: the experiment tables of SYSTEM.md section 7 that are timings.
 //   bench plan — E3, the online planner's computation time per tick on the query stream of a
 //                real walk, side by side with a generic optimiser (Ipopt) on the same queries.
+//   bench tick — the whole controller tick (estimation, planner, guide, admittance, stack of
+//                tasks, PD) over a simulated 10-step walk at the nominal pace (issue 4).
+//   bench sim  — simulation speed of that walk: simulated time / wall time (issue 4).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <nlohmann/json.hpp>
@@ -12,8 +16,13 @@
 #include <vector>
 
 #include "command_registry.hpp"
+#include "exorehab/gait/gait_parameters.hpp"
 #include "exorehab/gait/lip_walk.hpp"
+#include "exorehab/io/controller_config.hpp"
+#include "exorehab/io/model_config.hpp"
+#include "exorehab/io/walk_log.hpp"
 #include "exorehab/planning/online_planner.hpp"
+#include "exorehab/sim/walk_runner.hpp"
 #ifdef EXOREHAB_HAVE_IPOPT
 #include "baseline/ipopt_transcription.hpp"
 #endif
@@ -361,15 +370,163 @@ void setupBenchPlan(CLI::App& plan, BenchPlanOptions& options) {
   plan.callback([&options] { runBenchPlan(options); });
 }
 
+// ---------------------------------------------------------------------------
+// bench tick / bench sim: one simulated walk with the project's default configuration files.
+
+/// Goals of issue 4 (reported, never enforced).
+constexpr double kGoalTickMeanUs = 50.0;
+constexpr double kGoalTickMaxUs = 200.0;
+constexpr double kGoalRealtimeFactor = 20.0;
+
+struct BenchWalkOptions {
+  int steps = 10;
+  std::string strategy = "op";
+  bool json = false;
+};
+
+/// The walk of `exorehab walk --strategy S --steps N` with every other setting at its default
+/// (configs/model.yaml, configs/gait.yaml, configs/controller.yaml, nominal pace, no help).
+sim::WalkSetup benchWalkSetup(const BenchWalkOptions& options, bool keep_log) {
+  sim::WalkSetup setup;
+  if (std::filesystem::exists(io::defaultModelConfigPath())) {
+    io::applyModelYamlFile(io::defaultModelConfigPath(), setup.controller_model);
+  }
+  model::validate(setup.controller_model);
+  setup.plant_model = setup.controller_model;
+  if (std::filesystem::exists(gait::defaultGaitConfigPath())) {
+    setup.gait = gait::loadGaitParameters(gait::defaultGaitConfigPath());
+  }
+  gait::setGaitParameter(setup.gait, "footsteps.steps", options.steps);
+  gait::validate(setup.gait);
+  if (std::filesystem::exists(io::defaultControllerConfigPath())) {
+    setup.controller = io::loadControllerConfig(io::defaultControllerConfigPath());
+  }
+  setup.controller.strategy = io::parseStrategy(options.strategy);
+  setup.pace = sim::parsePace("nominal");
+  setup.keep_log = keep_log;
+  return setup;
+}
+
+nlohmann::json walkJson(const sim::WalkResult& r, const BenchWalkOptions& options) {
+  return {{"strategy", options.strategy},
+          {"steps_planned", r.steps_planned},
+          {"steps_completed", r.steps_completed},
+          {"outcome", io::walkOutcome(r)}};
+}
+
+void printWalkLine(const sim::WalkResult& r, const BenchWalkOptions& options) {
+  std::printf("walk: %s, nominal pace, %d steps planned: %s, %d completed", options.strategy.c_str(),
+              r.steps_planned, io::walkOutcome(r), r.steps_completed);
+  if (r.fall != sim::FallReason::none) {
+    std::printf(" (fell: %s at %.3f s; the figures cover the ticks before the fall)",
+                sim::toString(r.fall), r.fall_time);
+  }
+  std::printf("\n");
+}
+
+int runBenchTick(const BenchWalkOptions& options) {
+  const sim::WalkResult r = sim::runWalk(benchWalkSetup(options, /*keep_log=*/true));
+  std::vector<double> solve_us;
+  for (const sim::TickRow& row : r.rows) {
+    if (row.log.phase == control::PhaseKind::single_support) solve_us.push_back(row.log.solve_us);
+  }
+  const TimingStats solve = summarise(std::move(solve_us));
+  const bool mean_met = r.tick_mean_us < kGoalTickMeanUs;
+  const bool max_met = r.tick_max_us < kGoalTickMaxUs;
+  if (options.json) {
+    nlohmann::json out;
+    out["walk"] = walkJson(r, options);
+    out["ticks"] = r.rows.size();
+    out["tick_us"] = {{"min_us", r.tick_min_us},
+                      {"mean_us", r.tick_mean_us},
+                      {"p99_us", r.tick_p99_us},
+                      {"max_us", r.tick_max_us}};
+    out["single_support_solve_us"] = toJson(solve);
+    out["goals"] = {{"mean_us", kGoalTickMeanUs},
+                    {"max_us", kGoalTickMaxUs},
+                    {"mean_met", mean_met},
+                    {"max_met", max_met}};
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::printf("whole controller tick (estimation, reference, guide, admittance, stack of tasks,\n"
+              "PD) at 1 kHz in a simulated walk, steady_clock around WalkController::tick\n");
+  printWalkLine(r, options);
+  std::printf("\n%-26s %8s | %9s %9s %9s %9s\n", "", "ticks", "min us", "mean us", "p99 us",
+              "max us");
+  std::printf("%-26s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "controller tick", r.rows.size(),
+              r.tick_min_us, r.tick_mean_us, r.tick_p99_us, r.tick_max_us);
+  std::printf("%-26s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "  planner solve (SS ticks)",
+              solve.solves, solve.min_us, solve.mean_us, solve.p99_us, solve.max_us);
+  std::printf("\ngoals: tick mean < %.0f us %s, tick max < %.0f us %s\n", kGoalTickMeanUs,
+              verdict(mean_met), kGoalTickMaxUs, verdict(max_met));
+  return 0;
+}
+
+int runBenchSim(const BenchWalkOptions& options) {
+  const sim::WalkResult r = sim::runWalk(benchWalkSetup(options, /*keep_log=*/false));
+  const double factor = r.wall_time > 0.0 ? r.simulated_time / r.wall_time : 0.0;
+  const bool met = factor >= kGoalRealtimeFactor;
+  if (options.json) {
+    nlohmann::json out;
+    out["walk"] = walkJson(r, options);
+    out["simulated_time_s"] = r.simulated_time;
+    out["wall_time_s"] = r.wall_time;
+    out["realtime_factor"] = factor;
+    out["tick_mean_us"] = r.tick_mean_us;
+    out["goals"] = {{"realtime_factor", kGoalRealtimeFactor}, {"met", met}};
+    std::cout << out.dump() << '\n';
+    return 0;
+  }
+  std::printf("simulation speed: MuJoCo plant + controller + runner, one thread\n");
+  printWalkLine(r, options);
+  std::printf("simulated %.3f s in %.3f s of wall time: %.1fx real time\n", r.simulated_time,
+              r.wall_time, factor);
+  // Ticks ~ simulated time / control period; their summed cost against the wall time.
+  const double ticks = r.simulated_time / sim::SimulatorConfig{}.control_period;
+  const double controller_s = r.tick_mean_us * 1e-6 * ticks;
+  std::printf("  of which the controller tick: %.1f%% (mean %.2f us per tick)\n",
+              r.wall_time > 0.0 ? 100.0 * controller_s / r.wall_time : 0.0, r.tick_mean_us);
+  std::printf("goal: >= %.0fx real time %s\n", kGoalRealtimeFactor, verdict(met));
+  return 0;
+}
+
+void setupBenchWalk(CLI::App& sub, BenchWalkOptions& options, bool tick) {
+  sub.add_option("--steps", options.steps, "Steps of the walk")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  sub.add_option("--strategy", options.strategy, "Reference strategy: op or tr")
+      ->check(CLI::IsMember({"op", "tr"}))
+      ->capture_default_str();
+  if (tick) {
+    sub.add_flag("--json", options.json,
+                 "Print one JSON object: walk, ticks, tick_us, single_support_solve_us, goals");
+    sub.callback([&options] { runBenchTick(options); });
+  } else {
+    sub.add_flag("--json", options.json,
+                 "Print one JSON object: walk, simulated_time_s, wall_time_s, realtime_factor, "
+                 "tick_mean_us, goals");
+    sub.callback([&options] { runBenchSim(options); });
+  }
+}
+
 void setupBench(CLI::App& bench) {
   bench.require_subcommand(1);
   static BenchPlanOptions plan_options;
   CLI::App* plan = bench.add_subcommand(
       "plan", "E3: planner time per tick on a real walk's query stream, against Ipopt");
   setupBenchPlan(*plan, plan_options);
+  static BenchWalkOptions tick_options;
+  CLI::App* tick = bench.add_subcommand(
+      "tick", "Whole controller tick time over a simulated 10-step walk (goal: mean < 50 us)");
+  setupBenchWalk(*tick, tick_options, /*tick=*/true);
+  static BenchWalkOptions sim_options;
+  CLI::App* sim = bench.add_subcommand(
+      "sim", "Simulation speed of a 10-step walk: simulated / wall time (goal: >= 20x)");
+  setupBenchWalk(*sim, sim_options, /*tick=*/false);
 }
 
-const RegisterCommand registered{{"bench", "Timing experiments (E3): bench plan", setupBench}};
+const RegisterCommand registered{{"bench", "Timing experiments: bench plan (E3), bench tick, bench sim", setupBench}};
 
 }  // namespace
 }  // namespace exorehab::apps

@@ -24,15 +24,19 @@ com:
   gravity: 9.81           # [m/s^2]; omega = sqrt(gravity / c_z)
   standing_x: 0.0         # CoM = CoP at rest, forward of the ankle axes [m]
   heel_x: -0.04           # CoP at take-off, support-sole frame, forward of the ankle [m]
-  toe_x: 0.06             # CoP at touch-down, support-sole frame [m] (the last step brakes: its
-                          # CoP stays at heel_x). Kept near the ankle: a CoM far ahead of the
-                          # support ankle, flat sole and level pelvis, overflexes the ankle.
+  toe_x: 0.06             # CoP at touch-down, support-sole frame [m]. Kept near the ankle: a
+                          # CoM far ahead of the support ankle, flat sole and level pelvis,
+                          # overflexes the ankle.
+  last_step_toe_x: 0.0    # CoP at the last touch-down [m]: rolling on like the other steps leaves
+                          # the DCM inside the sole for the final transfer (braking on the heel
+                          # would leave it on the heel's edge, with no margin)
   inward_y: 0.0           # CoP offset toward the other foot in single support [m]
 
 swing:
   clearance: 0.05         # highest lift of the swing sole above the ground [m]
-  lift_peak: 0.7          # fraction of the swing at which the lift peaks [-], in [0.5, 0.85]:
-                          # late, once the foot is under the hip (ankle dorsiflexion range)
+  lift_peak: 0.5          # fraction of the swing at which the lift peaks [-], in [0.5, 0.85]:
+                          # mid-swing; a later peak keeps the sole within a few mm of the
+                          # ground early in the swing, where it scuffs in simulation
 
 sole:                     # support polygon U in the sole frame; must match the model's sole [m]
   x_min: -0.057           # heel, behind the ankle axis [m]

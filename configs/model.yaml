@@ -143,7 +143,7 @@ joints:
     damping: 0.5              # [N m s/rad]
   ankle_flexion:
     lower_deg: -30.0          # plantarflexion [deg]
-    upper_deg: 25.0           # dorsiflexion [deg]
+    upper_deg: 35.0           # dorsiflexion [deg]: 35 lets the flat swing sole lift early
     torque_limit: 150.0       # [N m]
     armature: 0.20            # [kg m^2]
     friction: 0.8             # [N m]

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "exorehab/planning/feasible_times.hpp"
@@ -79,6 +80,10 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& m
   acceleration_ = Eigen::VectorXd::Zero(model.velocitySize());
   jacobian_ = Eigen::MatrixXd::Zero(6, model.velocitySize());
   com_jacobian_ = Eigen::MatrixXd::Zero(3, model.velocitySize());
+  mass_ = Eigen::MatrixXd::Zero(model.velocitySize(), model.velocitySize());
+  effects_ = Eigen::VectorXd::Zero(model.velocitySize());
+  generalized_ = Eigen::VectorXd::Zero(model.velocitySize());
+  contact_jacobian_.setZero(12, model.velocitySize());
   ss_durations_.reserve(reference.steps.size());
   end_errors_.reserve(reference.steps.size());
   const Eigen::Vector3d com = model_.centerOfMass();
@@ -107,9 +112,12 @@ void WalkController::startPhase(int index, double now) noexcept {
   phase_start_ = now;
   const ReferencePhase& phase = reference_.phases[index];
   phase_duration_ = phase.end - phase.start;
-  // Re-anchor the odometry and the target model on the foot that carries the weight now.
-  const Side anchor = phase.support;
-  reanchor(estimator_model_, estimator_data_, anchor);
+  // Re-anchor the odometry and the target model on the support foot at take-off (a foot that
+  // just landed may still bounce or slide; in double support the previous anchor stays).
+  const Side anchor = phase.kind == PhaseKind::single_support || index == 0
+                          ? phase.support
+                          : estimator_data_.anchor_side;
+  if (anchor != estimator_data_.anchor_side) reanchor(estimator_model_, estimator_data_, anchor);
   model_.update(q_target_, v_target_);
   const int anchor_frame = estimator_model_.sole_frame[static_cast<int>(anchor)];
   const Eigen::Vector3d shift =
@@ -131,9 +139,12 @@ void WalkController::startPhase(int index, double now) noexcept {
     const ReferenceStep& step = reference_.steps[phase.step];
     sigma_ = 0.0;
     sigma_ref_ = 0.0;
+    path_done_at_ = -1.0;
     sigma_rate_ = 0.0;
     tau_ = 0.0;
-    tau_rate_ = 0.0;
+    tau_rate_ = 1.0;  // the nominal clock's rate, as in the double support before
+    tau_acceleration_ = 0.0;
+    patient_clock_ = 0.0;
     sole_origin_ = estimator_data_.anchor;
     plan_age_ = 0.0;
     planner_.reset();
@@ -141,6 +152,7 @@ void WalkController::startPhase(int index, double now) noexcept {
   } else {
     ds_has_plan_ = false;
     ds_plan_age_ = 0.0;
+    doubleSupportFrame(phase.support);
     referenceDoubleSupport(now);
   }
 }
@@ -158,7 +170,8 @@ void WalkController::updatePhase(double now) noexcept {
     const bool touched =
         estimator_data_.state.normal_force[swing] > config_.touch_down_force;
     const double nominal = step.touch_down - step.take_off;
-    done = (path_done && touched) || (path_done && elapsed > nominal + 0.2) ||
+    if (path_done && path_done_at_ < 0.0) path_done_at_ = now;
+    done = (path_done && touched) || (path_done && now - path_done_at_ > config_.touch_down_wait) ||
            elapsed > config_.max_step_extension * nominal;
     if (done) {
       ss_durations_.push_back(elapsed);
@@ -179,7 +192,7 @@ void WalkController::updatePhase(double now) noexcept {
   startPhase(phase_index_ + 1, now);
 }
 
-void WalkController::referenceSingleSupport(double now, double v_t) noexcept {
+void WalkController::referenceSingleSupport(double now, double v_t, double patient_time) noexcept {
   const ReferencePhase& phase = reference_.phases[phase_index_];
   const ReferenceStep& step = reference_.steps[phase.step];
   const double length = step.swing_path.length();
@@ -189,10 +202,17 @@ void WalkController::referenceSingleSupport(double now, double v_t) noexcept {
   log_.target_time = v_t > 0.0 ? remaining / v_t : 0.0;
   if (config_.strategy == Strategy::time_rescaling) {
     sigma_rate_ = v_t;
-    // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3).
-    const double tau_next = step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
+    // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3). With a
+    // pre-recorded pace tau is the patient's own clock (sigma* = s(tau) exactly, no division
+    // by s' where the nominal swing is at rest).
+    const double tau_next =
+        std::isfinite(patient_time)
+            ? patient_time
+            : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
     const double rate = (tau_next - tau_) / dt;
-    const double tau_acceleration = (rate - tau_rate_) / dt;
+    const double blend = dt / (config_.tr_filter_time + dt);
+    tau_acceleration_ += blend * ((rate - tau_rate_) / dt - tau_acceleration_);
+    const double tau_acceleration = tau_acceleration_;
     tau_rate_ = rate;
     double weight = 0.0;
     const int k = reference_.sampleIndex(step.take_off + tau_, weight);
@@ -248,7 +268,15 @@ void WalkController::referenceSingleSupport(double now, double v_t) noexcept {
       plan_age_ += dt;  // keep following the previous plan
       log_.planned_time = std::max(log_.planned_time - dt, 0.0);
     }
-    if (planner_.data().has_plan) {
+    if (!planner_.data().has_plan) {
+      // No feasible plan yet in this step: grant the patient's pace and hold the CoM
+      // reference on the measured state, so that the admittance does not fight the start.
+      sigma_rate_ = v_t;
+      com_ref_ = s.com.head<2>();
+      com_ref_velocity_ = s.com_velocity.head<2>();
+      dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
+      cop_ref_ = clampToPolygon(dcm_ref_, placed(step.polygon, sole_origin_, m));
+    } else {
       const planning::PlanSample sample = planner_.sample(plan_age_);
       com_ref_ = Eigen::Vector2d(sample.x.com, sample.y.com) + sole_origin_.head<2>();
       com_ref_velocity_ = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
@@ -256,11 +284,59 @@ void WalkController::referenceSingleSupport(double now, double v_t) noexcept {
       dcm_ref_ = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + sole_origin_.head<2>();
     }
   }
-  sigma_ref_ = std::min(sigma_ref_ + sigma_rate_ * dt, length);
+  if (config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time)) {
+    sigma_ref_ = step.swing_path.arcLength(tau_);
+  } else {
+    sigma_ref_ = std::min(sigma_ref_ + sigma_rate_ * dt, length);
+  }
   if (config_.strategy == Strategy::online_planning) {
     tau_ = step.swing_path.timeAt(sigma_ref_);
   }
   (void)now;
+}
+
+void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
+  const planning::SupportPolygon& sole = reference_.sole_polygon;
+  const Eigen::Vector2d centre_offset(0.5 * (sole.x_min + sole.x_max),
+                                      0.5 * (sole.y_min + sole.y_max));
+  const double half_length = 0.5 * (sole.x_max - sole.x_min) - config_.polygon_margin;
+  const double half_width = 0.5 * (sole.y_max - sole.y_min) - config_.polygon_margin;
+  const int to = static_cast<int>(taking_weight);
+  const int from = static_cast<int>(opposite(taking_weight));
+  const Eigen::Vector2d a = foot_reference_[from].position.head<2>() + centre_offset;
+  const Eigen::Vector2d b = foot_reference_[to].position.head<2>() + centre_offset;
+  Eigen::Vector2d axis = b - a;
+  const double distance = axis.norm();
+  axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
+  ds_rotation_.col(0) = axis;
+  ds_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
+  ds_origin_ = 0.5 * (a + b);
+  // Half-width r of the corridor between the sole centres, and how far e it reaches past each
+  // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
+  const double r = 0.6 * half_width;
+  const auto inside = [&](double e) {
+    for (const double side : {-1.0, 1.0}) {
+      const Eigen::Vector2d corner = e * axis + side * r * ds_rotation_.col(1);
+      if (std::abs(corner.x()) > half_length || std::abs(corner.y()) > half_width) return false;
+    }
+    return true;
+  };
+  double e_in = 0.0, e_out = half_length;
+  for (int i = 0; i < 30; ++i) {
+    const double mid = 0.5 * (e_in + e_out);
+    (inside(mid) ? e_in : e_out) = mid;
+  }
+  ds_polygon_ = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
+  Eigen::Vector2d corners[8];
+  for (int side = 0; side < 2; ++side) {
+    const planning::SupportPolygon u =
+        placed(sole, foot_reference_[side].position, config_.polygon_margin);
+    corners[4 * side + 0] = {u.x_min, u.y_min};
+    corners[4 * side + 1] = {u.x_max, u.y_min};
+    corners[4 * side + 2] = {u.x_max, u.y_max};
+    corners[4 * side + 3] = {u.x_min, u.y_max};
+  }
+  ds_hull_ = convexHull(corners, 8);
 }
 
 void WalkController::referenceDoubleSupport(double now) noexcept {
@@ -270,24 +346,35 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
     // Once, at the phase start: from the current state to the nominal state at the phase end,
     // in a duration scaled by the previous step's mean pace.
     const EstimatedState& s = estimator_data_.state;
-    double weight = 0.0;
-    const int k = reference_.sampleIndex(phase.end, weight);
-    const Eigen::Vector2d goal_c = reference_.com.col(k);
-    const Eigen::Vector2d goal_v = reference_.com_velocity.col(k);
-    const planning::SupportPolygon left =
-        placed(reference_.sole_polygon, foot_reference_[0].position, config_.polygon_margin);
-    const planning::SupportPolygon right =
-        placed(reference_.sole_polygon, foot_reference_[1].position, config_.polygon_margin);
-    const planning::SupportPolygon box = boundingBox(left, right);
-    const Eigen::Vector2d origin(0.5 * (box.x_min + box.x_max), 0.5 * (box.y_min + box.y_max));
-    sole_origin_ = Eigen::Vector3d(origin.x(), origin.y(), 0.0);
+    // Goal: the next single support's nominal start state, relative to where its support foot
+    // actually is; after the last step, the nominal final state relative to the actual feet.
+    Eigen::Vector2d goal_c, goal_v;
+    if (phase.step < static_cast<int>(reference_.steps.size())) {
+      const ReferenceStep& next = reference_.steps[phase.step];
+      const Eigen::Vector2d sole = foot_reference_[static_cast<int>(next.support)].position.head<2>();
+      goal_c = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
+      goal_v = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
+    } else {
+      double weight = 0.0;
+      const int k = reference_.sampleIndex(phase.end, weight);
+      const Eigen::Vector2d nominal_mid =
+          0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
+      const Eigen::Vector2d actual_mid =
+          0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
+      goal_c = reference_.com.col(k) - nominal_mid + actual_mid;
+      goal_v = reference_.com_velocity.col(k);
+    }
+    const Eigen::Matrix2d to_frame = ds_rotation_.transpose();
+    const Eigen::Vector2d c0 = to_frame * (s.com.head<2>() - ds_origin_);
+    const Eigen::Vector2d v0 = to_frame * s.com_velocity.head<2>();
+    const Eigen::Vector2d cf = to_frame * (goal_c - ds_origin_);
+    const Eigen::Vector2d vf = to_frame * goal_v;
     planning::PlanRequest request;
-    request.start.x = {s.com.x() - origin.x(), s.com_velocity.x()};
-    request.start.y = {s.com.y() - origin.y(), s.com_velocity.y()};
-    request.goal.x = {goal_c.x() - origin.x(), goal_v.x()};
-    request.goal.y = {goal_c.y() - origin.y(), goal_v.y()};
-    request.polygon = {box.x_min - origin.x(), box.x_max - origin.x(), box.y_min - origin.y(),
-                       box.y_max - origin.y()};
+    request.start.x = {c0.x(), v0.x()};
+    request.start.y = {c0.y(), v0.y()};
+    request.goal.x = {cf.x(), vf.x()};
+    request.goal.y = {cf.y(), vf.y()};
+    request.polygon = ds_polygon_;
     request.target_time =
         (phase.end - phase.start) / std::clamp(previous_step_mean_rate_ratio_, 0.25, 4.0);
     planning::PlannerModel model{omega, config_.planner_horizon};
@@ -302,10 +389,10 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
   const double elapsed = now - phase_start_;
   if (ds_has_plan_) {
     const planning::PlanSample sample = planning::samplePlan(ds_plan_, elapsed);
-    com_ref_ = Eigen::Vector2d(sample.x.com, sample.y.com) + sole_origin_.head<2>();
-    com_ref_velocity_ = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-    cop_ref_ = Eigen::Vector2d(sample.x.cop, sample.y.cop) + sole_origin_.head<2>();
-    dcm_ref_ = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + sole_origin_.head<2>();
+    com_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.com, sample.y.com) + ds_origin_;
+    com_ref_velocity_ = ds_rotation_ * Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+    cop_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.cop, sample.y.cop) + ds_origin_;
+    dcm_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + ds_origin_;
     return;
   }
   // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
@@ -338,10 +425,12 @@ void WalkController::fillTasks(double now) noexcept {
   contacts.matrix.setZero();
   contacts.target.setZero();
   int row = 0;
+  contact_count_ = 0;
   for (int side = 0; side < 2; ++side) {
     if (single && side != static_cast<int>(support)) continue;
     const int frame = estimator_model_.sole_frame[side];
     model_.frameJacobian(frame, jacobian_);
+    contact_jacobian_.middleRows<6>(6 * contact_count_++) = jacobian_;
     const FramePlacement current = model_.framePlacement(frame);
     Eigen::Matrix<double, 6, 1> error;
     error.head<3>() = foot_reference_[side].position - current.position;
@@ -405,6 +494,43 @@ void WalkController::fillTasks(double now) noexcept {
   }
 }
 
+void WalkController::computeFeedforward() noexcept {
+  // tau = (M a + h)_joints - J_c,joints^T f, the contact wrenches f balancing the base rows:
+  // J_c,base^T f = (M a + h)_base (one foot: exact; two: weighted least norm by load share).
+  model_.massMatrix(mass_);
+  model_.nonlinearEffects(effects_);
+  generalized_.noalias() = mass_ * acceleration_;
+  generalized_ += effects_;
+  const Eigen::Matrix<double, 6, 1> base = generalized_.head<6>();
+  Eigen::Matrix<double, 12, 1> wrench = Eigen::Matrix<double, 12, 1>::Zero();
+  if (contact_count_ == 1) {
+    const Eigen::Matrix<double, 6, 6> a = contact_jacobian_.topLeftCorner<6, 6>().transpose();
+    wrench.head<6>() = a.partialPivLu().solve(base);
+  } else {
+    // Share of the weight on the left foot from where the commanded CoP lies between the feet.
+    const Eigen::Vector2d left = foot_reference_[0].position.head<2>();
+    const Eigen::Vector2d right = foot_reference_[1].position.head<2>();
+    const Eigen::Vector2d across = left - right;
+    const double share = std::clamp(
+        across.squaredNorm() > 0.0 ? (log_.cop_cmd - right).dot(across) / across.squaredNorm() : 0.5,
+        0.05, 0.95);
+    Eigen::Matrix<double, 6, 12> a;
+    a.leftCols<6>() = contact_jacobian_.block<6, 6>(0, 0).transpose();
+    a.rightCols<6>() = contact_jacobian_.block<6, 6>(6, 0).transpose();
+    Eigen::Matrix<double, 12, 1> weight;
+    weight.head<6>().setConstant(share);
+    weight.tail<6>().setConstant(1.0 - share);
+    const Eigen::Matrix<double, 6, 6> gram = a * weight.asDiagonal() * a.transpose();
+    wrench = weight.asDiagonal() * a.transpose() * gram.ldlt().solve(base);
+  }
+  const int joints = static_cast<int>(generalized_.size()) - 6;
+  feedforward_ = generalized_.tail(joints);
+  feedforward_.noalias() -=
+      contact_jacobian_.topRows(6 * contact_count_).rightCols(joints).transpose() *
+      wrench.head(6 * contact_count_);
+  if (!feedforward_.allFinite()) feedforward_.setZero();
+}
+
 void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   const ReferencePhase& phase = reference_.phases[phase_index_];
   const bool single = !finished_ && phase.kind == PhaseKind::single_support;
@@ -413,6 +539,7 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   log_.joint_error = position_error.cwiseAbs().maxCoeff();
   torque_ = config_.support_stiffness.cwiseProduct(position_error) +
             config_.support_damping.cwiseProduct(velocity_error);
+  if (config_.feedforward) torque_ += feedforward_;
   if (single) {
     const ReferenceStep& step = reference_.steps[phase.step];
     guide::PathPoint point;
@@ -421,10 +548,11 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
     torque_.segment<6>(offset) = guide::virtualGuideTorque(
         config_.guide, point.position, point.tangent, sigma_rate_,
         sensors.joint_position.segment<6>(offset), sensors.joint_velocity.segment<6>(offset));
+    if (config_.feedforward) torque_.segment<6>(offset) += feedforward_.segment<6>(offset);
   }
 }
 
-const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_override) noexcept {
+const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_ratio) noexcept {
   const double now = sensors.time;
   const double dt = config_.period;
   log_.time = now;
@@ -439,12 +567,16 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   const double omega = reference_.omega;
 
   double v_t = 0.0;
+  double patient_time = std::numeric_limits<double>::quiet_NaN();
   if (single) {
     const ReferenceStep& step = reference_.steps[phase.step];
     const double nominal_speed = step.swing_path.length() / (step.touch_down - step.take_off);
-    if (std::isfinite(pace_override)) {
-      // The pre-recorded pace: a ratio to the nominal path speed at the current progress.
-      v_t = pace_override * step.swing_path.speed(step.swing_path.timeAt(sigma_ref_));
+    if (std::isfinite(pace_ratio)) {
+      // The pre-recorded pace: the patient's clock runs at `pace_ratio`, v_t = ratio s'(clock).
+      const double ratio = std::max(pace_ratio, 0.0);
+      patient_clock_ = std::min(patient_clock_ + ratio * dt, step.swing_path.duration());
+      patient_time = patient_clock_;
+      v_t = ratio * step.swing_path.speed(patient_clock_);
     } else {
       guide::PathPoint point;
       step.swing_path.evaluate(sigma_ref_, point);
@@ -453,9 +585,16 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
                                   sensors.joint_position.segment<6>(offset),
                                   sensors.joint_velocity.segment<6>(offset));
     }
+    const double raw = v_t;
     v_t = std::clamp(v_t, config_.pace_min * nominal_speed, config_.pace_max * nominal_speed);
-    sigma_ = std::min(sigma_ + v_t * dt, step.swing_path.length());
-    referenceSingleSupport(now, v_t);
+    sigma_ = std::isfinite(patient_time) ? step.swing_path.arcLength(patient_time)
+                                         : std::min(sigma_ + v_t * dt, step.swing_path.length());
+    // TR replays the patient's clock itself; OP needs a strictly positive, saturated v_t.
+    referenceSingleSupport(now, config_.strategy == Strategy::time_rescaling &&
+                                        std::isfinite(patient_time)
+                                    ? raw
+                                    : v_t,
+                           patient_time);
     log_.polygon = placed(step.polygon, sole_origin_, 0.0);
   } else {
     referenceDoubleSupport(now);
@@ -471,13 +610,18 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
                    admittance_x_),
       commandedCop(config_.admittance_y, omega, cop_ref_.y(), dcm_ref_.y(), dcm.y(), dt,
                    admittance_y_));
-  cop_cmd = clampToPolygon(cop_cmd, log_.polygon);
+  if (single) {
+    cop_cmd = clampToPolygon(cop_cmd, log_.polygon);
+  } else {
+    cop_cmd = projectOntoHull(ds_hull_, cop_cmd);
+  }
   log_.cop_cmd = cop_cmd;
 
   // Stack of tasks -> joint accelerations, integrated into position and velocity targets.
   fillTasks(now);
   if (stack_.solve() == StackStatus::solved) {
     acceleration_ = stack_.solution();
+    if (config_.feedforward) computeFeedforward();
     v_target_ += acceleration_ * dt;
     model_.integrate(q_target_, v_target_, dt, q_target_);
   }

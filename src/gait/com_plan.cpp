@@ -63,10 +63,10 @@ ComPlan ComPlan::build(const GaitParameters& parameters, const FootstepPlan& foo
     times.push_back(step.take_off);
     cops.push_back(sole_point(step, com.heel_x));
     times.push_back(step.touch_down);
-    // The last step brakes: its CoP stays on the heel point instead of rolling to the toe, so
-    // that the CoM does not overtake the foot landing beside the support foot.
+    // The last step ends on last_step_toe_x: braking on the heel there leaves the DCM on the
+    // heel's edge at touch-down, with no margin left for the final transfer.
     const bool last = step.index + 1 == static_cast<int>(footsteps.steps.size());
-    cops.push_back(sole_point(step, last ? com.heel_x : com.toe_x));
+    cops.push_back(sole_point(step, last ? com.last_step_toe_x : com.toe_x));
   }
   add_transfer_knots(footsteps.steps.back().touch_down, cops.back(), footsteps.duration, plan.end_);
   times.push_back(footsteps.duration);

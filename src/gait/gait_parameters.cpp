@@ -98,6 +98,7 @@ std::vector<GaitParameterEntry> gaitParameterTable(GaitParameters& p) {
   t.push_back({"com.standing_x", &p.com.standing_x, -0.5, 0.5, "m"});
   t.push_back({"com.heel_x", &p.com.heel_x, -0.5, 0.5, "m"});
   t.push_back({"com.toe_x", &p.com.toe_x, -0.5, 0.5, "m"});
+  t.push_back({"com.last_step_toe_x", &p.com.last_step_toe_x, -0.5, 0.5, "m"});
   t.push_back({"com.inward_y", &p.com.inward_y, -0.2, 0.2, "m"});
   t.push_back({"swing.clearance", &p.swing.clearance, 0.005, 0.3, "m"});
   t.push_back({"swing.lift_peak", &p.swing.lift_peak, 0.5, 0.85, "-"});
@@ -146,6 +147,7 @@ void validate(const GaitParameters& parameters) {
   checkInside("com.standing_x", c.standing_x, sole.x_min, sole.x_max, "sole");
   checkInside("com.heel_x", c.heel_x, sole.x_min, sole.x_max, "sole");
   checkInside("com.toe_x", c.toe_x, sole.x_min, sole.x_max, "sole");
+  checkInside("com.last_step_toe_x", c.last_step_toe_x, sole.x_min, sole.x_max, "sole");
   // The sole frames are world-aligned: inward is -y on the left sole and +y on the right one,
   // so the CoP's lateral coordinate is +-inward_y; it must be inside both sides of the sole.
   const double half_width = std::min(-sole.y_min, sole.y_max);

@@ -30,6 +30,7 @@ MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) 
   velocity_ = Eigen::VectorXd::Zero(m.nv);
   com_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   mass_matrix_ = RowMajorMatrix::Zero(m.nv, m.nv);
+  nonlinear_effects_ = Eigen::VectorXd::Zero(m.nv);
   linear_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   angular_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   // A first pass at the model's default configuration, so that queries before the first
@@ -62,6 +63,12 @@ void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   mj_fullM(m, mass_matrix_.data(), d->qM);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
   mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
+  mj_comVel(m, d);
+  mj_rne(m, d, 0, nonlinear_effects_.data());
+}
+
+void MujocoRobotModel::nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept {
+  effects = nonlinear_effects_;
 }
 
 control::FramePlacement MujocoRobotModel::framePlacement(int frame) const noexcept {

@@ -168,7 +168,9 @@ WalkResult runWalk(const WalkSetup& setup) {
     const double help = simulator.truth().practitioner_force.head<2>().norm();
     result.max_help_force = std::max(result.max_help_force, help);
     if (setup.keep_log) {
-      result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help});
+      const TruthState& truth = simulator.truth();
+      result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help,
+                             truth.sole_position, truth.sole_contact, truth.com});
     }
     if (simulator.fallReason() != FallReason::none) {
       result.fall = simulator.fallReason();

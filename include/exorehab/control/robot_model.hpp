@@ -57,6 +57,10 @@ class RobotModel {
   /// nv x nv joint-space mass matrix M(q) [kg, kg m, kg m^2] at the last update().
   virtual void massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexcept = 0;
 
+  /// Nonlinear effects h(q, v) of M(q) v' + h(q, v) = tau (Coriolis, centrifugal, gravity;
+  /// passive joint damping excluded) at the last update() [N, N m], size nv.
+  virtual void nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept = 0;
+
   /// Total mass [kg].
   virtual double totalMass() const noexcept = 0;
 

@@ -9,6 +9,7 @@
 #include "exorehab/control/robot_model.hpp"
 #include "exorehab/control/sensor_readings.hpp"
 #include "exorehab/control/stack_of_tasks.hpp"
+#include "exorehab/control/support_hull.hpp"
 #include "exorehab/control/state_estimator.hpp"
 #include "exorehab/control/walk_reference.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
@@ -45,16 +46,19 @@ struct WalkControllerConfig {
   PlanningStart planning_start = PlanningStart::previous_plan;
   double period = 0.001;                  ///< control period [s]
   guide::VirtualGuideGains guide;         ///< eq. (1) on the swing leg
-  Vector12 support_stiffness = Vector12::Constant(3000.0);  ///< Kp_sp of eq. (5) [N m/rad]
-  Vector12 support_damping = Vector12::Constant(60.0);      ///< Kd_sp [N m s/rad]
+  Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
+  Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
   AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
   TaskGains tasks;
   double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
   double pace_max = 3.0;   ///< [-]
   double polygon_margin = 0.01;  ///< shrink of the sole for the planner and u_d [m]
   double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
+  double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
   double max_step_extension = 2.0; ///< SS ends at the latest after this x nominal duration [-]
+  bool feedforward = true;  ///< add floating-base inverse dynamics of the targets to the PD
   double planner_horizon = 5.0;    ///< T_max [s]
+  double tr_filter_time = 0.02;    ///< TR: low-pass time constant of tau'' [s]
 };
 
 /// Status of one tick.
@@ -99,8 +103,10 @@ class WalkController {
                  const WalkReference& reference, const Eigen::VectorXd& initial_q);
 
   /// One control tick on the sensor readings: returns the 12 joint torques [N m].
-  /// `pace_override` [rad/s], when finite, replaces the estimate (2) (pre-recorded profile).
-  const Vector12& tick(const SensorReadings& sensors, double pace_override) noexcept;
+  /// `pace_ratio`, when finite, replaces the estimate (2) by a pre-recorded pace: the patient's
+  /// own clock advances at that ratio of the nominal one, and v_t is the nominal path speed
+  /// at that clock times the ratio (ratio 1 is the nominal gait's timing exactly).
+  const Vector12& tick(const SensorReadings& sensors, double pace_ratio) noexcept;
 
   const TickLog& log() const noexcept { return log_; }
   bool finished() const noexcept { return finished_; }
@@ -119,10 +125,12 @@ class WalkController {
  private:
   void startPhase(int index, double now) noexcept;
   void updatePhase(double now) noexcept;
-  void referenceSingleSupport(double now, double v_t) noexcept;
+  void referenceSingleSupport(double now, double v_t, double patient_time) noexcept;
   void referenceDoubleSupport(double now) noexcept;
+  void doubleSupportFrame(Side taking_weight) noexcept;
   void fillTasks(double now) noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
+  void computeFeedforward() noexcept;
   double nominalTime(double now) const noexcept;
 
   WalkControllerConfig config_;
@@ -137,6 +145,11 @@ class WalkController {
 
   Eigen::VectorXd q_target_, v_target_, acceleration_;
   Eigen::MatrixXd jacobian_, com_jacobian_;
+  Eigen::MatrixXd mass_;              ///< nv x nv
+  Eigen::VectorXd effects_, generalized_;  ///< nv
+  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian_;  ///< rows of the feet on ground
+  int contact_count_ = 0;
+  Vector12 feedforward_ = Vector12::Zero();  ///< inverse-dynamics torques [N m]
   std::array<FramePlacement, 2> foot_reference_{};
   Vector12 torque_ = Vector12::Zero();
   Vector12 posture_ = Vector12::Zero();
@@ -144,6 +157,7 @@ class WalkController {
   int phase_index_ = 0;
   double phase_start_ = 0.0;      ///< actual start of the current phase [s]
   double phase_duration_ = 0.0;   ///< planned duration of the current phase [s]
+  double path_done_at_ = -1.0;    ///< when sigma* reached L_max in this step [s]
   double nominal_offset_ = 0.0;   ///< nominal time - actual time [s]
   bool finished_ = false;
   int steps_completed_ = 0;
@@ -152,8 +166,17 @@ class WalkController {
   Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
   double plan_age_ = 0.0;     ///< time since the stored plan was solved [s]
   double ds_plan_age_ = 0.0;
+  // Double support: a rectangle inscribed in the hull of both soles, in a frame whose x axis
+  // runs from the sole being left to the sole taking the weight (the LIP is isotropic, so the
+  // planner works in any orthonormal frame).
+  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();  ///< world <- frame
+  Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();        ///< frame origin, world [m]
+  planning::SupportPolygon ds_polygon_;                        ///< in the frame [m]
+  SupportHull ds_hull_;  ///< hull of both soles (shrunk by the margin), where u_d may go
   bool ds_has_plan_ = false;
   double tau_ = 0.0, tau_rate_ = 0.0;  ///< TR: nominal time within the step and its rate
+  double tau_acceleration_ = 0.0;      ///< TR: low-passed tau'' [1/s]
+  double patient_clock_ = 0.0;         ///< nominal time of the pre-recorded pace [s]
   Eigen::Vector2d com_ref_ = Eigen::Vector2d::Zero(), com_ref_velocity_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d cop_ref_ = Eigen::Vector2d::Zero(), dcm_ref_ = Eigen::Vector2d::Zero();
   std::vector<double> ss_durations_;

@@ -12,8 +12,8 @@ using Vector6 = Eigen::Matrix<double, 6, 1>;
 
 /// Diagonal gains of the guide, one per swing-leg joint.
 struct VirtualGuideGains {
-  Vector6 stiffness = Vector6::Constant(400.0);  ///< Kp_sw [N m / rad]
-  Vector6 damping = Vector6::Constant(20.0);     ///< Kd_sw [N m s / rad], all > 0
+  Vector6 stiffness = Vector6::Constant(3000.0);  ///< Kp_sw [N m / rad]
+  Vector6 damping = Vector6::Constant(100.0);     ///< Kd_sw [N m s / rad], all > 0
 };
 
 /// Eq. (1): tau_sw = Kp_sw (P(sigma) - q_sw) + Kd_sw (T(sigma) sigma' - q_sw') [N m].

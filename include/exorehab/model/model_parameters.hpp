@@ -102,7 +102,7 @@ struct JointSetParameters {
   JointParameters hip_abduction{-20.0, 30.0, 200.0, 0.30, 1.0, 0.5};
   JointParameters hip_rotation{-30.0, 30.0, 100.0, 0.15, 0.8, 0.5};
   JointParameters knee{-2.0, 110.0, 200.0, 0.30, 1.0, 0.5};
-  JointParameters ankle_flexion{-30.0, 25.0, 150.0, 0.20, 0.8, 0.5};
+  JointParameters ankle_flexion{-30.0, 35.0, 150.0, 0.20, 0.8, 0.5};
   JointParameters ankle_inversion{-20.0, 20.0, 100.0, 0.15, 0.8, 0.5};
 };
 

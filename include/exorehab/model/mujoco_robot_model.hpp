@@ -60,6 +60,10 @@ class MujocoRobotModel final : public control::RobotModel {
   /// 18 x 18 mass matrix at the last update() (a copy). Includes the joints' armature.
   void massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexcept override;
 
+  /// Coriolis, centrifugal and gravity forces at the last update() (mj_comVel + mj_rne with
+  /// zero acceleration, computed in update()). A copy, O(nv).
+  void nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept override;
+
   /// Sum of MuJoCo's body masses [kg].
   double totalMass() const noexcept override;
 
@@ -82,6 +86,7 @@ class MujocoRobotModel final : public control::RobotModel {
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
   RowMajorMatrix com_jacobian_;              ///< 3 x nv
   RowMajorMatrix mass_matrix_;               ///< nv x nv
+  Eigen::VectorXd nonlinear_effects_;        ///< nv: Coriolis, centrifugal, gravity
   mutable RowMajorMatrix linear_jacobian_;   ///< 3 x nv scratch of frameJacobian
   mutable RowMajorMatrix angular_jacobian_;  ///< 3 x nv scratch of frameJacobian
 };

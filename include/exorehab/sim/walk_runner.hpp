@@ -54,6 +54,9 @@ struct TickRow {
   double tick_us = 0.0;   ///< whole controller tick [us]
   bool fallen = false;
   double help_force = 0.0;  ///< practitioner's horizontal force [N]
+  std::array<Eigen::Vector3d, 2> sole_truth{};  ///< simulator's sole frames [m]
+  std::array<bool, 2> contact_truth{};          ///< simulator's sole contacts
+  Eigen::Vector3d com_truth = Eigen::Vector3d::Zero();  ///< [m]
 };
 
 /// What a walk produced.

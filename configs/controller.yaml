@@ -1,0 +1,60 @@
+# Walking controller of exorehab (SYSTEM.md sections 4-6), read by `exorehab walk --config FILE`.
+# One key per field of control::WalkControllerConfig (include/exorehab/control/walk_controller.hpp);
+# every key is optional and the values below are the built-in defaults (a test checks they agree).
+# Out-of-range values and unknown keys are refused, naming the key.
+# Joint vectors: one number for every joint, or a list in model joint order (hip_flexion,
+# hip_abduction, hip_rotation, knee, ankle_flexion, ankle_inversion); 12-joint lists give the left
+# leg, then the right leg.
+
+strategy: op              # reference strategy: op (online planning) | tr (time rescaling);
+                          # `exorehab walk --strategy` overrides it
+planning_start: previous  # LIP state OP plans from each tick: previous (the previous plan
+                          # evaluated one tick later) | estimated (the estimated CoM state)
+period: 0.001             # control period [s]; the simulator's control period is used in walks
+
+guide:                    # virtual guide of the swing leg, eq. (1)
+  stiffness: 400          # Kp_sw, per swing-leg joint (6) [N m/rad]
+  damping: 20             # Kd_sw, per swing-leg joint (6), all > 0 [N m s/rad]
+
+support_stiffness: 3000   # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
+support_damping: 60       # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
+
+admittance_x:             # DCM admittance (4), forward axis
+  kp: 2.0                 # proportional gain [1/s]
+  ki: 10.0                # integral gain [1/s^2]
+  kd: 0.0                 # derivative gain [s]; with `published`, kd < 1/omega is required
+  integral_leak: 1.0      # leak rate of the integral of (xi* - xi) [1/s]
+  integral_limit: 0.03    # saturation of that integral [m s]
+  convention: hrp4        # sign of the derivative term: hrp4 (- kd, Caron et al. 2019) |
+                          # published (+ kd, as eq. (4) is written)
+admittance_y:             # DCM admittance (4), lateral axis
+  kp: 2.0                 # [1/s]
+  ki: 10.0                # [1/s^2]
+  kd: 0.0                 # [s]
+  integral_leak: 1.0      # [1/s]
+  integral_limit: 0.03    # [m s]
+  convention: hrp4        # hrp4 | published
+
+tasks:                    # task-space feedback of the stack of tasks (SoT1, SoT2)
+  foot_stiffness: 400     # support / both feet pose [1/s^2]
+  foot_damping: 40        # [1/s]
+  swing_stiffness: 400    # swing-leg articular task P(sigma*) [1/s^2]
+  swing_damping: 40       # [1/s]
+  com_stiffness: 100      # CoM acceleration task [1/s^2]
+  com_damping: 20         # [1/s]
+  pelvis_stiffness: 100   # pelvis roll and pitch [1/s^2]
+  pelvis_damping: 20      # [1/s]
+  posture_stiffness: 25   # posture (standing configuration / nominal gait) [1/s^2]
+  posture_damping: 10     # [1/s]
+
+pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
+pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
+polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
+touch_down_force: 60      # vertical sole force that counts as touch-down [N]
+touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
+                          # touch-down [s]
+max_step_extension: 2.0   # single support ends at the latest after this x its nominal
+                          # duration [-]
+feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
+planner_horizon: 5.0      # T_max, longest step duration OP searches [s]
+tr_filter_time: 0.02      # TR: low-pass time constant of the nominal clock's acceleration [s]

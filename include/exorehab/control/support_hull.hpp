@@ -1,0 +1,22 @@
+// Convex support polygon of the feet on the ground, fixed capacity (two rectangular soles).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+namespace exorehab::control {
+
+/// Convex hull of at most kCapacity points, counter-clockwise. No allocation.
+struct SupportHull {
+  static constexpr int kCapacity = 8;
+  std::array<Eigen::Vector2d, kCapacity> vertex{};
+  int count = 0;
+};
+
+/// Hull of `count` points (<= kCapacity) by Andrew's monotone chain. Cost: O(n^2), n <= 8.
+SupportHull convexHull(const Eigen::Vector2d* points, int count) noexcept;
+
+/// The point of the hull nearest to p: p itself when inside [m]. Cost: O(vertices).
+Eigen::Vector2d projectOntoHull(const SupportHull& hull, const Eigen::Vector2d& p) noexcept;
+
+}  // namespace exorehab::control

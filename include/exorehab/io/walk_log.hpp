@@ -1,0 +1,90 @@
+// Outputs of `exorehab walk` (issue 4): the tick log RUN_DIR/log.csv and the run's summary
+// RUN_DIR/summary.json, each written atomically (a temporary name in the same directory, then a
+// rename), so that an interrupted run never leaves a half file under the final name.
+//
+// log.csv: a header line, then one row per control tick; numbers in shortest round-trip form,
+// words lower case. Columns, in order (frames: world, x forward, y left; units in brackets):
+//   time [s], phase (single_support|double_support), support (left|right: SS the support foot,
+//   DS the foot taking the weight), step (-1 before the first), sigma [rad] (the patient's
+//   progress), sigma_ref [rad] (sigma*), v_t [rad/s], sigma_ref_rate [rad/s] (sigma*', the
+//   granted velocity), T_t [s], T_opt [s], band_min, band_max [rad/s] (feasible-velocity band,
+//   its first range), com_x, com_y [m], com_vx, com_vy [m/s] (estimated CoM state), xi_x, xi_y,
+//   xi_ref_x, xi_ref_y [m] (DCM and reference DCM), com_ref_x, com_ref_y [m] (x*), cop_x, cop_y
+//   [m] (measured CoP), u_d_x, u_d_y [m] (commanded CoP), u_ref_x, u_ref_y [m] (u*),
+//   polygon_x_min, polygon_x_max, polygon_y_min, polygon_y_max [m] (support polygon),
+//   planner_status (granted|overridden|infeasible|invalid), solve_us [us] (planner),
+//   tick_us [us] (whole controller tick), help_force [N] (practitioner, horizontal), fallen (0|1),
+//   then tick_status (ok|held_invalid_sensors|finished), joint_error [rad] (largest |q* - q|),
+//   com_truth_x, com_truth_y [m] (the simulator's CoM, never seen by the controller).
+//
+// Not on the real-time path: allocates and throws.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <iosfwd>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "exorehab/sim/walk_runner.hpp"
+
+namespace exorehab::io {
+
+/// JSON value of the outputs: keys keep their insertion order (the documented order).
+using Json = nlohmann::ordered_json;
+
+/// Column names of log.csv, in order.
+const std::vector<std::string_view>& walkLogColumns();
+
+/// The header line of log.csv (with its newline).
+void writeWalkLogHeader(std::ostream& out);
+
+/// One row of log.csv (with its newline).
+void writeWalkLogRow(std::ostream& out, const sim::TickRow& row);
+
+/// Header and every row of `result`.
+void writeWalkLog(std::ostream& out, const sim::WalkResult& result);
+
+/// "ok", "held_invalid_sensors", "finished".
+const char* toString(control::TickStatus status) noexcept;
+
+/// What the summary says about the run besides the WalkResult: how it was set up.
+struct WalkRunInfo {
+  std::string strategy = "op";               ///< "op" | "tr"
+  std::string planning_start = "previous";   ///< "previous" | "estimated"
+  std::string pace = "nominal";              ///< the --pace text as given
+  std::uint64_t seed = 1;                    ///< sensor-noise seed
+  double help_force_cap = 0.0;               ///< practitioner's cap [N]; 0 = no help
+  double patient_mass = 0.0;                 ///< the controller's model [kg]
+  double patient_height = 0.0;               ///< [m]
+  double plant_mass = 0.0;                   ///< the simulated patient [kg]
+  double plant_height = 0.0;                 ///< [m]
+};
+
+/// "completed" (all steps done, standing still), "fell", or "incomplete" (no fall, but the walk
+/// did not finish or the robot did not come to rest within the time limit).
+const char* walkOutcome(const sim::WalkResult& result) noexcept;
+
+/// The summary object: outcome, strategy, pace, steps_completed, steps_planned,
+/// single_support_durations_s, max_reference_cop_outside_m, end_of_step_com_error_m,
+/// tick_us {min, mean, p99, max}, fall_reason and fall_time_s (null without a fall),
+/// simulated_time_s, wall_time_s, realtime_factor, max_help_force_N, then "setup" (the rest of
+/// `info`). Non-finite numbers are written as null.
+Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info);
+
+/// Writes `path` atomically: `write` fills a temporary file next to it (same directory), which
+/// is renamed to `path` only once written and flushed without error. On any failure (cannot
+/// open, `write` throws, stream error, rename fails) the temporary is removed, an existing file
+/// at `path` is left untouched, and std::runtime_error (or what `write` threw) propagates.
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(std::ostream& out)>& write);
+
+/// writeWalkLog() into `path`, atomically.
+void writeWalkLogFile(const sim::WalkResult& result, const std::string& path);
+
+/// The summary, pretty-printed with a final newline, into `path`, atomically.
+void writeWalkSummaryFile(const Json& summary, const std::string& path);
+
+}  // namespace exorehab::io

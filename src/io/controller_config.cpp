@@ -1,0 +1,335 @@
+#include "exorehab/io/controller_config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+#include <system_error>
+#include <type_traits>
+
+namespace exorehab::io {
+namespace {
+
+using control::WalkControllerConfig;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+std::string trim(std::string_view text) {
+  const auto first = text.find_first_not_of(" \t\r\n");
+  if (first == std::string_view::npos) return {};
+  const auto last = text.find_last_not_of(" \t\r\n");
+  return std::string(text.substr(first, last - first + 1));
+}
+
+std::string quoted(std::string_view key) {
+  return "controller parameter '" + std::string(key) + "'";
+}
+
+/// Shortest text that reads back as the same double.
+std::string formatNumber(double value) {
+  std::array<char, 32> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  if (error != std::errc()) return "nan";
+  return std::string(buffer.data(), end);
+}
+
+double parseNumber(std::string_view key, const std::string& text) {
+  const std::string value = trim(text);
+  double result = 0.0;
+  const char* begin = value.data();
+  const char* end = value.data() + value.size();
+  const auto [ptr, error] = std::from_chars(begin, end, result);
+  if (value.empty() || error != std::errc() || ptr != end || !std::isfinite(result)) {
+    throw std::invalid_argument(quoted(key) + ": '" + value + "' is not a number");
+  }
+  return result;
+}
+
+void addGains(std::vector<ControllerParameterEntry>& table, const std::string& prefix,
+              control::AdmittanceGains& gains) {
+  table.push_back({prefix + ".kp", &gains.kp, 0.0, 100.0, false, "1/s"});
+  table.push_back({prefix + ".ki", &gains.ki, 0.0, 1000.0, false, "1/s^2"});
+  table.push_back({prefix + ".kd", &gains.kd, 0.0, 10.0, false, "s"});
+  table.push_back({prefix + ".integral_leak", &gains.integral_leak, 0.0, 1000.0, false, "1/s"});
+  table.push_back({prefix + ".integral_limit", &gains.integral_limit, 0.0, 1.0, false, "m s"});
+  table.push_back({prefix + ".convention", &gains.convention, 0.0, 0.0, false, ""});
+}
+
+template <typename Vector>
+void setVector(std::string_view key, const YAML::Node& node, Vector& vector) {
+  constexpr auto size = static_cast<std::size_t>(Vector::RowsAtCompileTime);
+  if (node.IsScalar()) {
+    vector.setConstant(parseNumber(key, node.Scalar()));
+    return;
+  }
+  if (!node.IsSequence() || node.size() != size) {
+    throw std::invalid_argument(quoted(key) + ": expected one number or a list of " +
+                                std::to_string(size) + " numbers");
+  }
+  for (std::size_t i = 0; i < size; ++i) {
+    if (!node[i].IsScalar()) {
+      throw std::invalid_argument(quoted(key) + ": element " + std::to_string(i) +
+                                  " is not a number");
+    }
+    vector(static_cast<Eigen::Index>(i)) = parseNumber(key, node[i].Scalar());
+  }
+}
+
+std::string scalarWord(std::string_view key, const YAML::Node& node) {
+  if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a word");
+  return trim(node.Scalar());
+}
+
+/// Sets the table entry of `key` from the YAML leaf `node` (kinds checked, ranges not).
+void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
+  const std::string& key = entry.key;
+  std::visit(
+      [&](auto* target) {
+        using T = std::remove_pointer_t<decltype(target)>;
+        if constexpr (std::is_same_v<T, double>) {
+          if (!node.IsScalar()) {
+            throw std::invalid_argument(quoted(key) + " must be a number, not a list or map");
+          }
+          *target = parseNumber(key, node.Scalar());
+        } else if constexpr (std::is_same_v<T, guide::Vector6> ||
+                             std::is_same_v<T, control::Vector12>) {
+          setVector(key, node, *target);
+        } else if constexpr (std::is_same_v<T, bool>) {
+          const std::string word = scalarWord(key, node);
+          if (word != "true" && word != "false") {
+            throw std::invalid_argument(quoted(key) + ": expected true or false, got '" + word +
+                                        "'");
+          }
+          *target = word == "true";
+        } else {
+          const std::string word = scalarWord(key, node);
+          try {
+            if constexpr (std::is_same_v<T, control::Strategy>) {
+              *target = parseStrategy(word);
+            } else if constexpr (std::is_same_v<T, control::PlanningStart>) {
+              *target = parsePlanningStart(word);
+            } else {
+              *target = parseDerivativeConvention(word);
+            }
+          } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(quoted(key) + ": " + e.what());
+          }
+        }
+      },
+      entry.value);
+}
+
+void applyNode(const YAML::Node& node, const std::string& prefix,
+               const std::vector<ControllerParameterEntry>& table) {
+  if (node.IsNull()) {
+    if (prefix.empty()) return;  // an empty file
+    throw std::invalid_argument(quoted(prefix) + " has no value");
+  }
+  if (node.IsMap()) {
+    for (const auto& item : node) {
+      const std::string key = item.first.as<std::string>();
+      applyNode(item.second, prefix.empty() ? key : prefix + "." + key, table);
+    }
+    return;
+  }
+  if (prefix.empty()) throw std::invalid_argument("controller configuration: expected a YAML map");
+  for (const ControllerParameterEntry& entry : table) {
+    if (entry.key == prefix) {
+      setEntry(entry, node);
+      return;
+    }
+  }
+  throw std::invalid_argument("controller configuration: unknown key '" + prefix + "'");
+}
+
+void checkRange(const ControllerParameterEntry& entry, double value, const std::string& where) {
+  const bool above = entry.lower_exclusive ? value > entry.lower : value >= entry.lower;
+  if (std::isfinite(value) && above && value <= entry.upper) return;
+  std::ostringstream message;
+  message << quoted(entry.key) << where << ": " << formatNumber(value) << " is outside "
+          << (entry.lower_exclusive ? "(" : "[") << formatNumber(entry.lower) << ", "
+          << formatNumber(entry.upper) << "]";
+  if (!entry.unit.empty()) message << " [" << entry.unit << "]";
+  throw std::invalid_argument(message.str());
+}
+
+template <typename Vector>
+std::string formatVector(const Vector& vector) {
+  std::string text = "[";
+  for (Eigen::Index i = 0; i < vector.size(); ++i) {
+    if (i > 0) text += ", ";
+    text += formatNumber(vector(i));
+  }
+  return text + "]";
+}
+
+}  // namespace
+
+std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerConfig& c) {
+  std::vector<ControllerParameterEntry> t;
+  t.push_back({"strategy", &c.strategy, 0.0, 0.0, false, ""});
+  t.push_back({"planning_start", &c.planning_start, 0.0, 0.0, false, ""});
+  t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
+  t.push_back({"guide.stiffness", &c.guide.stiffness, 0.0, 1e5, false, "N m/rad"});
+  t.push_back({"guide.damping", &c.guide.damping, 0.0, 1e4, true, "N m s/rad"});
+  t.push_back({"support_stiffness", &c.support_stiffness, 0.0, 1e5, false, "N m/rad"});
+  t.push_back({"support_damping", &c.support_damping, 0.0, 1e4, false, "N m s/rad"});
+  addGains(t, "admittance_x", c.admittance_x);
+  addGains(t, "admittance_y", c.admittance_y);
+  t.push_back({"tasks.foot_stiffness", &c.tasks.foot_stiffness, 0.0, 1e5, false, "1/s^2"});
+  t.push_back({"tasks.foot_damping", &c.tasks.foot_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"tasks.swing_stiffness", &c.tasks.swing_stiffness, 0.0, 1e5, false, "1/s^2"});
+  t.push_back({"tasks.swing_damping", &c.tasks.swing_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"tasks.com_stiffness", &c.tasks.com_stiffness, 0.0, 1e5, false, "1/s^2"});
+  t.push_back({"tasks.com_damping", &c.tasks.com_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"tasks.pelvis_stiffness", &c.tasks.pelvis_stiffness, 0.0, 1e5, false, "1/s^2"});
+  t.push_back({"tasks.pelvis_damping", &c.tasks.pelvis_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"tasks.posture_stiffness", &c.tasks.posture_stiffness, 0.0, 1e5, false, "1/s^2"});
+  t.push_back({"tasks.posture_damping", &c.tasks.posture_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
+  t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
+  t.push_back({"polygon_margin", &c.polygon_margin, 0.0, 0.05, false, "m"});
+  t.push_back({"touch_down_force", &c.touch_down_force, 0.0, 5000.0, false, "N"});
+  t.push_back({"touch_down_wait", &c.touch_down_wait, 0.0, 1.0, false, "s"});
+  t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});
+  t.push_back({"feedforward", &c.feedforward, 0.0, 0.0, false, ""});
+  t.push_back({"planner_horizon", &c.planner_horizon, 0.0, 60.0, true, "s"});
+  t.push_back({"tr_filter_time", &c.tr_filter_time, 0.0, 1.0, false, "s"});
+  return t;
+}
+
+std::string defaultControllerConfigPath() {
+#ifdef EXOREHAB_SOURCE_DIR
+  return std::string(EXOREHAB_SOURCE_DIR) + "/configs/controller.yaml";
+#else
+  return "configs/controller.yaml";
+#endif
+}
+
+void applyControllerYaml(std::string_view yaml_text, WalkControllerConfig& config) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(std::string(yaml_text));
+  } catch (const YAML::Exception& e) {
+    throw std::invalid_argument(std::string("controller configuration: malformed YAML: ") +
+                                e.what());
+  }
+  // Into a copy: a file rejected half-way leaves `config` as it was.
+  WalkControllerConfig updated = config;
+  applyNode(root, "", controllerParameterTable(updated));
+  config = updated;
+}
+
+void validate(const WalkControllerConfig& config) {
+  WalkControllerConfig copy = config;
+  for (const ControllerParameterEntry& entry : controllerParameterTable(copy)) {
+    std::visit(
+        [&](const auto* target) {
+          using T = std::remove_const_t<std::remove_pointer_t<decltype(target)>>;
+          if constexpr (std::is_same_v<T, double>) {
+            checkRange(entry, *target, "");
+          } else if constexpr (std::is_same_v<T, guide::Vector6> ||
+                               std::is_same_v<T, control::Vector12>) {
+            for (Eigen::Index i = 0; i < target->size(); ++i) {
+              checkRange(entry, (*target)(i), " element " + std::to_string(i));
+            }
+          }
+        },
+        entry.value);
+  }
+  if (!(config.pace_min < config.pace_max)) {
+    throw std::invalid_argument(quoted("pace_max") + ": " + formatNumber(config.pace_max) +
+                                " must be greater than pace_min (" +
+                                formatNumber(config.pace_min) + ")");
+  }
+}
+
+WalkControllerConfig parseControllerConfig(std::string_view yaml_text) {
+  WalkControllerConfig config;
+  applyControllerYaml(yaml_text, config);
+  validate(config);
+  return config;
+}
+
+WalkControllerConfig loadControllerConfig(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument("controller configuration: cannot read '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  try {
+    return parseControllerConfig(text.str());
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(path + ": " + e.what());
+  }
+}
+
+std::string controllerConfigToYaml(const WalkControllerConfig& config) {
+  WalkControllerConfig copy = config;
+  std::string out;
+  std::string section;
+  for (const ControllerParameterEntry& entry : controllerParameterTable(copy)) {
+    const auto dot = entry.key.find('.');
+    std::string name = entry.key;
+    if (dot != std::string::npos) {
+      const std::string prefix = entry.key.substr(0, dot);
+      name = entry.key.substr(dot + 1);
+      if (prefix != section) out += prefix + ":\n";
+      section = prefix;
+      name = "  " + name;
+    } else {
+      section.clear();
+    }
+    const std::string value = std::visit(
+        [](const auto* target) -> std::string {
+          using T = std::remove_const_t<std::remove_pointer_t<decltype(target)>>;
+          if constexpr (std::is_same_v<T, double>) {
+            return formatNumber(*target);
+          } else if constexpr (std::is_same_v<T, guide::Vector6> ||
+                               std::is_same_v<T, control::Vector12>) {
+            return formatVector(*target);
+          } else if constexpr (std::is_same_v<T, bool>) {
+            return *target ? "true" : "false";
+          } else {
+            return toString(*target);
+          }
+        },
+        entry.value);
+    out += name + ": " + value + "\n";
+  }
+  return out;
+}
+
+control::Strategy parseStrategy(std::string_view text) {
+  if (text == "op") return control::Strategy::online_planning;
+  if (text == "tr") return control::Strategy::time_rescaling;
+  throw std::invalid_argument("strategy must be 'op' or 'tr', got '" + std::string(text) + "'");
+}
+
+control::PlanningStart parsePlanningStart(std::string_view text) {
+  if (text == "estimated") return control::PlanningStart::estimated_state;
+  if (text == "previous") return control::PlanningStart::previous_plan;
+  throw std::invalid_argument("planning start must be 'estimated' or 'previous', got '" +
+                              std::string(text) + "'");
+}
+
+const char* toString(control::PlanningStart start) noexcept {
+  return start == control::PlanningStart::estimated_state ? "estimated" : "previous";
+}
+
+control::DerivativeConvention parseDerivativeConvention(std::string_view text) {
+  if (text == "published") return control::DerivativeConvention::published;
+  if (text == "hrp4") return control::DerivativeConvention::hrp4;
+  throw std::invalid_argument("derivative convention must be 'published' or 'hrp4', got '" +
+                              std::string(text) + "'");
+}
+
+const char* toString(control::DerivativeConvention convention) noexcept {
+  return convention == control::DerivativeConvention::published ? "published" : "hrp4";
+}
+
+}  // namespace exorehab::io

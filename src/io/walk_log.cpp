@@ -1,0 +1,213 @@
+#include "exorehab/io/walk_log.hpp"
+
+#include <unistd.h>
+
+#include <array>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <ostream>
+#include <stdexcept>
+#include <system_error>
+
+namespace exorehab::io {
+namespace {
+
+/// Appends `value` in shortest round-trip form ("nan", "inf" for non-finite values).
+void appendNumber(std::string& line, double value) {
+  std::array<char, 32> buffer{};
+  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
+  if (error == std::errc()) line.append(buffer.data(), end);
+}
+
+/// A JSON number, or null when it is not finite (JSON has no NaN).
+Json number(double value) {
+  return std::isfinite(value) ? Json(value) : Json(nullptr);
+}
+
+Json numbers(const std::vector<double>& values) {
+  Json array = Json::array();
+  for (double v : values) array.push_back(number(v));
+  return array;
+}
+
+}  // namespace
+
+const std::vector<std::string_view>& walkLogColumns() {
+  static const std::vector<std::string_view> columns{
+      "time",          "phase",         "support",       "step",          "sigma",
+      "sigma_ref",     "v_t",           "sigma_ref_rate", "T_t",          "T_opt",
+      "band_min",      "band_max",      "com_x",         "com_y",         "com_vx",
+      "com_vy",        "xi_x",          "xi_y",          "xi_ref_x",      "xi_ref_y",
+      "com_ref_x",     "com_ref_y",     "cop_x",         "cop_y",         "u_d_x",
+      "u_d_y",         "u_ref_x",       "u_ref_y",       "polygon_x_min", "polygon_x_max",
+      "polygon_y_min", "polygon_y_max", "planner_status", "solve_us",     "tick_us",
+      "help_force",    "fallen",        "tick_status",   "joint_error",   "com_truth_x",
+      "com_truth_y"};
+  return columns;
+}
+
+void writeWalkLogHeader(std::ostream& out) {
+  std::string line;
+  for (std::string_view column : walkLogColumns()) {
+    if (!line.empty()) line += ',';
+    line += column;
+  }
+  line += '\n';
+  out << line;
+}
+
+void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
+  const control::TickLog& log = row.log;
+  std::string line;
+  line.reserve(512);
+  const auto num = [&line](double value) {
+    appendNumber(line, value);
+    line += ',';
+  };
+  const auto word = [&line](const char* text) {
+    line += text;
+    line += ',';
+  };
+  num(log.time);
+  word(control::toString(log.phase));
+  word(control::toString(log.support));
+  line += std::to_string(log.step);
+  line += ',';
+  num(log.sigma);
+  num(log.sigma_ref);
+  num(log.target_velocity);
+  num(log.granted_velocity);
+  num(log.target_time);
+  num(log.planned_time);
+  num(log.band_min);
+  num(log.band_max);
+  num(log.com.x());
+  num(log.com.y());
+  num(log.com_velocity.x());
+  num(log.com_velocity.y());
+  num(log.dcm.x());
+  num(log.dcm.y());
+  num(log.dcm_ref.x());
+  num(log.dcm_ref.y());
+  num(log.com_ref.x());
+  num(log.com_ref.y());
+  num(log.cop.x());
+  num(log.cop.y());
+  num(log.cop_cmd.x());
+  num(log.cop_cmd.y());
+  num(log.cop_ref.x());
+  num(log.cop_ref.y());
+  num(log.polygon.x_min);
+  num(log.polygon.x_max);
+  num(log.polygon.y_min);
+  num(log.polygon.y_max);
+  word(planning::toString(log.planner_status));
+  num(log.solve_us);
+  num(row.tick_us);
+  num(row.help_force);
+  word(row.fallen ? "1" : "0");
+  word(toString(log.status));
+  num(log.joint_error);
+  num(row.com_truth.x());
+  appendNumber(line, row.com_truth.y());
+  line += '\n';
+  out << line;
+}
+
+void writeWalkLog(std::ostream& out, const sim::WalkResult& result) {
+  writeWalkLogHeader(out);
+  for (const sim::TickRow& row : result.rows) writeWalkLogRow(out, row);
+}
+
+const char* toString(control::TickStatus status) noexcept {
+  switch (status) {
+    case control::TickStatus::ok: return "ok";
+    case control::TickStatus::held_invalid_sensors: return "held_invalid_sensors";
+    case control::TickStatus::finished: return "finished";
+  }
+  return "ok";
+}
+
+const char* walkOutcome(const sim::WalkResult& result) noexcept {
+  if (result.fall != sim::FallReason::none) return "fell";
+  return result.completed ? "completed" : "incomplete";
+}
+
+Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info) {
+  const bool fell = result.fall != sim::FallReason::none;
+  Json summary;
+  summary["outcome"] = walkOutcome(result);
+  summary["strategy"] = info.strategy;
+  summary["pace"] = info.pace;
+  summary["steps_completed"] = result.steps_completed;
+  summary["steps_planned"] = result.steps_planned;
+  summary["single_support_durations_s"] = numbers(result.single_support_durations);
+  summary["max_reference_cop_outside_m"] = number(result.max_reference_cop_outside);
+  summary["end_of_step_com_error_m"] = numbers(result.end_of_step_com_errors);
+  summary["tick_us"] = {{"min", number(result.tick_min_us)},
+                        {"mean", number(result.tick_mean_us)},
+                        {"p99", number(result.tick_p99_us)},
+                        {"max", number(result.tick_max_us)}};
+  summary["fall_reason"] = fell ? Json(sim::toString(result.fall)) : Json(nullptr);
+  summary["fall_time_s"] = fell ? number(result.fall_time) : Json(nullptr);
+  summary["simulated_time_s"] = number(result.simulated_time);
+  summary["wall_time_s"] = number(result.wall_time);
+  summary["realtime_factor"] =
+      result.wall_time > 0.0 ? number(result.simulated_time / result.wall_time) : Json(nullptr);
+  summary["max_help_force_N"] = number(result.max_help_force);
+  summary["setup"] = {{"planning_start", info.planning_start},
+                      {"seed", info.seed},
+                      {"help_force_cap_N", number(info.help_force_cap)},
+                      {"patient_mass_kg", number(info.patient_mass)},
+                      {"patient_height_m", number(info.patient_height)},
+                      {"plant_mass_kg", number(info.plant_mass)},
+                      {"plant_height_m", number(info.plant_height)}};
+  return summary;
+}
+
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(std::ostream& out)>& write) {
+  const std::filesystem::path target(path);
+  std::filesystem::path temporary = target;
+  temporary += ".tmp." + std::to_string(::getpid());
+  const auto discard = [&temporary] {
+    std::error_code ignored;
+    std::filesystem::remove(temporary, ignored);
+  };
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write '" + temporary.string() + "'");
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      discard();
+      throw;
+    }
+    out.flush();
+    out.close();
+    if (!out) {
+      discard();
+      throw std::runtime_error("error while writing '" + temporary.string() + "'");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);
+  if (error) {
+    discard();
+    throw std::runtime_error("cannot rename '" + temporary.string() + "' to '" + path +
+                             "': " + error.message());
+  }
+}
+
+void writeWalkLogFile(const sim::WalkResult& result, const std::string& path) {
+  writeFileAtomically(path, [&result](std::ostream& out) { writeWalkLog(out, result); });
+}
+
+void writeWalkSummaryFile(const Json& summary, const std::string& path) {
+  writeFileAtomically(path, [&summary](std::ostream& out) { out << summary.dump(2) << '\n'; });
+}
+
+}  // namespace exorehab::io
