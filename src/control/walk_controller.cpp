@@ -206,9 +206,9 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
     // pre-recorded pace tau is the patient's own clock (sigma* = s(tau) exactly, no division
     // by s' where the nominal swing is at rest).
     const double tau_next =
-        std::isfinite(patient_time)
-            ? patient_time
-            : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
+        std::isfinite(patient_time) ? patient_time
+        : sigma_ref_ >= length      ? tau_ + dt
+                                    : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
     const double rate = (tau_next - tau_) / dt;
     const double blend = dt / (config_.tr_filter_time + dt);
     tau_acceleration_ += blend * ((rate - tau_rate_) / dt - tau_acceleration_);
@@ -285,7 +285,7 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
     }
   }
   if (config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time)) {
-    sigma_ref_ = step.swing_path.arcLength(tau_);
+    sigma_ref_ = step.swing_path.arcLength(std::min(tau_, step.swing_path.duration()));
   } else {
     sigma_ref_ = std::min(sigma_ref_ + sigma_rate_ * dt, length);
   }
@@ -574,9 +574,11 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     if (std::isfinite(pace_ratio)) {
       // The pre-recorded pace: the patient's clock runs at `pace_ratio`, v_t = ratio s'(clock).
       const double ratio = std::max(pace_ratio, 0.0);
-      patient_clock_ = std::min(patient_clock_ + ratio * dt, step.swing_path.duration());
+      // Not clamped at the step's end: while the touch-down is awaited, TR keeps replaying the
+      // nominal gait (which goes on into double support) instead of freezing its reference.
+      patient_clock_ += ratio * dt;
       patient_time = patient_clock_;
-      v_t = ratio * step.swing_path.speed(patient_clock_);
+      v_t = ratio * step.swing_path.speed(std::min(patient_clock_, step.swing_path.duration()));
     } else {
       guide::PathPoint point;
       step.swing_path.evaluate(sigma_ref_, point);
@@ -587,7 +589,8 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     }
     const double raw = v_t;
     v_t = std::clamp(v_t, config_.pace_min * nominal_speed, config_.pace_max * nominal_speed);
-    sigma_ = std::isfinite(patient_time) ? step.swing_path.arcLength(patient_time)
+    sigma_ = std::isfinite(patient_time)
+                 ? step.swing_path.arcLength(std::min(patient_time, step.swing_path.duration()))
                                          : std::min(sigma_ + v_t * dt, step.swing_path.length());
     // TR replays the patient's clock itself; OP needs a strictly positive, saturated v_t.
     referenceSingleSupport(now, config_.strategy == Strategy::time_rescaling &&

@@ -31,9 +31,9 @@ std::string firstDifference(const WalkControllerConfig& a, const WalkControllerC
   const auto tb = controllerParameterTable(cb);
   for (std::size_t i = 0; i < ta.size(); ++i) {
     const bool same = std::visit(
-        [&](const auto* pa) {
-          using P = std::remove_cv_t<std::remove_reference_t<decltype(pa)>>;
-          return *pa == *std::get<P>(tb[i].value);
+        [&](auto* pa) {
+          using P = decltype(pa);
+          return static_cast<bool>(*pa == *std::get<P>(tb[i].value));
         },
         ta[i].value);
     if (!same) return ta[i].key;
