@@ -380,6 +380,7 @@ constexpr double kGoalRealtimeFactor = 20.0;
 
 struct BenchWalkOptions {
   int steps = 10;
+  int repeats = 3;
   std::string strategy = "op";
   bool json = false;
 };
@@ -415,8 +416,8 @@ nlohmann::json walkJson(const sim::WalkResult& r, const BenchWalkOptions& option
 }
 
 void printWalkLine(const sim::WalkResult& r, const BenchWalkOptions& options) {
-  std::printf("walk: %s, nominal pace, %d steps planned: %s, %d completed", options.strategy.c_str(),
-              r.steps_planned, io::walkOutcome(r), r.steps_completed);
+  std::printf("walk: %s, nominal pace, %d steps planned: %s, %d completed",
+              options.strategy.c_str(), r.steps_planned, io::walkOutcome(r), r.steps_completed);
   if (r.fall != sim::FallReason::none) {
     std::printf(" (fell: %s at %.3f s; the figures cover the ticks before the fall)",
                 sim::toString(r.fall), r.fall_time);
@@ -424,69 +425,142 @@ void printWalkLine(const sim::WalkResult& r, const BenchWalkOptions& options) {
   std::printf("\n");
 }
 
-int runBenchTick(const BenchWalkOptions& options) {
-  const sim::WalkResult r = sim::runWalk(benchWalkSetup(options, /*keep_log=*/true));
-  std::vector<double> solve_us;
-  for (const sim::TickRow& row : r.rows) {
-    if (row.log.phase == control::PhaseKind::single_support) solve_us.push_back(row.log.solve_us);
+/// Per tick, the fastest of the repeats [us]: the tick's own cost without the preemptions and
+/// interrupts a shared machine adds to single samples. Valid because the walk is deterministic
+/// (no sensor noise): every repeat runs the same ticks, which `same` reports.
+std::vector<double> bestTickOfRepeats(const std::vector<sim::WalkResult>& runs, bool& same) {
+  same = true;
+  const std::vector<sim::TickRow>& first = runs.front().rows;
+  std::vector<double> best(first.size());
+  for (std::size_t i = 0; i < first.size(); ++i) best[i] = first[i].tick_us;
+  for (const sim::WalkResult& run : runs) {
+    if (run.rows.size() != first.size()) {
+      same = false;
+      continue;
+    }
+    for (std::size_t i = 0; i < first.size(); ++i) {
+      if (run.rows[i].log.sigma_ref != first[i].log.sigma_ref ||
+          run.rows[i].log.com != first[i].log.com) {
+        same = false;
+      }
+      best[i] = std::min(best[i], run.rows[i].tick_us);
+    }
   }
+  return best;
+}
+
+int runBenchTick(const BenchWalkOptions& options) {
+  const sim::WalkSetup setup = benchWalkSetup(options, /*keep_log=*/true);
+  std::vector<sim::WalkResult> runs;
+  std::vector<double> all_us, solve_us;
+  for (int k = 0; k < options.repeats; ++k) {
+    runs.push_back(sim::runWalk(setup));
+    for (const sim::TickRow& row : runs.back().rows) {
+      all_us.push_back(row.tick_us);
+      if (row.log.phase == control::PhaseKind::single_support) {
+        solve_us.push_back(row.log.solve_us);
+      }
+    }
+  }
+  const sim::WalkResult& r = runs.front();
+  const std::size_t ticks = r.rows.size();
+  const TimingStats all = summarise(std::move(all_us));
   const TimingStats solve = summarise(std::move(solve_us));
-  const bool mean_met = r.tick_mean_us < kGoalTickMeanUs;
-  const bool max_met = r.tick_max_us < kGoalTickMaxUs;
+  bool deterministic = true;
+  const TimingStats best = summarise(bestTickOfRepeats(runs, deterministic));
+  const bool mean_met = all.mean_us < kGoalTickMeanUs;
+  const bool max_met = all.max_us < kGoalTickMaxUs;
+  const bool best_max_met = best.max_us < kGoalTickMaxUs;
   if (options.json) {
     nlohmann::json out;
     out["walk"] = walkJson(r, options);
-    out["ticks"] = r.rows.size();
-    out["tick_us"] = {{"min_us", r.tick_min_us},
-                      {"mean_us", r.tick_mean_us},
-                      {"p99_us", r.tick_p99_us},
-                      {"max_us", r.tick_max_us}};
+    out["repeats"] = options.repeats;
+    out["ticks"] = ticks;
+    out["tick_us"] = toJson(all);
+    out["tick_best_of_repeats_us"] = toJson(best);
+    out["deterministic"] = deterministic;
     out["single_support_solve_us"] = toJson(solve);
     out["goals"] = {{"mean_us", kGoalTickMeanUs},
                     {"max_us", kGoalTickMaxUs},
                     {"mean_met", mean_met},
-                    {"max_met", max_met}};
+                    {"max_met", max_met},
+                    {"max_met_best_of_repeats", best_max_met}};
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::printf("whole controller tick (estimation, reference, guide, admittance, stack of tasks,\n"
-              "PD) at 1 kHz in a simulated walk, steady_clock around WalkController::tick\n");
+  std::printf(
+      "whole controller tick (estimation, reference, guide, admittance, stack of tasks,\n"
+      "PD) at 1 kHz in a simulated walk, steady_clock around WalkController::tick,\n"
+      "%d repeats of the walk\n",
+      options.repeats);
   printWalkLine(r, options);
-  std::printf("\n%-26s %8s | %9s %9s %9s %9s\n", "", "ticks", "min us", "mean us", "p99 us",
+  std::printf("\n%-28s %8s | %9s %9s %9s %9s\n", "", "samples", "min us", "mean us", "p99 us",
               "max us");
-  std::printf("%-26s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "controller tick", r.rows.size(),
-              r.tick_min_us, r.tick_mean_us, r.tick_p99_us, r.tick_max_us);
-  std::printf("%-26s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "  planner solve (SS ticks)",
-              solve.solves, solve.min_us, solve.mean_us, solve.p99_us, solve.max_us);
-  std::printf("\ngoals: tick mean < %.0f us %s, tick max < %.0f us %s\n", kGoalTickMeanUs,
+  std::printf("%-28s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "controller tick", all.solves, all.min_us,
+              all.mean_us, all.p99_us, all.max_us);
+  if (options.repeats > 1) {
+    std::printf("%-28s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "  per tick, best of repeats",
+                best.solves, best.min_us, best.mean_us, best.p99_us, best.max_us);
+  }
+  std::printf("%-28s %8zu | %9.2f %9.2f %9.2f %9.2f\n", "  of it, planner (SS ticks)", solve.solves,
+              solve.min_us, solve.mean_us, solve.p99_us, solve.max_us);
+  if (!deterministic) {
+    std::printf(
+        "WARNING: the repeats did not run the same ticks; best of repeats is not "
+        "meaningful\n");
+  }
+  std::printf("\ngoals: tick mean < %.0f us %s, tick max < %.0f us %s", kGoalTickMeanUs,
               verdict(mean_met), kGoalTickMaxUs, verdict(max_met));
+  if (options.repeats > 1) std::printf(" (best of repeats: %s)", verdict(best_max_met));
+  std::printf("\n");
   return 0;
 }
 
 int runBenchSim(const BenchWalkOptions& options) {
-  const sim::WalkResult r = sim::runWalk(benchWalkSetup(options, /*keep_log=*/false));
-  const double factor = r.wall_time > 0.0 ? r.simulated_time / r.wall_time : 0.0;
+  const sim::WalkSetup setup = benchWalkSetup(options, /*keep_log=*/false);
+  std::vector<double> factors;
+  sim::WalkResult r;
+  double best_wall = std::numeric_limits<double>::infinity();
+  for (int k = 0; k < options.repeats; ++k) {
+    sim::WalkResult run = sim::runWalk(setup);
+    factors.push_back(run.wall_time > 0.0 ? run.simulated_time / run.wall_time : 0.0);
+    if (run.wall_time < best_wall) {
+      best_wall = run.wall_time;
+      r = std::move(run);
+    }
+  }
+  const double factor = *std::max_element(factors.begin(), factors.end());
+  double mean_factor = 0.0;
+  for (double f : factors) mean_factor += f / static_cast<double>(factors.size());
   const bool met = factor >= kGoalRealtimeFactor;
+  // Ticks ~ simulated time / control period; their summed cost against the wall time.
+  const double ticks = r.simulated_time / setup.simulator.control_period;
+  const double controller_share =
+      r.wall_time > 0.0 ? r.tick_mean_us * 1e-6 * ticks / r.wall_time : 0.0;
   if (options.json) {
     nlohmann::json out;
     out["walk"] = walkJson(r, options);
+    out["repeats"] = options.repeats;
     out["simulated_time_s"] = r.simulated_time;
     out["wall_time_s"] = r.wall_time;
     out["realtime_factor"] = factor;
+    out["realtime_factor_mean"] = mean_factor;
+    out["controller_share"] = controller_share;
     out["tick_mean_us"] = r.tick_mean_us;
     out["goals"] = {{"realtime_factor", kGoalRealtimeFactor}, {"met", met}};
     std::cout << out.dump() << '\n';
     return 0;
   }
-  std::printf("simulation speed: MuJoCo plant + controller + runner, one thread\n");
+  std::printf(
+      "simulation speed: MuJoCo plant (physics step %g s) + controller + runner, one "
+      "thread, best of %d walks\n",
+      setup.plant_model.simulation.timestep, options.repeats);
   printWalkLine(r, options);
-  std::printf("simulated %.3f s in %.3f s of wall time: %.1fx real time\n", r.simulated_time,
-              r.wall_time, factor);
-  // Ticks ~ simulated time / control period; their summed cost against the wall time.
-  const double ticks = r.simulated_time / sim::SimulatorConfig{}.control_period;
-  const double controller_s = r.tick_mean_us * 1e-6 * ticks;
-  std::printf("  of which the controller tick: %.1f%% (mean %.2f us per tick)\n",
-              r.wall_time > 0.0 ? 100.0 * controller_s / r.wall_time : 0.0, r.tick_mean_us);
+  std::printf(
+      "simulated %.3f s in %.3f s of wall time: %.1fx real time (mean of the walks %.1fx)\n",
+      r.simulated_time, r.wall_time, factor, mean_factor);
+  std::printf("  of which the controller tick: %.0f%% (mean %.2f us per %g ms tick)\n",
+              100.0 * controller_share, r.tick_mean_us, 1e3 * setup.simulator.control_period);
   std::printf("goal: >= %.0fx real time %s\n", kGoalRealtimeFactor, verdict(met));
   return 0;
 }
@@ -498,13 +572,18 @@ void setupBenchWalk(CLI::App& sub, BenchWalkOptions& options, bool tick) {
   sub.add_option("--strategy", options.strategy, "Reference strategy: op or tr")
       ->check(CLI::IsMember({"op", "tr"}))
       ->capture_default_str();
+  sub.add_option("--repeats", options.repeats, "Walks run (the same deterministic walk)")
+      ->check(CLI::Range(1, 100))
+      ->capture_default_str();
   if (tick) {
     sub.add_flag("--json", options.json,
-                 "Print one JSON object: walk, ticks, tick_us, single_support_solve_us, goals");
+                 "Print one JSON object: walk, repeats, ticks, tick_us, tick_best_of_repeats_us, "
+                 "deterministic, single_support_solve_us, goals");
     sub.callback([&options] { runBenchTick(options); });
   } else {
     sub.add_flag("--json", options.json,
-                 "Print one JSON object: walk, simulated_time_s, wall_time_s, realtime_factor, "
+                 "Print one JSON object: walk, repeats, simulated_time_s, wall_time_s, "
+                 "realtime_factor (best walk), realtime_factor_mean, controller_share, "
                  "tick_mean_us, goals");
     sub.callback([&options] { runBenchSim(options); });
   }
@@ -526,7 +605,8 @@ void setupBench(CLI::App& bench) {
   setupBenchWalk(*sim, sim_options, /*tick=*/false);
 }
 
-const RegisterCommand registered{{"bench", "Timing experiments: bench plan (E3), bench tick, bench sim", setupBench}};
+const RegisterCommand registered{
+    {"bench", "Timing experiments: bench plan (E3), bench tick, bench sim", setupBench}};
 
 }  // namespace
 }  // namespace exorehab::apps

@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -96,7 +97,11 @@ control::WalkControllerConfig controllerConfig(const WalkOptions& options) {
   } else if (std::filesystem::exists(io::defaultControllerConfigPath())) {
     config = io::loadControllerConfig(io::defaultControllerConfigPath());
   }
-  config.strategy = io::parseStrategy(options.strategy);
+  try {
+    config.strategy = io::parseStrategy(options.strategy);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("--strategy: ") + e.what());
+  }
   if (!options.planning_start.empty()) {
     config.planning_start = io::parsePlanningStart(options.planning_start);
   }
@@ -136,8 +141,8 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
               info.patient_height, info.plant_mass, info.plant_height);
   const std::string outcome = io::walkOutcome(r);
   if (r.fall != sim::FallReason::none) {
-    std::printf("outcome: fell (%s) at %.3f s, %d of %d steps completed\n",
-                sim::toString(r.fall), r.fall_time, r.steps_completed, r.steps_planned);
+    std::printf("outcome: fell (%s) at %.3f s, %d of %d steps completed\n", sim::toString(r.fall),
+                r.fall_time, r.steps_completed, r.steps_planned);
   } else {
     std::printf("outcome: %s, %d of %d steps completed\n", outcome.c_str(), r.steps_completed,
                 r.steps_planned);
@@ -176,8 +181,9 @@ void runWalkCommand(const WalkOptions& options) {
   setup.controller_model = controllerModel(options);
   setup.plant_model = plantModel(options, setup.controller_model);
   setup.gait = gaitParameters(options);
-  if (!(options.help_force >= 0.0)) {
-    throw std::invalid_argument("--help-force must be >= 0 [N]");
+  if (!(options.help_force >= 0.0) || !std::isfinite(options.help_force)) {
+    throw std::invalid_argument("--help-force: expected a force >= 0 [N], got " +
+                                std::to_string(options.help_force));
   }
   setup.simulator.practitioner.enabled = options.help_force > 0.0;
   if (setup.simulator.practitioner.enabled) {
@@ -237,7 +243,6 @@ void setupWalk(CLI::App& sub) {
                  "height of the simulated patient only [m] (the controller keeps --height)");
   sub.add_option("--help-force", options->help_force,
                  "practitioner's light help at the pelvis, saturated at N [N]; 0 = off")
-      ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub.add_option("--planning-start", options->planning_start,
                  "LIP state OP plans from: estimated or previous (default: the controller YAML)")

@@ -13,11 +13,11 @@ planning_start: previous  # LIP state OP plans from each tick: previous (the pre
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 
 guide:                    # virtual guide of the swing leg, eq. (1)
-  stiffness: 400          # Kp_sw, per swing-leg joint (6) [N m/rad]
-  damping: 20             # Kd_sw, per swing-leg joint (6), all > 0 [N m s/rad]
+  stiffness: 3000         # Kp_sw, per swing-leg joint (6) [N m/rad]
+  damping: 100            # Kd_sw, per swing-leg joint (6), all > 0 [N m s/rad]
 
-support_stiffness: 3000   # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
-support_damping: 60       # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
+support_stiffness: 20000  # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
+support_damping: 400      # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
 
 admittance_x:             # DCM admittance (4), forward axis
   kp: 2.0                 # proportional gain [1/s]

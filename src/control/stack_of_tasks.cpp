@@ -1,5 +1,6 @@
 #include "exorehab/control/stack_of_tasks.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -55,12 +56,30 @@ StackStatus StackOfTasks::solve() noexcept {
     projected.noalias() = l.matrix * projector_;  // M_k = A_k N_{k-1}
     Gram gram;
     gram.noalias() = projected * projected.transpose();
-    // M = U S V^T from the eigen-decomposition of M M^T = U S^2 U^T; v_i = M^T u_i / s_i.
-    const Eigen::SelfAdjointEigenSolver<Gram> eigen(gram);
     TaskVector error = l.target;
     error.noalias() -= l.matrix * solution_;
     const double removal = kRemovalThreshold * scale;
     const double damping_start = kDampingThreshold * scale;
+    // Fast path: when every singular value of M is above the damping threshold, which the
+    // bound lambda_min(M M^T) >= 1 / trace((M M^T)^-1) certifies from a Cholesky factor, the
+    // level is an ordinary least-norm step and its exact projector.
+    {
+      const Eigen::LLT<Gram> factor(gram);
+      if (factor.info() == Eigen::Success) {
+        Gram inverse_factor = Gram::Identity(gram.rows(), gram.cols());
+        factor.matrixL().solveInPlace(inverse_factor);  // L^-1
+        const double trace_inverse = inverse_factor.squaredNorm();
+        if (trace_inverse > 0.0 && 1.0 / trace_inverse >= damping_start * damping_start) {
+          solution_.noalias() += projected.transpose() * factor.solve(error);
+          TaskMatrix solved = factor.solve(projected);  // (M M^T)^-1 M
+          projector_.noalias() -= projected.transpose() * solved;
+          continue;
+        }
+      }
+    }
+    // General path: M = U S V^T from the eigen-decomposition of M M^T = U S^2 U^T,
+    // v_i = M^T u_i / s_i, with damping below the threshold and removal of every direction used.
+    const Eigen::SelfAdjointEigenSolver<Gram> eigen(gram);
     for (int i = 0; i < static_cast<int>(gram.rows()); ++i) {
       const double sigma = std::sqrt(std::max(eigen.eigenvalues()[i], 0.0));
       if (sigma < removal) continue;

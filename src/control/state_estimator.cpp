@@ -69,7 +69,7 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   s.v.segment<3>(3) = sensors.imu_angular_velocity;
   s.v.tail<12>() = sensors.joint_velocity;
   s.v.head<3>().setZero();
-  model.update(q, s.v);
+  model.updateKinematics(q);
   const int anchor = estimator.sole_frame[static_cast<int>(data.anchor_side)];
   const Eigen::Vector3d base_position = data.anchor - model.framePlacement(anchor).position;
   // Support sole at rest: its linear velocity J_lin v = v_base + J_lin[:, 3:] v[3:] = 0.
@@ -78,7 +78,7 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
       -(data.jacobian.topRows<3>().rightCols(s.v.size() - 3) * s.v.tail(s.v.size() - 3));
   s.q = q;
   s.q.head<3>() = base_position;
-  model.update(s.q, s.v);
+  model.updateKinematics(s.q);
   s.com = model.centerOfMass();
   model.centerOfMassJacobian(data.com_jacobian);
   s.com_velocity.noalias() = data.com_jacobian * s.v;

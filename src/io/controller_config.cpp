@@ -244,8 +244,8 @@ void validate(const WalkControllerConfig& config) {
   }
   if (!(config.pace_min < config.pace_max)) {
     throw std::invalid_argument(quoted("pace_max") + ": " + formatNumber(config.pace_max) +
-                                " must be greater than pace_min (" +
-                                formatNumber(config.pace_min) + ")");
+                                " must be greater than pace_min (" + formatNumber(config.pace_min) +
+                                ")");
   }
 }
 

@@ -67,6 +67,16 @@ void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   mj_rne(m, d, 0, nonlinear_effects_.data());
 }
 
+void MujocoRobotModel::updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = q;
+  mj_kinematics(m, d);
+  mj_comPos(m, d);
+  com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
+  mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
+}
+
 void MujocoRobotModel::nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept {
   effects = nonlinear_effects_;
 }

@@ -85,7 +85,7 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   mj_resetData(m, data_.get());
   Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
   Eigen::Map<Eigen::VectorXd>(data_->qvel, m->nv) = v;
-  mj_forward(m, data_.get());
+  mj_forward(m, data_.get());  // everything, acceleration-stage sensors included
   nominal_pelvis_height_ = data_->xpos[3 * pelvis_body_ + 2];
   exo_torque_.setZero();
   patient_torque_.setZero();
@@ -125,10 +125,13 @@ void Simulator::setPractitionerTarget(const Eigen::Vector3d& position,
 double Simulator::time() const noexcept { return data_->time; }
 
 void Simulator::step() noexcept {
+  // The state is always left after mj_step1 (positions, velocities and their sensors current),
+  // so one step is: efforts, mj_step2 (forces, acceleration-stage sensors such as the sole
+  // force/torque and the accelerometer, integration), mj_step1 of the new state. No extra
+  // mj_forward: the acceleration-stage readings are those of the step just taken.
   const mjModel* m = model_.get();
   mjData* d = data_.get();
   for (int sub = 0; sub < substeps_; ++sub) {
-    mj_step1(m, d);  // positions, velocities, sensors of position/velocity stage
     for (int i = 0; i < 12 && i < m->nu; ++i) {
       d->ctrl[i] = std::isfinite(exo_torque_[i]) ? exo_torque_[i] : 0.0;
     }
@@ -138,6 +141,7 @@ void Simulator::step() noexcept {
     }
     // External forces on the pelvis: practitioner (horizontal, saturated) and pushes.
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
+    truth_.practitioner_force.setZero();
     if (config_.practitioner.enabled) {
       const Eigen::Map<const Eigen::Vector3d> position(d->xpos + 3 * pelvis_body_);
       const Eigen::Map<const Eigen::Vector3d> velocity(d->qvel);  // free joint: world linear
@@ -158,8 +162,8 @@ void Simulator::step() noexcept {
     for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
     for (int i = 0; i < 3; ++i) wrench[i] = force[i];
     mj_step2(m, d);
+    mj_step1(m, d);
   }
-  mj_forward(m, d);  // sensors and kinematics at the new time, for the controller
   readSensors();
   updateTruth();
   fall_ = checkFall();

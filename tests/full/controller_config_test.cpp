@@ -89,7 +89,8 @@ TEST(ControllerConfig, ShippedYamlEqualsStructDefaults) {
   applyControllerYaml(text, config);
   EXPECT_EQ(firstDifference(config, WalkControllerConfig{}), "")
       << "configs/controller.yaml no longer matches the defaults of WalkControllerConfig "
-         "(include/exorehab/control/walk_controller.hpp): update the file";
+         "(include/exorehab/control/walk_controller.hpp): update the file. The defaults:\n"
+      << controllerConfigToYaml(WalkControllerConfig{});
   EXPECT_NO_THROW(validate(WalkControllerConfig{}));
 }
 
@@ -121,9 +122,9 @@ TEST(ControllerConfig, YamlWriterRoundTrips) {
   const std::string text = controllerConfigToYaml(original);
   const WalkControllerConfig back = parseControllerConfig(text);
   EXPECT_EQ(firstDifference(back, original), "") << text;
-  EXPECT_EQ(firstDifference(parseControllerConfig(controllerConfigToYaml({})),
-                            WalkControllerConfig{}),
-            "");
+  EXPECT_EQ(
+      firstDifference(parseControllerConfig(controllerConfigToYaml({})), WalkControllerConfig{}),
+      "");
 }
 
 TEST(ControllerConfig, AbsentKeysKeepTheirValueAndVectorsTakeOneNumberOrAList) {
@@ -203,8 +204,7 @@ TEST(ControllerConfig, RejectsMalformedYamlAndNonMaps) {
 
 TEST(ControllerConfig, ARejectedFileLeavesTheConfigurationUnchanged) {
   WalkControllerConfig config;
-  EXPECT_THROW(applyControllerYaml("pace_max: 2.0\nnot_a_key: 1\n", config),
-               std::invalid_argument);
+  EXPECT_THROW(applyControllerYaml("pace_max: 2.0\nnot_a_key: 1\n", config), std::invalid_argument);
   EXPECT_EQ(config.pace_max, WalkControllerConfig{}.pace_max);
 }
 
@@ -215,8 +215,7 @@ TEST(ControllerConfig, ValidateNamesTheFieldOfAStructBuiltInCode) {
     validate(config);
     ADD_FAILURE() << "NaN accepted";
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("'tasks.posture_damping'"), std::string::npos)
-        << e.what();
+    EXPECT_NE(std::string(e.what()).find("'tasks.posture_damping'"), std::string::npos) << e.what();
   }
 }
 

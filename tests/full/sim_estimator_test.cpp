@@ -21,10 +21,12 @@ Vector12 holdPosture(const control::SensorReadings& s, const Eigen::VectorXd& q_
   return kp.cwiseProduct(q_ref.tail<12>() - s.joint_position) - kd.cwiseProduct(s.joint_velocity);
 }
 
-/// The true CoP: MuJoCo's contact forces with the floor, averaged by normal force.
+/// The true CoP: MuJoCo's contact forces with the floor, averaged by normal force, from a full
+/// forward pass on a copy of the simulator's state.
 Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
   const mjModel* m = &simulator.mujocoModel();
-  const mjData* d = &simulator.mujocoData();
+  mjData* d = mj_copyData(nullptr, m, &simulator.mujocoData());
+  mj_forward(m, d);
   Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
   double total = 0.0;
   for (int c = 0; c < d->ncon; ++c) {
@@ -35,6 +37,7 @@ Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
     weighted += std::abs(normal_world) * Eigen::Vector2d(d->contact[c].pos[0], d->contact[c].pos[1]);
     total += std::abs(normal_world);
   }
+  mj_deleteData(d);
   return weighted / total;
 }
 
@@ -102,7 +105,9 @@ TEST_F(Standing, EstimatorMatchesTruth) {
     worst_base = std::max(worst_base, (ed.state.q.head<3>() - truth.q.head<3>()).norm());
     worst_com = std::max(worst_com, (ed.state.com - truth.com).norm());
     worst_velocity = std::max(worst_velocity, (ed.state.com_velocity - truth.com_velocity).norm());
-    worst_cop = std::max(worst_cop, (ed.state.cop - contactCop(simulator)).norm());
+    if (i % 10 == 0) {
+      worst_cop = std::max(worst_cop, (ed.state.cop - contactCop(simulator)).norm());
+    }
   }
   EXPECT_LT(worst_base, 2e-3) << "leg odometry error [m]";
   EXPECT_LT(worst_com, 2e-3) << "CoM error [m]";

@@ -130,12 +130,12 @@ TEST(WalkLog, HeaderHasTheIssuesColumnsInOrder) {
   EXPECT_EQ(header.back(), '\n');
   const std::vector<std::string> names = splitCsv(header.substr(0, header.size() - 1));
   const std::vector<std::string> expected{
-      "time",          "phase",         "support",       "step",           "sigma",
+      "time",          "phase",         "support",        "step",          "sigma",
       "sigma_ref",     "v_t",           "sigma_ref_rate", "T_t",           "T_opt",
-      "band_min",      "band_max",      "com_x",         "com_y",          "com_vx",
-      "com_vy",        "xi_x",          "xi_y",          "xi_ref_x",       "xi_ref_y",
-      "com_ref_x",     "com_ref_y",     "cop_x",         "cop_y",          "u_d_x",
-      "u_d_y",         "u_ref_x",       "u_ref_y",       "polygon_x_min",  "polygon_x_max",
+      "band_min",      "band_max",      "com_x",          "com_y",         "com_vx",
+      "com_vy",        "xi_x",          "xi_y",           "xi_ref_x",      "xi_ref_y",
+      "com_ref_x",     "com_ref_y",     "cop_x",          "cop_y",         "u_d_x",
+      "u_d_y",         "u_ref_x",       "u_ref_y",        "polygon_x_min", "polygon_x_max",
       "polygon_y_min", "polygon_y_max", "planner_status", "solve_us",      "tick_us",
       "help_force",    "fallen"};
   ASSERT_GE(names.size(), expected.size());

@@ -42,6 +42,11 @@ class RobotModel {
   virtual void update(const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& v) noexcept = 0;
 
+  /// The position-level part of update() only: frame placements and Jacobians, CoM and its
+  /// Jacobian at q; the mass matrix and the nonlinear effects keep their previous values.
+  /// For estimators, which need no dynamics. Cost: well below update().
+  virtual void updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept = 0;
+
   /// Placement of frame `frame` at the last update().
   virtual FramePlacement framePlacement(int frame) const noexcept = 0;
 

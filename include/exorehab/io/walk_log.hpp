@@ -4,18 +4,19 @@
 //
 // log.csv: a header line, then one row per control tick; numbers in shortest round-trip form,
 // words lower case. Columns, in order (frames: world, x forward, y left; units in brackets):
-//   time [s], phase (single_support|double_support), support (left|right: SS the support foot,
-//   DS the foot taking the weight), step (-1 before the first), sigma [rad] (the patient's
-//   progress), sigma_ref [rad] (sigma*), v_t [rad/s], sigma_ref_rate [rad/s] (sigma*', the
-//   granted velocity), T_t [s], T_opt [s], band_min, band_max [rad/s] (feasible-velocity band,
-//   its first range), com_x, com_y [m], com_vx, com_vy [m/s] (estimated CoM state), xi_x, xi_y,
-//   xi_ref_x, xi_ref_y [m] (DCM and reference DCM), com_ref_x, com_ref_y [m] (x*), cop_x, cop_y
-//   [m] (measured CoP), u_d_x, u_d_y [m] (commanded CoP), u_ref_x, u_ref_y [m] (u*),
-//   polygon_x_min, polygon_x_max, polygon_y_min, polygon_y_max [m] (support polygon),
-//   planner_status (granted|overridden|infeasible|invalid), solve_us [us] (planner),
-//   tick_us [us] (whole controller tick), help_force [N] (practitioner, horizontal), fallen (0|1),
-//   then tick_status (ok|held_invalid_sensors|finished), joint_error [rad] (largest |q* - q|),
-//   com_truth_x, com_truth_y [m] (the simulator's CoM, never seen by the controller).
+//   time [s]; phase (single_support|double_support); support (left|right: in SS the support
+//   foot, in DS the foot taking the weight); step (the single support's index, -1 in double
+//   support); sigma [rad] (the patient's progress); sigma_ref [rad] (sigma*); v_t [rad/s];
+//   sigma_ref_rate [rad/s] (sigma*', the granted velocity); T_t [s]; T_opt [s]; band_min,
+//   band_max [rad/s] (feasible-velocity band, its first range); com_x, com_y [m], com_vx,
+//   com_vy [m/s] (estimated CoM state); xi_x, xi_y, xi_ref_x, xi_ref_y [m] (DCM, reference
+//   DCM); com_ref_x, com_ref_y [m] (x*); cop_x, cop_y [m] (measured CoP); u_d_x, u_d_y [m]
+//   (commanded CoP); u_ref_x, u_ref_y [m] (u*); polygon_x_min, polygon_x_max, polygon_y_min,
+//   polygon_y_max [m] (support polygon); planner_status (granted|overridden|infeasible|invalid,
+//   of the last solve); solve_us [us] (planner); tick_us [us] (whole controller tick);
+//   help_force [N] (practitioner, horizontal); fallen (0|1); then tick_status
+//   (ok|held_invalid_sensors|finished); joint_error [rad] (largest |q* - q|); com_truth_x,
+//   com_truth_y [m] (the simulator's CoM, never seen by the controller).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
@@ -52,15 +53,15 @@ const char* toString(control::TickStatus status) noexcept;
 
 /// What the summary says about the run besides the WalkResult: how it was set up.
 struct WalkRunInfo {
-  std::string strategy = "op";               ///< "op" | "tr"
-  std::string planning_start = "previous";   ///< "previous" | "estimated"
-  std::string pace = "nominal";              ///< the --pace text as given
-  std::uint64_t seed = 1;                    ///< sensor-noise seed
-  double help_force_cap = 0.0;               ///< practitioner's cap [N]; 0 = no help
-  double patient_mass = 0.0;                 ///< the controller's model [kg]
-  double patient_height = 0.0;               ///< [m]
-  double plant_mass = 0.0;                   ///< the simulated patient [kg]
-  double plant_height = 0.0;                 ///< [m]
+  std::string strategy = "op";              ///< "op" | "tr"
+  std::string planning_start = "previous";  ///< "previous" | "estimated"
+  std::string pace = "nominal";             ///< the --pace text as given
+  std::uint64_t seed = 1;                   ///< sensor-noise seed
+  double help_force_cap = 0.0;              ///< practitioner's cap [N]; 0 = no help
+  double patient_mass = 0.0;                ///< the controller's model [kg]
+  double patient_height = 0.0;              ///< [m]
+  double plant_mass = 0.0;                  ///< the simulated patient [kg]
+  double plant_height = 0.0;                ///< [m]
 };
 
 /// "completed" (all steps done, standing still), "fell", or "incomplete" (no fall, but the walk

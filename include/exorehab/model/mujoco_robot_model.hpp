@@ -44,6 +44,9 @@ class MujocoRobotModel final : public control::RobotModel {
   void update(const Eigen::Ref<const Eigen::VectorXd>& q,
               const Eigen::Ref<const Eigen::VectorXd>& v) noexcept override;
 
+  /// mj_kinematics, mj_comPos and the CoM Jacobian only (no mass matrix, no bias forces).
+  void updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept override;
+
   /// Site placement at the last update(). O(1).
   control::FramePlacement framePlacement(int frame) const noexcept override;
 

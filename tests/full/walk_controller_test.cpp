@@ -1,0 +1,115 @@
+// The 1 kHz controller tick: no heap allocation, NaN sensors held safely.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <new>
+
+#include "exorehab/control/walk_controller.hpp"
+#include "exorehab/gait/gait_model.hpp"
+#include "exorehab/gait/nominal_gait.hpp"
+#include "exorehab/model/mujoco_robot_model.hpp"
+#include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/simulator.hpp"
+#include "exorehab/sim/walk_reference_builder.hpp"
+
+namespace {
+bool counting = false;
+long allocations = 0;
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  if (counting) ++allocations;
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace {
+
+using namespace exorehab;
+
+struct Loop {
+  model::ModelParameters parameters;
+  model::MujocoRobotModel belief{parameters};
+  gait::NominalGait nominal = gait::NominalGait::build(
+      gait::GaitParameters{}, belief, model::standingConfiguration(parameters),
+      gait::jointLimits(belief));
+  control::WalkReference reference = sim::makeWalkReference(nominal);
+  Eigen::VectorXd start = nominal.configurations().col(0);
+  sim::Simulator simulator{parameters, sim::SimulatorConfig{}};
+  control::WalkController controller;
+
+  explicit Loop(control::Strategy strategy)
+      : controller(config(strategy), belief, reference, start) {
+    simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
+  }
+  static control::WalkControllerConfig config(control::Strategy strategy) {
+    control::WalkControllerConfig c;
+    c.strategy = strategy;
+    return c;
+  }
+  void run(int ticks) {
+    for (int i = 0; i < ticks; ++i) {
+      simulator.setExoskeletonTorques(controller.tick(simulator.sensors(), 1.0));
+      simulator.step();
+    }
+  }
+};
+
+// Through the initial double support, the first take-off and single support (planner solves
+// every tick), the tick allocates nothing, for both strategies.
+TEST(WalkController, TickAllocatesNothing) {
+  for (const auto strategy : {control::Strategy::online_planning,
+                              control::Strategy::time_rescaling}) {
+    Loop loop(strategy);
+    loop.run(200);  // warm-up inside the first double support
+    allocations = 0;
+    counting = true;
+    for (int i = 0; i < 2000; ++i) {
+      const control::Vector12& torque = loop.controller.tick(loop.simulator.sensors(), 1.0);
+      counting = false;
+      loop.simulator.setExoskeletonTorques(torque);
+      loop.simulator.step();
+      counting = true;
+    }
+    counting = false;
+    EXPECT_EQ(allocations, 0) << control::toString(strategy);
+    // The counter does see an allocation.
+    allocations = 0;
+    counting = true;
+    delete new int(1);
+    counting = false;
+    EXPECT_EQ(allocations, 1);
+    EXPECT_GE(loop.controller.stepsCompleted(), 1) << "the window covers a single support";
+  }
+}
+
+// A NaN in the readings: the controller holds its last safe torques and says so, then resumes.
+TEST(WalkController, NanSensorHoldsLastTorques) {
+  Loop loop(control::Strategy::online_planning);
+  loop.run(300);
+  const control::Vector12 before = loop.controller.tick(loop.simulator.sensors(), 1.0);
+  control::SensorReadings broken = loop.simulator.sensors();
+  broken.joint_position[3] = std::nan("");
+  const control::Vector12 held = loop.controller.tick(broken, 1.0);
+  EXPECT_EQ(loop.controller.log().status, control::TickStatus::held_invalid_sensors);
+  EXPECT_TRUE(held.allFinite());
+  EXPECT_EQ(held, before);
+  broken = loop.simulator.sensors();
+  broken.imu_orientation.coeffs().setConstant(std::numeric_limits<double>::infinity());
+  loop.controller.tick(broken, 1.0);
+  EXPECT_EQ(loop.controller.log().status, control::TickStatus::held_invalid_sensors);
+  loop.controller.tick(loop.simulator.sensors(), 1.0);
+  EXPECT_EQ(loop.controller.log().status, control::TickStatus::ok);
+}
+
+}  // namespace
