@@ -86,7 +86,8 @@ TEST(WalkController, TickAllocatesNothing) {
     // The counter does see an allocation.
     allocations = 0;
     counting = true;
-    delete new int(1);
+    void* volatile probe = ::operator new(16);  // an explicit call, never elided
+    ::operator delete(probe);
     counting = false;
     EXPECT_EQ(allocations, 1);
     EXPECT_GE(loop.controller.stepsCompleted(), 1) << "the window covers a single support";
