@@ -19,8 +19,9 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# The main job: a 10-step walk of the simulated patient-exoskeleton with the online planner.
 demo: build
-	@$(BUILD_DIR)/exorehab demo
+	@$(BUILD_DIR)/exorehab walk --strategy op --steps 10 -o runs/demo
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

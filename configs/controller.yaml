@@ -53,7 +53,7 @@ polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
 touch_down_force: 60      # vertical sole force that counts as touch-down [N]
 touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
                           # touch-down [s]
-max_step_extension: 2.0   # single support ends at the latest after this x its nominal
+max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
 planner_horizon: 5.0      # T_max, longest step duration OP searches [s]

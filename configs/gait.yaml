@@ -27,7 +27,7 @@ com:
   toe_x: 0.06             # CoP at touch-down, support-sole frame [m]. Kept near the ankle: a
                           # CoM far ahead of the support ankle, flat sole and level pelvis,
                           # overflexes the ankle.
-  last_step_toe_x: 0.0    # CoP at the last touch-down [m]: rolling on like the other steps leaves
+  last_step_toe_x: 0.06   # CoP at the last touch-down [m]: rolling on like the other steps leaves
                           # the DCM inside the sole for the final transfer (braking on the heel
                           # would leave it on the heel's edge, with no margin)
   inward_y: 0.0           # CoP offset toward the other foot in single support [m]

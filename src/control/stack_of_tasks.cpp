@@ -53,9 +53,10 @@ StackStatus StackOfTasks::solve() noexcept {
     const double scale = l.matrix.norm();
     if (!(scale > 0.0)) continue;
     TaskMatrix projected;
-    projected.noalias() = l.matrix * projector_;  // M_k = A_k N_{k-1}
+    // Coefficient-wise (lazy) products: at these sizes they beat Eigen's blocked GEMM.
+    projected.noalias() = l.matrix.lazyProduct(projector_);  // M_k = A_k N_{k-1}
     Gram gram;
-    gram.noalias() = projected * projected.transpose();
+    gram.noalias() = projected.lazyProduct(projected.transpose());
     TaskVector error = l.target;
     error.noalias() -= l.matrix * solution_;
     const double removal = kRemovalThreshold * scale;
@@ -72,7 +73,7 @@ StackStatus StackOfTasks::solve() noexcept {
         if (trace_inverse > 0.0 && 1.0 / trace_inverse >= damping_start * damping_start) {
           solution_.noalias() += projected.transpose() * factor.solve(error);
           TaskMatrix solved = factor.solve(projected);  // (M M^T)^-1 M
-          projector_.noalias() -= projected.transpose() * solved;
+          projector_.noalias() -= projected.transpose().lazyProduct(solved);
           continue;
         }
       }

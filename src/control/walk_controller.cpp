@@ -408,6 +408,16 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
   cop_ref_ = finished_ ? com_ref_
                        : Eigen::Vector2d((1 - weight) * reference_.cop.col(k) +
                                          weight * reference_.cop.col(k1));
+  if (phase.step >= static_cast<int>(reference_.steps.size()) || finished_) {
+    // Final transfer and standing: relative to where the feet actually are, not where the
+    // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
+    const Eigen::Vector2d nominal_mid =
+        0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
+    const Eigen::Vector2d actual_mid =
+        0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
+    com_ref_ += actual_mid - nominal_mid;
+    cop_ref_ += actual_mid - nominal_mid;
+  }
   dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
 }
 

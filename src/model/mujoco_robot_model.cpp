@@ -63,6 +63,7 @@ void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   mj_fullM(m, mass_matrix_.data(), d->qM);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
   mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
+  com_jacobian_valid_ = true;
   mj_comVel(m, d);
   mj_rne(m, d, 0, nonlinear_effects_.data());
 }
@@ -74,7 +75,7 @@ void MujocoRobotModel::updateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   mj_kinematics(m, d);
   mj_comPos(m, d);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
-  mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
+  com_jacobian_valid_ = false;  // computed on demand: the estimator's first pass needs none
 }
 
 void MujocoRobotModel::nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept {
@@ -102,6 +103,10 @@ Eigen::Vector3d MujocoRobotModel::centerOfMass() const noexcept {
 }
 
 void MujocoRobotModel::centerOfMassJacobian(Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept {
+  if (!com_jacobian_valid_) {  // after updateKinematics(): positions are current, compute now
+    mj_jacSubtreeCom(model_.get(), data_.get(), com_jacobian_.data(), root_body_);
+    com_jacobian_valid_ = true;
+  }
   jacobian = com_jacobian_;
 }
 

@@ -55,7 +55,7 @@ struct WalkControllerConfig {
   double polygon_margin = 0.01;  ///< shrink of the sole for the planner and u_d [m]
   double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
   double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
-  double max_step_extension = 2.0; ///< SS ends at the latest after this x nominal duration [-]
+  double max_step_extension = 4.0; ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;  ///< add floating-base inverse dynamics of the targets to the PD
   double planner_horizon = 5.0;    ///< T_max [s]
   double tr_filter_time = 0.02;    ///< TR: low-pass time constant of tau'' [s]
