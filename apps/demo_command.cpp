@@ -1,6 +1,6 @@
-// `exorehab demo`: what `make demo` runs. Until the simulator exists: the online planner along
-// a built-in 10-step LIP walk whose patient changes pace from step to step, and what it
-// granted and overrode.
+// `exorehab demo`: the online planner alone (no simulation) along a built-in 10-step LIP walk
+// whose patient changes pace from step to step, and what it granted and overrode. `make demo`
+// runs the simulated walk (`exorehab walk`) instead.
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -102,7 +102,9 @@ void setupDemo(CLI::App& sub) {
 }
 
 const RegisterCommand registered{
-    {"demo", "Run the planner along a built-in example walk (what `make demo` runs)", setupDemo}};
+    {"demo",
+     "The planner alone along a built-in LIP walk whose patient changes pace (no simulation)",
+     setupDemo}};
 
 }  // namespace
 }  // namespace exorehab::apps
