@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "command_registry.hpp"
 #include "exorehab/gait/gait_csv.hpp"
 #include "exorehab/gait/gait_model.hpp"
@@ -65,25 +66,11 @@ void applyGaitOverride(const std::string& assignment, gait::GaitParameters& para
 }
 
 model::ModelParameters modelParameters(const GaitOptions& options) {
-  model::ModelParameters parameters;
-  if (!options.model_config.empty()) {
-    io::applyModelYamlFile(options.model_config, parameters);
-  } else if (std::filesystem::exists(io::defaultModelConfigPath())) {
-    io::applyModelYamlFile(io::defaultModelConfigPath(), parameters);
-  }
-  if (options.mass) model::setParameter(parameters, "patient.mass", *options.mass);
-  if (options.height) model::setParameter(parameters, "patient.height", *options.height);
-  model::validate(parameters);
-  return parameters;
+  return loadModelParameters(options.model_config, options.mass, options.height, {});
 }
 
 gait::GaitParameters gaitParameters(const GaitOptions& options) {
-  gait::GaitParameters parameters;
-  if (!options.config.empty()) {
-    parameters = gait::loadGaitParameters(options.config);
-  } else if (std::filesystem::exists(gait::defaultGaitConfigPath())) {
-    parameters = gait::loadGaitParameters(gait::defaultGaitConfigPath());
-  }
+  gait::GaitParameters parameters = loadGaitParametersOrDefault(options.config);
   if (options.steps) gait::setGaitParameter(parameters, "footsteps.steps", *options.steps);
   if (options.step_length) {
     gait::setGaitParameter(parameters, "footsteps.step_length", *options.step_length);

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "command_registry.hpp"
 #include "exorehab/io/model_config.hpp"
 #include "exorehab/model/mjcf.hpp"
@@ -25,18 +26,8 @@ struct ModelOptions {
 };
 
 void runModel(const ModelOptions& options) {
-  model::ModelParameters parameters;
-  if (!options.config.empty()) {
-    io::applyModelYamlFile(options.config, parameters);
-  } else if (std::filesystem::exists(io::defaultModelConfigPath())) {
-    io::applyModelYamlFile(io::defaultModelConfigPath(), parameters);
-  }
-  if (options.mass) model::setParameter(parameters, "patient.mass", *options.mass);
-  if (options.height) model::setParameter(parameters, "patient.height", *options.height);
-  for (const std::string& assignment : options.overrides) {
-    io::applyParameterOverride(assignment, parameters);
-  }
-  model::validate(parameters);
+  const model::ModelParameters parameters =
+      loadModelParameters(options.config, options.mass, options.height, options.overrides);
   model::writeMjcfFile(parameters, options.output);
   // Check the written file compiles before claiming success.
   (void)model::loadMjcfFile(options.output);

@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "command_registry.hpp"
 #include "exorehab/gait/gait_parameters.hpp"
 #include "exorehab/io/controller_config.hpp"
@@ -52,19 +53,7 @@ struct WalkOptions {
 };
 
 model::ModelParameters controllerModel(const WalkOptions& options) {
-  model::ModelParameters parameters;
-  if (!options.model_config.empty()) {
-    io::applyModelYamlFile(options.model_config, parameters);
-  } else if (std::filesystem::exists(io::defaultModelConfigPath())) {
-    io::applyModelYamlFile(io::defaultModelConfigPath(), parameters);
-  }
-  if (options.mass) model::setParameter(parameters, "patient.mass", *options.mass);
-  if (options.height) model::setParameter(parameters, "patient.height", *options.height);
-  for (const std::string& assignment : options.overrides) {
-    io::applyParameterOverride(assignment, parameters);
-  }
-  model::validate(parameters);
-  return parameters;
+  return loadModelParameters(options.model_config, options.mass, options.height, options.overrides);
 }
 
 model::ModelParameters plantModel(const WalkOptions& options,
@@ -79,12 +68,7 @@ model::ModelParameters plantModel(const WalkOptions& options,
 }
 
 gait::GaitParameters gaitParameters(const WalkOptions& options) {
-  gait::GaitParameters parameters;
-  if (!options.gait_config.empty()) {
-    parameters = gait::loadGaitParameters(options.gait_config);
-  } else if (std::filesystem::exists(gait::defaultGaitConfigPath())) {
-    parameters = gait::loadGaitParameters(gait::defaultGaitConfigPath());
-  }
+  gait::GaitParameters parameters = loadGaitParametersOrDefault(options.gait_config);
   if (options.steps) gait::setGaitParameter(parameters, "footsteps.steps", *options.steps);
   gait::validate(parameters);
   return parameters;

@@ -34,14 +34,13 @@ double commandedCop(const AdmittanceGains& gains, double omega, double reference
                     AdmittanceState& state) noexcept {
   const double error = reference_dcm - measured_dcm;  // xi* - xi
   const double leak = std::exp(-gains.integral_leak * dt);
-  state.integral = std::clamp(leak * state.integral + error * dt, -gains.integral_limit,
-                              gains.integral_limit);
+  state.integral =
+      std::clamp(leak * state.integral + error * dt, -gains.integral_limit, gains.integral_limit);
   const double error_rate =
       state.has_previous && dt > 0.0 ? (error - state.previous_error) / dt : 0.0;
   state.previous_error = error;
   state.has_previous = true;
-  const double derivative_sign =
-      gains.convention == DerivativeConvention::published ? 1.0 : -1.0;
+  const double derivative_sign = gains.convention == DerivativeConvention::published ? 1.0 : -1.0;
   return reference_cop - (1.0 + gains.kp / omega) * error - (gains.ki / omega) * state.integral +
          derivative_sign * gains.kd * error_rate;
 }

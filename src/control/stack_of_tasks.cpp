@@ -24,9 +24,9 @@ StackOfTasks::StackOfTasks(int variables, std::initializer_list<int> rows_per_le
   int k = 0;
   for (const int rows : rows_per_level) {
     if (rows <= 0 || rows > kMaxTaskRows) {
-      throw std::invalid_argument("stack of tasks: level " + std::to_string(k) +
-                                  " must have 1.." + std::to_string(kMaxTaskRows) +
-                                  " rows, got " + std::to_string(rows));
+      throw std::invalid_argument("stack of tasks: level " + std::to_string(k) + " must have 1.." +
+                                  std::to_string(kMaxTaskRows) + " rows, got " +
+                                  std::to_string(rows));
     }
     TaskLevel& l = level_[static_cast<std::size_t>(k++)];
     l.matrix.setZero(rows, variables);

@@ -167,8 +167,7 @@ void WalkController::updatePhase(double now) noexcept {
     const double length = step.swing_path.length();
     const int swing = static_cast<int>(opposite(step.support));
     const bool path_done = sigma_ref_ >= length * (1.0 - 1e-9);
-    const bool touched =
-        estimator_data_.state.normal_force[swing] > config_.touch_down_force;
+    const bool touched = estimator_data_.state.normal_force[swing] > config_.touch_down_force;
     const double nominal = step.touch_down - step.take_off;
     if (path_done && path_done_at_ < 0.0) path_done_at_ = now;
     done = (path_done && touched) || (path_done && now - path_done_at_ > config_.touch_down_wait) ||
@@ -205,10 +204,10 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
     // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3). With a
     // pre-recorded pace tau is the patient's own clock (sigma* = s(tau) exactly, no division
     // by s' where the nominal swing is at rest).
-    const double tau_next =
-        std::isfinite(patient_time) ? patient_time
-        : sigma_ref_ >= length      ? tau_ + dt
-                                    : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
+    const double tau_next = std::isfinite(patient_time) ? patient_time
+                            : sigma_ref_ >= length
+                                ? tau_ + dt
+                                : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
     const double rate = (tau_next - tau_) / dt;
     const double blend = dt / (config_.tr_filter_time + dt);
     tau_acceleration_ += blend * ((rate - tau_rate_) / dt - tau_acceleration_);
@@ -217,10 +216,12 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
     double weight = 0.0;
     const int k = reference_.sampleIndex(step.take_off + tau_, weight);
     const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
-    const Eigen::Vector2d c = (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
+    const Eigen::Vector2d c =
+        (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
     const Eigen::Vector2d cd =
         (1 - weight) * reference_.com_velocity.col(k) + weight * reference_.com_velocity.col(k1);
-    const Eigen::Vector2d u = (1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1);
+    const Eigen::Vector2d u =
+        (1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1);
     const Eigen::Vector2d cdd = omega * omega * (c - u);
     // c*(t) = C(tau(t)): c*' = C' tau', c*'' = C'' tau'^2 + C' tau''.
     com_ref_ = c - step.support_sole.head<2>() + sole_origin_.head<2>();
@@ -351,7 +352,8 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
     Eigen::Vector2d goal_c, goal_v;
     if (phase.step < static_cast<int>(reference_.steps.size())) {
       const ReferenceStep& next = reference_.steps[phase.step];
-      const Eigen::Vector2d sole = foot_reference_[static_cast<int>(next.support)].position.head<2>();
+      const Eigen::Vector2d sole =
+          foot_reference_[static_cast<int>(next.support)].position.head<2>();
       goal_c = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
       goal_v = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
     } else {
@@ -379,8 +381,8 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
         (phase.end - phase.start) / std::clamp(previous_step_mean_rate_ratio_, 0.25, 4.0);
     planning::PlannerModel model{omega, config_.planner_horizon};
     const planning::PlanStatus status = planning::solve(model, request, ds_plan_);
-    ds_has_plan_ = status == planning::PlanStatus::granted ||
-                   status == planning::PlanStatus::overridden;
+    ds_has_plan_ =
+        status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
     if (ds_has_plan_) phase_duration_ = ds_plan_.result.time;
     log_.planner_status = status;
     log_.target_time = request.target_time;
@@ -400,14 +402,15 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
   const double t = finished_ ? reference_.duration() : nominalTime(now);
   const int k = reference_.sampleIndex(t, weight);
   const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
-  const double scale = finished_ ? 0.0
-                                 : (phase.end - phase.start) / std::max(phase_duration_, 1e-6);
+  const double scale =
+      finished_ ? 0.0 : (phase.end - phase.start) / std::max(phase_duration_, 1e-6);
   com_ref_ = (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
-  com_ref_velocity_ =
-      scale * ((1 - weight) * reference_.com_velocity.col(k) + weight * reference_.com_velocity.col(k1));
-  cop_ref_ = finished_ ? com_ref_
-                       : Eigen::Vector2d((1 - weight) * reference_.cop.col(k) +
-                                         weight * reference_.cop.col(k1));
+  com_ref_velocity_ = scale * ((1 - weight) * reference_.com_velocity.col(k) +
+                               weight * reference_.com_velocity.col(k1));
+  cop_ref_ =
+      finished_
+          ? com_ref_
+          : Eigen::Vector2d((1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1));
   if (phase.step >= static_cast<int>(reference_.steps.size()) || finished_) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
@@ -521,9 +524,10 @@ void WalkController::computeFeedforward() noexcept {
     const Eigen::Vector2d left = foot_reference_[0].position.head<2>();
     const Eigen::Vector2d right = foot_reference_[1].position.head<2>();
     const Eigen::Vector2d across = left - right;
-    const double share = std::clamp(
-        across.squaredNorm() > 0.0 ? (log_.cop_cmd - right).dot(across) / across.squaredNorm() : 0.5,
-        0.05, 0.95);
+    const double share = std::clamp(across.squaredNorm() > 0.0
+                                        ? (log_.cop_cmd - right).dot(across) / across.squaredNorm()
+                                        : 0.5,
+                                    0.05, 0.95);
     Eigen::Matrix<double, 6, 12> a;
     a.leftCols<6>() = contact_jacobian_.block<6, 6>(0, 0).transpose();
     a.rightCols<6>() = contact_jacobian_.block<6, 6>(6, 0).transpose();
@@ -601,13 +605,12 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     v_t = std::clamp(v_t, config_.pace_min * nominal_speed, config_.pace_max * nominal_speed);
     sigma_ = std::isfinite(patient_time)
                  ? step.swing_path.arcLength(std::min(patient_time, step.swing_path.duration()))
-                                         : std::min(sigma_ + v_t * dt, step.swing_path.length());
+                 : std::min(sigma_ + v_t * dt, step.swing_path.length());
     // TR replays the patient's clock itself; OP needs a strictly positive, saturated v_t.
-    referenceSingleSupport(now, config_.strategy == Strategy::time_rescaling &&
-                                        std::isfinite(patient_time)
-                                    ? raw
-                                    : v_t,
-                           patient_time);
+    referenceSingleSupport(
+        now,
+        config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time) ? raw : v_t,
+        patient_time);
     log_.polygon = placed(step.polygon, sole_origin_, 0.0);
   } else {
     referenceDoubleSupport(now);
@@ -618,11 +621,10 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
 
   // Eq. (4): DCM admittance per axis, then the commanded CoP kept inside the support.
   const Eigen::Vector2d dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
-  Eigen::Vector2d cop_cmd(
-      commandedCop(config_.admittance_x, omega, cop_ref_.x(), dcm_ref_.x(), dcm.x(), dt,
-                   admittance_x_),
-      commandedCop(config_.admittance_y, omega, cop_ref_.y(), dcm_ref_.y(), dcm.y(), dt,
-                   admittance_y_));
+  Eigen::Vector2d cop_cmd(commandedCop(config_.admittance_x, omega, cop_ref_.x(), dcm_ref_.x(),
+                                       dcm.x(), dt, admittance_x_),
+                          commandedCop(config_.admittance_y, omega, cop_ref_.y(), dcm_ref_.y(),
+                                       dcm.y(), dt, admittance_y_));
   if (single) {
     cop_cmd = clampToPolygon(cop_cmd, log_.polygon);
   } else {

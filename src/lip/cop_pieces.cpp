@@ -45,13 +45,14 @@ double unsaturatedCop(const AnchoredExponentialCop& cop, double omega, double t)
 void splitIntoPieces(const AnchoredExponentialCop& cop, double omega, CopPieces& pieces) noexcept {
   const double T = cop.duration;
   const double E = std::exp(-omega * T);
-  // p(y) = A y + B E / y with y = e^{-omega t} in [E, 1];  p = level  <=>  A y^2 - level y + B E = 0.
+  // p(y) = A y + B E / y with y = e^{-omega t} in [E, 1];  p = level  <=>  A y^2 - level y + B E =
+  // 0.
   double crossing[4];
   int n = 0;
   for (const double level : {cop.u_min, cop.u_max}) {
     double roots[2];
-    const int m = quadraticRootsIn(cop.start_coefficient, -level, cop.end_coefficient * E, E,
-                                   1.0, roots);
+    const int m =
+        quadraticRootsIn(cop.start_coefficient, -level, cop.end_coefficient * E, E, 1.0, roots);
     for (int i = 0; i < m; ++i) crossing[n++] = -std::log(roots[i]) / omega;
   }
   detail::insertionSort(crossing, n);
@@ -72,8 +73,8 @@ void splitIntoPieces(const AnchoredExponentialCop& cop, double omega, CopPieces&
   }
 }
 
-double propagateConvergentForward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                  double omega, double t0, double zeta0, double t1) noexcept {
+double propagateConvergentForward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                  double t0, double zeta0, double t1) noexcept {
   const double L = t1 - t0;
   const double decay = std::exp(-omega * L);
   if (regime != CopRegime::free) {
@@ -88,8 +89,8 @@ double propagateConvergentForward(const AnchoredExponentialCop& cop, CopRegime r
   return decay * zeta0 + forced;
 }
 
-double propagateDivergentBackward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                  double omega, double t0, double t1, double xi1) noexcept {
+double propagateDivergentBackward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                  double t0, double t1, double xi1) noexcept {
   const double L = t1 - t0;
   const double decay = std::exp(-omega * L);
   if (regime != CopRegime::free) {
@@ -104,8 +105,8 @@ double propagateDivergentBackward(const AnchoredExponentialCop& cop, CopRegime r
   return decay * xi1 + forced;
 }
 
-double propagateDivergentForward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                 double omega, double t0, double xi0, double t1) noexcept {
+double propagateDivergentForward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                 double t0, double xi0, double t1) noexcept {
   const double L = t1 - t0;
   const double growth = std::exp(omega * L);
   if (regime != CopRegime::free) {

@@ -16,8 +16,7 @@ double naturalFrequency(double com_height, double gravity) noexcept {
 AxisState propagateConstantCop(AxisState start, double cop, double omega,
                                double duration) noexcept {
   const double xi = cop + std::exp(omega * duration) * (divergentComponent(start, omega) - cop);
-  const double zeta =
-      cop + std::exp(-omega * duration) * (convergentComponent(start, omega) - cop);
+  const double zeta = cop + std::exp(-omega * duration) * (convergentComponent(start, omega) - cop);
   return stateFromComponents(xi, zeta, omega);
 }
 

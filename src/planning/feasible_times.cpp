@@ -73,8 +73,8 @@ constexpr double kCornerTolerance = 1e-9;
 /// kBoundaryTolerance; returns the feasible end.
 double bisectBoundary(const FeasibilityPolynomials& p, double omega, double t_feasible,
                       double t_infeasible) noexcept {
-  for (int i = 0; i < kMaxBisectionSteps && std::abs(t_infeasible - t_feasible) > kBoundaryTolerance;
-       ++i) {
+  for (int i = 0;
+       i < kMaxBisectionSteps && std::abs(t_infeasible - t_feasible) > kBoundaryTolerance; ++i) {
     const double mid = 0.5 * (t_feasible + t_infeasible);
     if (p.margin(std::exp(-omega * mid)) >= -kFeasibilitySlack) {
       t_feasible = mid;
@@ -147,9 +147,9 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
   // sequence knot, piece, knot, ...; a run of feasible elements is one interval.
   bool ok = true;
   bool open = false;
-  double run_lower = 0.0;       // [s]
-  double last_feasible = 0.0;   // E of the last feasible element, for bisection
-  double last_time = 0.0;       // T at which the open run currently ends [s]
+  double run_lower = 0.0;      // [s]
+  double last_feasible = 0.0;  // E of the last feasible element, for bisection
+  double last_time = 0.0;      // T at which the open run currently ends [s]
   for (int i = k - 1; i >= 1; --i) {
     const double e_short = knot[i];
     const double e_long = knot[i - 1];
@@ -177,8 +177,8 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
     const bool piece_feasible = feasible_at(mid);
     if (piece_feasible && !open) {
       open = true;
-      run_lower = i == k - 1 ? kMinimumDuration
-                             : bisectBoundary(p, w, time_of(mid), time_of(e_short));
+      run_lower =
+          i == k - 1 ? kMinimumDuration : bisectBoundary(p, w, time_of(mid), time_of(e_short));
     } else if (!piece_feasible && open) {
       ok = appendRun(p, w, run_lower, last_time, out) && ok;
       open = false;
@@ -190,8 +190,8 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
   }
   if (open) {
     // The run reaches the horizon knot (E = knot[0]) if that is feasible.
-    const double end = feasible_at(knot[0]) ? horizon
-                                            : bisectBoundary(p, w, time_of(last_feasible), horizon);
+    const double end =
+        feasible_at(knot[0]) ? horizon : bisectBoundary(p, w, time_of(last_feasible), horizon);
     ok = appendRun(p, w, run_lower, std::min(end, horizon), out) && ok;
   }
   return ok;

@@ -26,11 +26,11 @@ constexpr double kEpsilon = 2.220446049250313e-16;
 /// Everything Newton needs at one multiplier nu = (start, end coefficients).
 struct DualEvaluation {
   lip::CopPieces pieces;
-  double moment1 = 0.0;  ///< omega int e^{-omega t} u dt [m]
-  double moment2 = 0.0;  ///< omega int e^{-omega (T - t)} u dt [m]
+  double moment1 = 0.0;                    ///< omega int e^{-omega t} u dt [m]
+  double moment2 = 0.0;                    ///< omega int e^{-omega (T - t)} u dt [m]
   double j11 = 0.0, j12 = 0.0, j22 = 0.0;  ///< d moments / d nu (free pieces only)
-  double dual = 0.0;     ///< D(nu) = omega int (u^2/2 - u p) dt + nu . m, concave
-  double cost = 0.0;     ///< int u^2 dt [m^2 s]
+  double dual = 0.0;                       ///< D(nu) = omega int (u^2/2 - u p) dt + nu . m, concave
+  double cost = 0.0;                       ///< int u^2 dt [m^2 s]
 };
 
 /// Closed-form integrals of the moments, their Jacobian, the dual and the cost over the pieces
@@ -105,12 +105,11 @@ void finalisePlan(const AxisProblem& problem, AxisPlan& plan) noexcept {
   for (int k = plan.piece_count - 1; k >= 0; --k) {
     PlanPiece& piece = plan.piece[k];
     piece.xi_end = xi;
-    xi = lip::propagateDivergentBackward(plan.anchored, piece.regime, w, piece.t_begin,
-                                         piece.t_end, xi);
+    xi = lip::propagateDivergentBackward(plan.anchored, piece.regime, w, piece.t_begin, piece.t_end,
+                                         xi);
   }
-  plan.terminal_error =
-      std::max(std::abs(xi_forward - lip::divergentComponent(problem.goal, w)),
-               std::abs(zeta - lip::convergentComponent(problem.goal, w)));
+  plan.terminal_error = std::max(std::abs(xi_forward - lip::divergentComponent(problem.goal, w)),
+                                 std::abs(zeta - lip::convergentComponent(problem.goal, w)));
   plan.cop = {plan.anchored.start_coefficient, plan.anchored.end_coefficient * std::exp(-w * T),
               problem.u_min, problem.u_max};
 }
@@ -126,8 +125,8 @@ void copyPieces(const lip::CopPieces& pieces, AxisPlan& plan) noexcept {
 
 /// The unique control on the boundary of TT: u_max then u_min (early switch, on the curve
 /// b = E a / (1 - a)) or u_min then u_max (late switch, on a = E b / (1 - b)).
-void bangBangPlan(const AxisProblem& problem, const FeasibilityPolynomials& p, double E,
-                  bool early, AxisPlan& plan) noexcept {
+void bangBangPlan(const AxisProblem& problem, const FeasibilityPolynomials& p, double E, bool early,
+                  AxisPlan& plan) noexcept {
   const double w = problem.omega;
   const double T = plan.duration;
   const double a = std::clamp(p.a0 + p.a1 * E, 0.0, 1.0 - E);
@@ -158,8 +157,8 @@ void bangBangPlan(const AxisProblem& problem, const FeasibilityPolynomials& p, d
 
 }  // namespace
 
-EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration,
-                                  const AxisPlan* warm, AxisPlan& plan) noexcept {
+EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration, const AxisPlan* warm,
+                                  AxisPlan& plan) noexcept {
   const double w = problem.omega;
   const double T = duration;
   const double E = std::exp(-w * T);
@@ -231,8 +230,8 @@ EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration,
 
   // What double precision can resolve: the moments are sums of O(scale) terms, and the DCM
   // error is the first moment's residual amplified by e^{omega T}.
-  const double scale = std::max({std::abs(problem.u_min), std::abs(problem.u_max),
-                                 std::abs(m.first), std::abs(m.second)});
+  const double scale = std::max(
+      {std::abs(problem.u_min), std::abs(problem.u_max), std::abs(m.first), std::abs(m.second)});
   const double floor = kRoundingFactor * kEpsilon * scale;
   const double tolerance_first = std::max(kTerminalTolerance, floor / E);
   const double tolerance_second = std::max(kTerminalTolerance, floor);
@@ -310,8 +309,8 @@ AxisSample evaluatePlan(const AxisPlan& plan, double t) noexcept {
   int k = 0;
   while (k + 1 < plan.piece_count && t > plan.piece[k].t_end) ++k;
   const PlanPiece& piece = plan.piece[k];
-  const double zeta = lip::propagateConvergentForward(plan.anchored, piece.regime, w,
-                                                      piece.t_begin, piece.zeta_begin, t);
+  const double zeta = lip::propagateConvergentForward(plan.anchored, piece.regime, w, piece.t_begin,
+                                                      piece.zeta_begin, t);
   const double xi =
       lip::propagateDivergentBackward(plan.anchored, piece.regime, w, t, piece.t_end, piece.xi_end);
   const lip::AxisState state = lip::stateFromComponents(xi, zeta, w);
@@ -319,8 +318,12 @@ AxisSample evaluatePlan(const AxisPlan& plan, double t) noexcept {
   sample.velocity = state.velocity;
   sample.dcm = xi;
   switch (piece.regime) {
-    case lip::CopRegime::at_min: sample.cop = plan.anchored.u_min; break;
-    case lip::CopRegime::at_max: sample.cop = plan.anchored.u_max; break;
+    case lip::CopRegime::at_min:
+      sample.cop = plan.anchored.u_min;
+      break;
+    case lip::CopRegime::at_max:
+      sample.cop = plan.anchored.u_max;
+      break;
     case lip::CopRegime::free:
       sample.cop = std::clamp(lip::unsaturatedCop(plan.anchored, w, t), plan.anchored.u_min,
                               plan.anchored.u_max);

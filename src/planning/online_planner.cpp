@@ -10,10 +10,14 @@ namespace exorehab::planning {
 
 const char* toString(PlanStatus status) noexcept {
   switch (status) {
-    case PlanStatus::granted: return "granted";
-    case PlanStatus::overridden: return "overridden";
-    case PlanStatus::infeasible: return "infeasible";
-    case PlanStatus::invalid: return "invalid";
+    case PlanStatus::granted:
+      return "granted";
+    case PlanStatus::overridden:
+      return "overridden";
+    case PlanStatus::infeasible:
+      return "infeasible";
+    case PlanStatus::invalid:
+      return "invalid";
   }
   return "invalid";
 }
@@ -26,7 +30,8 @@ void setMessage(PlanResult& result, const char* format, Args... args) noexcept {
 }
 
 /// Names the first non-finite or out-of-range input, or returns false when all is valid.
-bool findInvalidInput(const PlannerModel& model, const PlanRequest& r, PlanResult& result) noexcept {
+bool findInvalidInput(const PlannerModel& model, const PlanRequest& r,
+                      PlanResult& result) noexcept {
   if (!std::isfinite(model.omega) || !(model.omega > 0.0)) {
     setMessage(result, "omega must be finite and > 0 [rad/s], got %g", model.omega);
     return true;
@@ -43,25 +48,22 @@ bool findInvalidInput(const PlannerModel& model, const PlanRequest& r, PlanResul
   }
   const double x0[4] = {r.start.x.position, r.start.y.position, r.start.x.velocity,
                         r.start.y.velocity};
-  const double xf[4] = {r.goal.x.position, r.goal.y.position, r.goal.x.velocity,
-                        r.goal.y.velocity};
+  const double xf[4] = {r.goal.x.position, r.goal.y.position, r.goal.x.velocity, r.goal.y.velocity};
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(x0[i]) || std::abs(x0[i]) > kMaxMagnitude) {
-      setMessage(result, "x0[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude,
-                 x0[i]);
+      setMessage(result, "x0[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude, x0[i]);
       return true;
     }
     if (!std::isfinite(xf[i]) || std::abs(xf[i]) > kMaxMagnitude) {
-      setMessage(result, "xf[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude,
-                 xf[i]);
+      setMessage(result, "xf[%d] must be finite and within +-%g, got %g", i, kMaxMagnitude, xf[i]);
       return true;
     }
   }
   const double polygon[4] = {r.polygon.x_min, r.polygon.x_max, r.polygon.y_min, r.polygon.y_max};
   for (int i = 0; i < 4; ++i) {
     if (!std::isfinite(polygon[i]) || std::abs(polygon[i]) > kMaxMagnitude) {
-      setMessage(result, "polygon[%d] must be finite and within +-%g m, got %g", i,
-                 kMaxMagnitude, polygon[i]);
+      setMessage(result, "polygon[%d] must be finite and within +-%g m, got %g", i, kMaxMagnitude,
+                 polygon[i]);
       return true;
     }
   }
@@ -92,9 +94,9 @@ void fillBand(const TimeIntervals& feasible, double remaining, VelocityBand& ban
   for (int i = feasible.count - 1; i >= 0 && band.count < VelocityBand::kCapacity; --i) {
     const double lower = feasible.interval[i].lower;
     const double upper = feasible.interval[i].upper;
-    band.range[band.count++] = {remaining / upper,
-                                lower > kMinimumDuration ? remaining / lower
-                                            : std::numeric_limits<double>::infinity()};
+    band.range[band.count++] = {remaining / upper, lower > kMinimumDuration
+                                                       ? remaining / lower
+                                                       : std::numeric_limits<double>::infinity()};
   }
 }
 
@@ -133,10 +135,10 @@ PlanStatus solve(const PlannerModel& model, const PlanRequest& request,
     return result.status;
   }
   const double w = model.omega;
-  const AxisProblem px = axisProblem(w, request.start.x, request.goal.x, request.polygon.x_min,
-                                     request.polygon.x_max);
-  const AxisProblem py = axisProblem(w, request.start.y, request.goal.y, request.polygon.y_min,
-                                     request.polygon.y_max);
+  const AxisProblem px =
+      axisProblem(w, request.start.x, request.goal.x, request.polygon.x_min, request.polygon.x_max);
+  const AxisProblem py =
+      axisProblem(w, request.start.y, request.goal.y, request.polygon.y_min, request.polygon.y_max);
   feasibleTimeSet(px, model.horizon, data.feasible_x);
   feasibleTimeSet(py, model.horizon, data.feasible_y);
   intersect(data.feasible_x, data.feasible_y, result.feasible);
@@ -150,7 +152,8 @@ PlanStatus solve(const PlannerModel& model, const PlanRequest& request,
     return result.status;
   }
   const bool granted = result.feasible.contains(request.target_time);
-  const double T = snapToBoundary(result.feasible, model.horizon, result.feasible.nearest(request.target_time));
+  const double T =
+      snapToBoundary(result.feasible, model.horizon, result.feasible.nearest(request.target_time));
 
   const bool warm = data.has_plan;
   const EnergyStatus sx = minimumEnergyControl(px, T, warm ? &data.plan_x : nullptr, data.plan_x);

@@ -10,10 +10,14 @@ namespace exorehab::sim {
 
 const char* toString(FallReason reason) noexcept {
   switch (reason) {
-    case FallReason::none: return "none";
-    case FallReason::pelvis_low: return "pelvis_low";
-    case FallReason::pelvis_tilted: return "pelvis_tilted";
-    case FallReason::body_on_ground: return "body_on_ground";
+    case FallReason::none:
+      return "none";
+    case FallReason::pelvis_low:
+      return "pelvis_low";
+    case FallReason::pelvis_tilted:
+      return "pelvis_tilted";
+    case FallReason::body_on_ground:
+      return "body_on_ground";
   }
   return "none";
 }
@@ -101,8 +105,8 @@ Eigen::VectorXd Simulator::placedOnGround(const Eigen::VectorXd& q) {
   if (q.size() != m->nq) throw std::invalid_argument("simulator: q must have nq entries");
   Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
   mj_kinematics(m, data_.get());
-  const double lowest = std::min(data_->site_xpos[3 * sole_site_[0] + 2],
-                                 data_->site_xpos[3 * sole_site_[1] + 2]);
+  const double lowest =
+      std::min(data_->site_xpos[3 * sole_site_[0] + 2], data_->site_xpos[3 * sole_site_[1] + 2]);
   Eigen::VectorXd placed = q;
   placed[2] -= lowest;
   return placed;
@@ -122,7 +126,9 @@ void Simulator::setPractitionerTarget(const Eigen::Vector3d& position,
   practitioner_velocity_ = velocity;
 }
 
-double Simulator::time() const noexcept { return data_->time; }
+double Simulator::time() const noexcept {
+  return data_->time;
+}
 
 void Simulator::step() noexcept {
   // The state is always left after mj_step1 (positions, velocities and their sensors current),
@@ -187,9 +193,9 @@ void Simulator::readSensors() noexcept {
   if (noise.imu_orientation > 0.0) {
     const Eigen::Vector3d tilt(gaussian(noise.imu_orientation), gaussian(noise.imu_orientation),
                                gaussian(noise.imu_orientation));
-    orientation = orientation * Eigen::Quaterniond(Eigen::AngleAxisd(tilt.norm(),
-                                                   tilt.norm() > 0 ? tilt.normalized()
-                                                                   : Eigen::Vector3d::UnitZ()));
+    orientation = orientation *
+                  Eigen::Quaterniond(Eigen::AngleAxisd(
+                      tilt.norm(), tilt.norm() > 0 ? tilt.normalized() : Eigen::Vector3d::UnitZ()));
   }
   r.imu_orientation = orientation.normalized();
   for (int i = 0; i < 3; ++i) {

@@ -18,9 +18,12 @@ namespace exorehab::sim {
 
 double PaceProfile::ratioAt(double time_in_step) const noexcept {
   switch (kind) {
-    case Kind::nominal: return 1.0;
-    case Kind::square: return time_in_step < duration ? magnitude : 1.0;
-    case Kind::estimate: return std::numeric_limits<double>::quiet_NaN();
+    case Kind::nominal:
+      return 1.0;
+    case Kind::square:
+      return time_in_step < duration ? magnitude : 1.0;
+    case Kind::estimate:
+      return std::numeric_limits<double>::quiet_NaN();
     case Kind::table: {
       if (table_time.empty()) return 1.0;
       if (time_in_step <= table_time.front()) return table_ratio.front();
@@ -45,8 +48,8 @@ PaceProfile parsePace(const std::string& text) {
     const std::string body = text.substr(7);
     const auto comma = body.find(',');
     if (comma == std::string::npos) {
-      throw std::invalid_argument("--pace square:MAGNITUDE,DURATION_MS: missing ',' in '" +
-                                  text + "'");
+      throw std::invalid_argument("--pace square:MAGNITUDE,DURATION_MS: missing ',' in '" + text +
+                                  "'");
     }
     std::size_t used = 0;
     double magnitude = 0.0, duration_ms = 0.0;

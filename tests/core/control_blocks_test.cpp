@@ -26,8 +26,12 @@ void* operator new(std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -47,8 +51,7 @@ Vector6 randomVector(std::mt19937_64& rng, double lo, double hi) {
 TEST(VirtualGuide, TargetVelocityRecoversKnownVelocityAndZeroesTangentialTorque) {
   std::mt19937_64 rng(1);
   for (int i = 0; i < 1000; ++i) {
-    exorehab::guide::VirtualGuideGains gains{randomVector(rng, 50, 800),
-                                             randomVector(rng, 1, 60)};
+    exorehab::guide::VirtualGuideGains gains{randomVector(rng, 50, 800), randomVector(rng, 1, 60)};
     const Vector6 set_point = randomVector(rng, -1, 1);
     const Vector6 tangent = randomVector(rng, -1, 1).normalized();
     const double v = std::uniform_real_distribution<double>(-2, 2)(rng);
@@ -59,14 +62,15 @@ TEST(VirtualGuide, TargetVelocityRecoversKnownVelocityAndZeroesTangentialTorque)
     const Vector6 q = randomVector(rng, -1, 1);
     const Vector6 qd = randomVector(rng, -3, 3);
     const double vt = exorehab::guide::targetVelocity(gains, set_point, tangent, q, qd);
-    const Vector6 tau =
-        exorehab::guide::virtualGuideTorque(gains, set_point, tangent, vt, q, qd);
+    const Vector6 tau = exorehab::guide::virtualGuideTorque(gains, set_point, tangent, vt, q, qd);
     EXPECT_NEAR(tangent.dot(tau), 0.0, 1e-9 * (1.0 + tau.norm()));
     // Eq. (1) term by term.
     const Vector6 expected = gains.stiffness.cwiseProduct(set_point - q) +
                              gains.damping.cwiseProduct(tangent * 0.3 - qd);
-    EXPECT_LT((exorehab::guide::virtualGuideTorque(gains, set_point, tangent, 0.3, q, qd) -
-               expected).norm(), 1e-12);
+    EXPECT_LT(
+        (exorehab::guide::virtualGuideTorque(gains, set_point, tangent, 0.3, q, qd) - expected)
+            .norm(),
+        1e-12);
   }
 }
 

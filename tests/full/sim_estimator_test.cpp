@@ -34,7 +34,8 @@ Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
     mj_contactForce(m, d, c, wrench);
     // Contact frame: first row of frame is the normal; world normal force is along z.
     const double normal_world = wrench[0] * d->contact[c].frame[2];
-    weighted += std::abs(normal_world) * Eigen::Vector2d(d->contact[c].pos[0], d->contact[c].pos[1]);
+    weighted +=
+        std::abs(normal_world) * Eigen::Vector2d(d->contact[c].pos[0], d->contact[c].pos[1]);
     total += std::abs(normal_world);
   }
   mj_deleteData(d);

@@ -28,10 +28,18 @@ void* operator new[](std::size_t size) {
   if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
 
 namespace {
 
@@ -40,9 +48,9 @@ using namespace exorehab;
 struct Loop {
   model::ModelParameters parameters;
   model::MujocoRobotModel belief{parameters};
-  gait::NominalGait nominal = gait::NominalGait::build(
-      gait::GaitParameters{}, belief, model::standingConfiguration(parameters),
-      gait::jointLimits(belief));
+  gait::NominalGait nominal =
+      gait::NominalGait::build(gait::GaitParameters{}, belief,
+                               model::standingConfiguration(parameters), gait::jointLimits(belief));
   control::WalkReference reference = sim::makeWalkReference(nominal);
   Eigen::VectorXd start = nominal.configurations().col(0);
   sim::Simulator simulator{parameters, sim::SimulatorConfig{}};
@@ -68,8 +76,8 @@ struct Loop {
 // Through the initial double support, the first take-off and single support (planner solves
 // every tick), the tick allocates nothing, for both strategies.
 TEST(WalkController, TickAllocatesNothing) {
-  for (const auto strategy : {control::Strategy::online_planning,
-                              control::Strategy::time_rescaling}) {
+  for (const auto strategy :
+       {control::Strategy::online_planning, control::Strategy::time_rescaling}) {
     Loop loop(strategy);
     loop.run(200);  // warm-up inside the first double support
     allocations = 0;

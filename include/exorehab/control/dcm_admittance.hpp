@@ -24,8 +24,8 @@ struct AdmittanceGains {
 
 /// Memory of one axis: the leaky integral and the last DCM error, for the derivative.
 struct AdmittanceState {
-  double integral = 0.0;       ///< int (xi* - xi) dt, leaky and saturated [m s]
-  double previous_error = 0.0; ///< xi* - xi at the previous tick [m]
+  double integral = 0.0;        ///< int (xi* - xi) dt, leaky and saturated [m s]
+  double previous_error = 0.0;  ///< xi* - xi at the previous tick [m]
   bool has_previous = false;
 };
 

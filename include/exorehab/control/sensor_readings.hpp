@@ -30,14 +30,14 @@ struct SoleWrench {
 
 /// One tick of sensor readings, in the model's joint order (left leg first).
 struct SensorReadings {
-  double time = 0.0;  ///< [s]
+  double time = 0.0;                                                                   ///< [s]
   Eigen::Matrix<double, 12, 1> joint_position = Eigen::Matrix<double, 12, 1>::Zero();  ///< [rad]
   Eigen::Matrix<double, 12, 1> joint_velocity = Eigen::Matrix<double, 12, 1>::Zero();  ///< [rad/s]
   /// Orientation of the IMU (rigid on the pelvis, axes aligned with it) in the world.
   Eigen::Quaterniond imu_orientation = Eigen::Quaterniond::Identity();
   Eigen::Vector3d imu_angular_velocity = Eigen::Vector3d::Zero();     ///< IMU frame [rad/s]
   Eigen::Vector3d imu_linear_acceleration = Eigen::Vector3d::Zero();  ///< specific force [m/s^2]
-  std::array<SoleWrench, 2> sole{};  ///< indexed by Side
+  std::array<SoleWrench, 2> sole{};                                   ///< indexed by Side
 };
 
 }  // namespace exorehab::control

@@ -20,8 +20,8 @@ using TaskMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskVariables>;
 using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>;
 using VariableVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskVariables, 1>;
-using ProjectorMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0,
-                                      kMaxTaskVariables, kMaxTaskVariables>;
+using ProjectorMatrix =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskVariables, kMaxTaskVariables>;
 
 /// One level: minimise || A x - b ||^2 without disturbing the levels above.
 struct TaskLevel {

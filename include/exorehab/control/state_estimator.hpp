@@ -27,7 +27,8 @@ EstimatorModel makeEstimatorModel(RobotModel& model, const Eigen::VectorXd& q);
 /// What the estimator believes, refreshed every tick.
 struct EstimatedState {
   Eigen::VectorXd q;  ///< 19: pelvis position [m], quaternion, joints [rad]
-  Eigen::VectorXd v;  ///< 18: pelvis linear velocity (world) [m/s], angular (pelvis) [rad/s], joints
+  Eigen::VectorXd
+      v;  ///< 18: pelvis linear velocity (world) [m/s], angular (pelvis) [rad/s], joints
   Eigen::Vector3d com = Eigen::Vector3d::Zero();           ///< [m]
   Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();  ///< measured CoP in the world, ground plane [m]
@@ -41,9 +42,9 @@ struct EstimatedState {
 /// Working memory of the estimator, sized once.
 struct EstimatorData {
   EstimatedState state;
-  Eigen::VectorXd q_local;   ///< q with the pelvis at the origin
-  Eigen::MatrixXd jacobian;  ///< 6 x nv
-  Eigen::MatrixXd com_jacobian;  ///< 3 x nv
+  Eigen::VectorXd q_local;                           ///< q with the pelvis at the origin
+  Eigen::MatrixXd jacobian;                          ///< 6 x nv
+  Eigen::MatrixXd com_jacobian;                      ///< 3 x nv
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world position of the support sole [m]
   Side anchor_side = Side::left;
 };

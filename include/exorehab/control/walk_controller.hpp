@@ -9,8 +9,8 @@
 #include "exorehab/control/robot_model.hpp"
 #include "exorehab/control/sensor_readings.hpp"
 #include "exorehab/control/stack_of_tasks.hpp"
-#include "exorehab/control/support_hull.hpp"
 #include "exorehab/control/state_estimator.hpp"
+#include "exorehab/control/support_hull.hpp"
 #include "exorehab/control/walk_reference.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 #include "exorehab/planning/online_planner.hpp"
@@ -44,21 +44,21 @@ struct TaskGains {
 struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
-  double period = 0.001;                  ///< control period [s]
-  guide::VirtualGuideGains guide;         ///< eq. (1) on the swing leg
+  double period = 0.001;                                     ///< control period [s]
+  guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
   Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
   Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
   AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
   TaskGains tasks;
-  double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
-  double pace_max = 3.0;   ///< [-]
-  double polygon_margin = 0.01;  ///< shrink of the sole for the planner and u_d [m]
-  double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
-  double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
-  double max_step_extension = 4.0; ///< SS ends at the latest after this x nominal duration [-]
-  bool feedforward = true;  ///< add floating-base inverse dynamics of the targets to the PD
-  double planner_horizon = 5.0;    ///< T_max [s]
-  double tr_filter_time = 0.02;    ///< TR: low-pass time constant of tau'' [s]
+  double pace_min = 0.25;           ///< saturation of v_t, fraction of the step's nominal speed [-]
+  double pace_max = 3.0;            ///< [-]
+  double polygon_margin = 0.01;     ///< shrink of the sole for the planner and u_d [m]
+  double touch_down_force = 60.0;   ///< sole force that counts as touch-down [N]
+  double touch_down_wait = 0.03;    ///< SS ends this long after sigma* = L_max without it [s]
+  double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
+  bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
+  double planner_horizon = 5.0;     ///< T_max [s]
+  double tr_filter_time = 0.02;     ///< TR: low-pass time constant of tau'' [s]
 };
 
 /// Status of one tick.
@@ -74,22 +74,22 @@ struct TickLog {
   PhaseKind phase = PhaseKind::double_support;
   Side support = Side::left;
   int step = -1;
-  double sigma = 0.0;           ///< the patient's progress, int v_t [rad]
-  double sigma_ref = 0.0;       ///< sigma* [rad]
-  double target_velocity = 0.0; ///< v_t [rad/s]
-  double granted_velocity = 0.0;  ///< sigma*' [rad/s]
-  double target_time = 0.0;     ///< T_t [s]
-  double planned_time = 0.0;    ///< T_opt [s]
+  double sigma = 0.0;                     ///< the patient's progress, int v_t [rad]
+  double sigma_ref = 0.0;                 ///< sigma* [rad]
+  double target_velocity = 0.0;           ///< v_t [rad/s]
+  double granted_velocity = 0.0;          ///< sigma*' [rad/s]
+  double target_time = 0.0;               ///< T_t [s]
+  double planned_time = 0.0;              ///< T_opt [s]
   double band_min = 0.0, band_max = 0.0;  ///< feasible-velocity band [rad/s] (first range)
   Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
   Eigen::Vector3d com_target = Eigen::Vector3d::Zero();  ///< CoM of the integrated targets [m]
-  double joint_error = 0.0;  ///< largest |q* - q| over the joints [rad]
-  Eigen::Vector2d cop = Eigen::Vector2d::Zero();      ///< measured [m]
-  Eigen::Vector2d cop_cmd = Eigen::Vector2d::Zero();  ///< u_d [m]
-  Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();  ///< u* [m]
-  planning::SupportPolygon polygon;                   ///< world frame [m]
+  double joint_error = 0.0;                              ///< largest |q* - q| over the joints [rad]
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();         ///< measured [m]
+  Eigen::Vector2d cop_cmd = Eigen::Vector2d::Zero();     ///< u_d [m]
+  Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();     ///< u* [m]
+  planning::SupportPolygon polygon;                      ///< world frame [m]
   planning::PlanStatus planner_status = planning::PlanStatus::invalid;
   double solve_us = 0.0;  ///< planner solve time [us] (filled by the caller's clock)
   TickStatus status = TickStatus::ok;
@@ -145,8 +145,8 @@ class WalkController {
 
   Eigen::VectorXd q_target_, v_target_, acceleration_;
   Eigen::MatrixXd jacobian_, com_jacobian_;
-  Eigen::MatrixXd mass_;              ///< nv x nv
-  Eigen::VectorXd effects_, generalized_;  ///< nv
+  Eigen::MatrixXd mass_;                                        ///< nv x nv
+  Eigen::VectorXd effects_, generalized_;                       ///< nv
   Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian_;  ///< rows of the feet on ground
   int contact_count_ = 0;
   Vector12 feedforward_ = Vector12::Zero();  ///< inverse-dynamics torques [N m]
@@ -155,16 +155,16 @@ class WalkController {
   Vector12 posture_ = Vector12::Zero();
 
   int phase_index_ = 0;
-  double phase_start_ = 0.0;      ///< actual start of the current phase [s]
-  double phase_duration_ = 0.0;   ///< planned duration of the current phase [s]
-  double path_done_at_ = -1.0;    ///< when sigma* reached L_max in this step [s]
-  double nominal_offset_ = 0.0;   ///< nominal time - actual time [s]
+  double phase_start_ = 0.0;     ///< actual start of the current phase [s]
+  double phase_duration_ = 0.0;  ///< planned duration of the current phase [s]
+  double path_done_at_ = -1.0;   ///< when sigma* reached L_max in this step [s]
+  double nominal_offset_ = 0.0;  ///< nominal time - actual time [s]
   bool finished_ = false;
   int steps_completed_ = 0;
   double sigma_ = 0.0, sigma_ref_ = 0.0, sigma_rate_ = 0.0;
   double previous_step_mean_rate_ratio_ = 1.0;  ///< mean pace of the previous step / nominal
   Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
-  double plan_age_ = 0.0;     ///< time since the stored plan was solved [s]
+  double plan_age_ = 0.0;  ///< time since the stored plan was solved [s]
   double ds_plan_age_ = 0.0;
   // Double support: a rectangle inscribed in the hull of both soles, in a frame whose x axis
   // runs from the sole being left to the sole taking the weight (the LIP is isotropic, so the

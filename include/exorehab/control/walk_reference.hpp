@@ -27,30 +27,30 @@ struct ReferencePhase {
 /// One single-support phase, as the planner and the guide see it.
 struct ReferenceStep {
   Side support = Side::left;
-  double take_off = 0.0;    ///< nominal [s]
-  double touch_down = 0.0;  ///< nominal [s]
+  double take_off = 0.0;                                   ///< nominal [s]
+  double touch_down = 0.0;                                 ///< nominal [s]
   Eigen::Vector3d support_sole = Eigen::Vector3d::Zero();  ///< planned sole frame, world [m]
-  guide::ArcLengthPath swing_path;  ///< P(sigma), T(sigma), s, s^-1 of the swing leg
-  lip::PlanarState start;           ///< x_0 at take-off, support-sole frame
-  lip::PlanarState goal;            ///< x_f at touch-down, support-sole frame
-  planning::SupportPolygon polygon; ///< the support sole in its frame [m]
+  guide::ArcLengthPath swing_path;   ///< P(sigma), T(sigma), s, s^-1 of the swing leg
+  lip::PlanarState start;            ///< x_0 at take-off, support-sole frame
+  lip::PlanarState goal;             ///< x_f at touch-down, support-sole frame
+  planning::SupportPolygon polygon;  ///< the support sole in its frame [m]
 };
 
 /// The nominal gait sampled at a fixed period, plus its phases and steps.
 struct WalkReference {
-  double period = 0.001;    ///< sample period [s]
-  double com_height = 0.9;  ///< c_z [m]
-  double omega = 3.3;       ///< sqrt(g / c_z) [rad/s]
-  Eigen::Matrix<double, 12, Eigen::Dynamic> joints;             ///< T(t) [rad]
-  Eigen::Matrix<double, 12, Eigen::Dynamic> joint_velocities;   ///< T'(t) [rad/s]
-  Eigen::Matrix<double, 2, Eigen::Dynamic> com;                 ///< planned CoM xy [m]
-  Eigen::Matrix<double, 2, Eigen::Dynamic> com_velocity;        ///< [m/s]
-  Eigen::Matrix<double, 2, Eigen::Dynamic> cop;                 ///< planned CoP [m]
-  Eigen::Matrix<double, 3, Eigen::Dynamic> pelvis;              ///< pelvis position [m]
+  double period = 0.001;                                       ///< sample period [s]
+  double com_height = 0.9;                                     ///< c_z [m]
+  double omega = 3.3;                                          ///< sqrt(g / c_z) [rad/s]
+  Eigen::Matrix<double, 12, Eigen::Dynamic> joints;            ///< T(t) [rad]
+  Eigen::Matrix<double, 12, Eigen::Dynamic> joint_velocities;  ///< T'(t) [rad/s]
+  Eigen::Matrix<double, 2, Eigen::Dynamic> com;                ///< planned CoM xy [m]
+  Eigen::Matrix<double, 2, Eigen::Dynamic> com_velocity;       ///< [m/s]
+  Eigen::Matrix<double, 2, Eigen::Dynamic> cop;                ///< planned CoP [m]
+  Eigen::Matrix<double, 3, Eigen::Dynamic> pelvis;             ///< pelvis position [m]
   std::vector<ReferencePhase> phases;
   std::vector<ReferenceStep> steps;
   std::array<Eigen::Vector3d, 2> final_soles{};  ///< where the feet end [m]
-  planning::SupportPolygon sole_polygon;        ///< one sole in its own frame [m]
+  planning::SupportPolygon sole_polygon;         ///< one sole in its own frame [m]
 
   double duration() const noexcept { return period * static_cast<double>(joints.cols() - 1); }
   /// Index of the sample at or before t (clamped) and the interpolation weight. O(1).

@@ -44,9 +44,9 @@ struct ComParameters {
   /// ankle (the sole reaches 0.057 m behind it) so that the CoM does too: a CoM far ahead of
   /// the support ankle, with a flat sole and a level pelvis, exceeds the ankle's dorsiflexion.
   double heel_x = -0.04;
-  double toe_x = 0.06;    ///< CoP at touch-down of the swing foot, support-sole frame [m]
+  double toe_x = 0.06;            ///< CoP at touch-down of the swing foot, support-sole frame [m]
   double last_step_toe_x = 0.06;  ///< CoP at the last touch-down, support-sole frame [m]
-  double inward_y = 0.0;  ///< CoP offset toward the other foot in single support [m]
+  double inward_y = 0.0;          ///< CoP offset toward the other foot in single support [m]
 };
 
 /// The swing foot's motion: sole parallel to the ground, at rest at take-off and touch-down.

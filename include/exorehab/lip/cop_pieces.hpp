@@ -7,7 +7,8 @@
 namespace exorehab::lip {
 
 /// A CoP profile anchored at both ends of [0, T]:
-///   u(t) = clip(start_coefficient e^{-omega t} + end_coefficient e^{-omega (T - t)}, u_min, u_max).
+///   u(t) = clip(start_coefficient e^{-omega t} + end_coefficient e^{-omega (T - t)}, u_min,
+///   u_max).
 /// Anchoring the growing exponential at t = T keeps both basis functions in (0, 1] on [0, T],
 /// which is what makes long horizons well conditioned. It equals clip(a e^{-wt} + b e^{wt})
 /// with a = start_coefficient, b = end_coefficient e^{-omega T}.
@@ -40,17 +41,17 @@ void splitIntoPieces(const AnchoredExponentialCop& cop, double omega, CopPieces&
 
 /// Convergent component zeta = c - c'/omega at t1 from its value at t0, across a part
 /// [t0, t1] of one piece (zeta' = -omega (zeta - u): stable forward in time).
-double propagateConvergentForward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                  double omega, double t0, double zeta0, double t1) noexcept;
+double propagateConvergentForward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                  double t0, double zeta0, double t1) noexcept;
 
 /// DCM xi = c + c'/omega at t0 from its value at t1 across [t0, t1] of one piece
 /// (xi' = omega (xi - u): stable backward in time).
-double propagateDivergentBackward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                  double omega, double t0, double t1, double xi1) noexcept;
+double propagateDivergentBackward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                  double t0, double t1, double xi1) noexcept;
 
 /// DCM at t1 from its value at t0 (forward: errors grow as e^{omega (t1 - t0)}; used to report
 /// what open-loop playback of a plan would do).
-double propagateDivergentForward(const AnchoredExponentialCop& cop, CopRegime regime,
-                                 double omega, double t0, double xi0, double t1) noexcept;
+double propagateDivergentForward(const AnchoredExponentialCop& cop, CopRegime regime, double omega,
+                                 double t0, double xi0, double t1) noexcept;
 
 }  // namespace exorehab::lip

@@ -44,8 +44,7 @@ constexpr AxisState stateFromComponents(double xi, double zeta, double omega) no
 /// Exact propagation of eq. (3) over `duration` [s] under a constant CoP `cop` [m]:
 ///   xi(t) = u + e^{omega t} (xi0 - u),  zeta(t) = u + e^{-omega t} (zeta0 - u).
 /// Cost: two exponentials.
-AxisState propagateConstantCop(AxisState start, double cop, double omega,
-                               double duration) noexcept;
+AxisState propagateConstantCop(AxisState start, double cop, double omega, double duration) noexcept;
 
 /// A CoP profile u(t) = clip(a e^{-omega t} + b e^{omega t}, u_min, u_max) on [0, duration]:
 /// the shape of every minimum-energy control of Problem 1 (SYSTEM.md section 6).

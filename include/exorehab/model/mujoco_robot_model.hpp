@@ -87,7 +87,7 @@ class MujocoRobotModel final : public control::RobotModel {
   double total_mass_ = 0.0;
   Eigen::VectorXd velocity_;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
-  mutable RowMajorMatrix com_jacobian_;      ///< 3 x nv, computed on demand after updateKinematics
+  mutable RowMajorMatrix com_jacobian_;  ///< 3 x nv, computed on demand after updateKinematics
   mutable bool com_jacobian_valid_ = false;
   RowMajorMatrix mass_matrix_;               ///< nv x nv
   Eigen::VectorXd nonlinear_effects_;        ///< nv: Coriolis, centrifugal, gravity

@@ -8,11 +8,11 @@ namespace exorehab::planning {
 /// Data of Problem 1 (SYSTEM.md section 6) restricted to one axis: drive eq. (3) from `start`
 /// to `goal` with u(t) in [u_min, u_max]. Coordinates in the support-sole frame.
 struct AxisProblem {
-  double omega = 0.0;       ///< LIP natural frequency [rad/s]
-  lip::AxisState start;     ///< x_0 = (c, c') [m, m/s]
-  lip::AxisState goal;      ///< x_f = (c, c') [m, m/s]
-  double u_min = 0.0;       ///< lower CoP bound [m]
-  double u_max = 0.0;       ///< upper CoP bound [m]
+  double omega = 0.0;    ///< LIP natural frequency [rad/s]
+  lip::AxisState start;  ///< x_0 = (c, c') [m, m/s]
+  lip::AxisState goal;   ///< x_f = (c, c') [m, m/s]
+  double u_min = 0.0;    ///< lower CoP bound [m]
+  double u_max = 0.0;    ///< upper CoP bound [m]
 };
 
 /// Moments of the control that the boundary conditions fix, for a duration T [s]:

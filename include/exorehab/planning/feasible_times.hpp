@@ -33,10 +33,10 @@ inline constexpr double kBoundaryTolerance = 1e-9;
 /// and each piece between them tested once; the roots themselves are tested too, so a run may
 /// be a single instant [T, T] when it is a corner of the reachable set (u held at one bound for
 /// all the remaining time, as on the tail of a bang-bang plan); other isolated instants
-/// (tangencies from outside) are dropped. A boundary that the closed form does not bracket (margin below -kFeasibilitySlack
-/// at the root) is refined by bisection to kBoundaryTolerance. Returns false when the capacity
-/// of `out` is exceeded.
-/// No allocation. Cost: at most 8 square roots and logarithms, one margin test per piece, 2 per boundary.
+/// (tangencies from outside) are dropped. A boundary that the closed form does not bracket (margin
+/// below -kFeasibilitySlack at the root) is refined by bisection to kBoundaryTolerance. Returns
+/// false when the capacity of `out` is exceeded. No allocation. Cost: at most 8 square roots and
+/// logarithms, one margin test per piece, 2 per boundary.
 bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& out) noexcept;
 
 }  // namespace exorehab::planning

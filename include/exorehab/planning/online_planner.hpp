@@ -50,10 +50,10 @@ struct PlannerModel {
 
 /// One query: from the current LIP state to the nominal end-of-step state.
 struct PlanRequest {
-  lip::PlanarState start;   ///< x_0 [m, m/s], support-sole frame
-  lip::PlanarState goal;    ///< x_f [m, m/s], support-sole frame
-  SupportPolygon polygon;   ///< U [m]
-  double target_time = 0.0; ///< T_t = (L_max - sigma) / v_t [s], strictly positive
+  lip::PlanarState start;    ///< x_0 [m, m/s], support-sole frame
+  lip::PlanarState goal;     ///< x_f [m, m/s], support-sole frame
+  SupportPolygon polygon;    ///< U [m]
+  double target_time = 0.0;  ///< T_t = (L_max - sigma) / v_t [s], strictly positive
   /// L_max - sigma [rad] for the feasible-velocity band; <= 0 leaves the band empty.
   double remaining_path = 0.0;
 };
@@ -72,12 +72,12 @@ struct VelocityBand {
 /// The answer of one solve.
 struct PlanResult {
   PlanStatus status = PlanStatus::invalid;
-  double time = 0.0;            ///< T_opt [s] (0 unless granted or overridden)
-  double cost = 0.0;            ///< int_0^T_opt (u_x^2 + u_y^2) dt [m^2 s]
-  double terminal_error = 0.0;  ///< largest |x(T_opt) - x_f| over both axes [m]
-  int newton_iterations = 0;    ///< of both axes together
-  TimeIntervals feasible;       ///< TT = TT_x ∩ TT_y on (0, horizon] [s]
-  VelocityBand band;            ///< v = (L_max - sigma) / T over TT [rad/s]
+  double time = 0.0;                ///< T_opt [s] (0 unless granted or overridden)
+  double cost = 0.0;                ///< int_0^T_opt (u_x^2 + u_y^2) dt [m^2 s]
+  double terminal_error = 0.0;      ///< largest |x(T_opt) - x_f| over both axes [m]
+  int newton_iterations = 0;        ///< of both axes together
+  TimeIntervals feasible;           ///< TT = TT_x ∩ TT_y on (0, horizon] [s]
+  VelocityBand band;                ///< v = (L_max - sigma) / T over TT [rad/s]
   std::array<char, 160> message{};  ///< empty when granted; says what is wrong otherwise
 };
 
@@ -98,7 +98,8 @@ struct PlanSample {
 };
 
 /// Problem 1 of SYSTEM.md section 6:
-///   T_opt = argmin_{T in TT(x0, xf)} |T - T_t|,  u_opt = argmin_{u in Omega(x0, xf, T_opt)} int u^2,
+///   T_opt = argmin_{T in TT(x0, xf)} |T - T_t|,  u_opt = argmin_{u in Omega(x0, xf, T_opt)} int
+///   u^2,
 /// with TT = TT_x ∩ TT_y found in closed form per axis and u_opt per axis by Newton.
 /// Invalid input gives PlanStatus::invalid with a message naming the field; an empty TT gives
 /// PlanStatus::infeasible and leaves the previous plan in `data` untouched.

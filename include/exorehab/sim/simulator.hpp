@@ -16,13 +16,13 @@ namespace exorehab::sim {
 /// Standard deviations of the seeded Gaussian noise added to the sensors (MuJoCo's own sensor
 /// noise is not used, so that runs are reproducible from `seed`).
 struct SensorNoise {
-  double joint_position = 0.0;        ///< [rad]
-  double joint_velocity = 0.0;        ///< [rad/s]
-  double imu_orientation = 0.0;       ///< small-angle rotation noise [rad]
-  double imu_angular_velocity = 0.0;  ///< [rad/s]
+  double joint_position = 0.0;           ///< [rad]
+  double joint_velocity = 0.0;           ///< [rad/s]
+  double imu_orientation = 0.0;          ///< small-angle rotation noise [rad]
+  double imu_angular_velocity = 0.0;     ///< [rad/s]
   double imu_linear_acceleration = 0.0;  ///< [m/s^2]
-  double force = 0.0;                 ///< [N]
-  double torque = 0.0;                ///< [N m]
+  double force = 0.0;                    ///< [N]
+  double torque = 0.0;                   ///< [N m]
   std::uint64_t seed = 1;
 };
 
@@ -37,8 +37,8 @@ struct PractitionerHelp {
 
 /// A push: a constant horizontal force on the pelvis over a short time (an impulse).
 struct Push {
-  double start_time = 0.0;                        ///< [s]
-  double duration = 0.1;                          ///< [s]
+  double start_time = 0.0;                          ///< [s]
+  double duration = 0.1;                            ///< [s]
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< world frame [N]
 };
 
@@ -65,13 +65,13 @@ const char* toString(FallReason reason) noexcept;
 
 /// Ground truth, for logs and tests only: never fed to the controller.
 struct TruthState {
-  double time = 0.0;                                   ///< [s]
-  Eigen::VectorXd q;                                   ///< 19 [m, -, rad]
-  Eigen::VectorXd v;                                   ///< 18 [m/s, rad/s]
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();       ///< whole-body CoM [m]
-  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
-  std::array<Eigen::Vector3d, 2> sole_position{};      ///< sole frames [m]
-  std::array<bool, 2> sole_contact{};                  ///< sole touching the floor
+  double time = 0.0;                                             ///< [s]
+  Eigen::VectorXd q;                                             ///< 19 [m, -, rad]
+  Eigen::VectorXd v;                                             ///< 18 [m/s, rad/s]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();                 ///< whole-body CoM [m]
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();        ///< [m/s]
+  std::array<Eigen::Vector3d, 2> sole_position{};                ///< sole frames [m]
+  std::array<bool, 2> sole_contact{};                            ///< sole touching the floor
   Eigen::Vector3d practitioner_force = Eigen::Vector3d::Zero();  ///< applied this tick [N]
 };
 

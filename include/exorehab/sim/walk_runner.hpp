@@ -21,8 +21,8 @@ struct PaceProfile {
     estimate,  ///< eq. (2) on the measured swing leg (a patient must then drive it)
   };
   Kind kind = Kind::nominal;
-  double magnitude = 1.0;  ///< [-]
-  double duration = 0.0;   ///< [s]
+  double magnitude = 1.0;           ///< [-]
+  double duration = 0.0;            ///< [s]
   std::vector<double> table_time;   ///< [s], increasing
   std::vector<double> table_ratio;  ///< [-], > 0
 
@@ -51,19 +51,19 @@ struct WalkSetup {
 /// One row of the tick log.
 struct TickRow {
   control::TickLog log;
-  double tick_us = 0.0;   ///< whole controller tick [us]
+  double tick_us = 0.0;  ///< whole controller tick [us]
   bool fallen = false;
-  double help_force = 0.0;  ///< practitioner's horizontal force [N]
-  std::array<Eigen::Vector3d, 2> sole_truth{};  ///< simulator's sole frames [m]
-  std::array<bool, 2> contact_truth{};          ///< simulator's sole contacts
+  double help_force = 0.0;                              ///< practitioner's horizontal force [N]
+  std::array<Eigen::Vector3d, 2> sole_truth{};          ///< simulator's sole frames [m]
+  std::array<bool, 2> contact_truth{};                  ///< simulator's sole contacts
   Eigen::Vector3d com_truth = Eigen::Vector3d::Zero();  ///< [m]
 };
 
 /// What a walk produced.
 struct WalkResult {
-  bool completed = false;        ///< all steps done and standing still at the end
+  bool completed = false;  ///< all steps done and standing still at the end
   FallReason fall = FallReason::none;
-  double fall_time = 0.0;        ///< [s]
+  double fall_time = 0.0;  ///< [s]
   int steps_completed = 0;
   int steps_planned = 0;
   std::vector<double> single_support_durations;  ///< [s]
@@ -71,8 +71,8 @@ struct WalkResult {
   double max_reference_cop_outside = 0.0;        ///< largest distance of u* outside U [m]
   double max_help_force = 0.0;                   ///< [N]
   double tick_min_us = 0.0, tick_mean_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
-  double simulated_time = 0.0;   ///< [s]
-  double wall_time = 0.0;        ///< [s]
+  double simulated_time = 0.0;  ///< [s]
+  double wall_time = 0.0;       ///< [s]
   std::vector<TickRow> rows;
 };
 
