@@ -78,8 +78,9 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
       -(data.jacobian.topRows<3>().rightCols(s.v.size() - 3) * s.v.tail(s.v.size() - 3));
   s.q = q;
   s.q.head<3>() = base_position;
-  model.updateKinematics(s.q);
-  s.com = model.centerOfMass();
+  // A translation of the base moves every point by the same amount and changes no Jacobian:
+  // the kinematics at the origin serve, shifted, for the estimated base position.
+  s.com = model.centerOfMass() + base_position;
   model.centerOfMassJacobian(data.com_jacobian);
   s.com_velocity.noalias() = data.com_jacobian * s.v;
   // Centre of pressure.
@@ -87,6 +88,7 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
   for (int side = 0; side < 2; ++side) {
     s.sole[side] = model.framePlacement(estimator.sole_frame[side]);
+    s.sole[side].position += base_position;
     const SoleWrench& w = sensors.sole[side];
     const double fz = w.force.z();
     s.normal_force[side] = fz;

@@ -64,7 +64,7 @@ void reanchor(const EstimatorModel& estimator, EstimatorData& data, Side side) n
 /// c' = J_com v from the model; each sole's CoP from its wrench,
 ///   p_x = (-tau_y - h f_x) / f_z,  p_y = (tau_x - h f_y) / f_z  (h: sensor height),
 /// mapped to the world and averaged by normal force. A non-finite reading leaves the previous
-/// estimate in place with valid = false. No allocation. Cost: two model updates.
+/// estimate in place with valid = false. No allocation. Cost: one position-level model update.
 bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
               EstimatorData& data) noexcept;
 
