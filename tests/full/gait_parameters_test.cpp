@@ -1,6 +1,9 @@
 // Gait configuration: the shipped YAML file, and every kind of bad value rejected by name.
 #include <gtest/gtest.h>
 
+#include <cctype>
+#include <string>
+
 #include <stdexcept>
 #include <string>
 
@@ -92,7 +95,15 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"sole: {x_max: -0.1}", "sole.x_max"},
                       BadCase{"ik: {max_iterations: 0}", "ik.max_iterations"},
                       BadCase{"swing: [1, 2]", "swing"},
-                      BadCase{"unknown_section: {a: 1}", "unknown_section.a"}));
+                      BadCase{"unknown_section: {a: 1}", "unknown_section.a"}),
+    // Test names from the case index and its key (ctest shows them instead of a byte dump).
+    [](const ::testing::TestParamInfo<BadCase>& param_info) {
+      std::string name = std::to_string(param_info.index) + "_" + param_info.param.key;
+      for (char& c : name) {
+        if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+      }
+      return name;
+    });
 
 TEST(GaitParameters, RejectsMalformedYamlAndMissingFile) {
   EXPECT_FALSE(rejection("footsteps: {steps: [").empty());
