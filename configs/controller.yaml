@@ -20,7 +20,7 @@ support_stiffness: 20000  # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
 support_damping: 400      # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
 
 admittance_x:             # DCM admittance (4), forward axis
-  kp: 2.0                 # proportional gain [1/s]
+  kp: 4.0                 # proportional gain [1/s]: 4 walked 11 of 12 OP variants, 2 walked 8
   ki: 10.0                # integral gain [1/s^2]
   kd: 0.0                 # derivative gain [s]; with `published`, kd < 1/omega is required
   integral_leak: 1.0      # leak rate of the integral of (xi* - xi) [1/s]
@@ -28,7 +28,7 @@ admittance_x:             # DCM admittance (4), forward axis
   convention: hrp4        # sign of the derivative term: hrp4 (- kd, Caron et al. 2019) |
                           # published (+ kd, as eq. (4) is written)
 admittance_y:             # DCM admittance (4), lateral axis
-  kp: 2.0                 # [1/s]
+  kp: 4.0                 # [1/s]
   ki: 10.0                # [1/s^2]
   kd: 0.0                 # [s]
   integral_leak: 1.0      # [1/s]

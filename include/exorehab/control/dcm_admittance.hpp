@@ -14,7 +14,7 @@ enum class DerivativeConvention {
 
 /// Gains of one horizontal axis (diagonal kp, ki, kd of eq. (4)) and its integrator.
 struct AdmittanceGains {
-  double kp = 2.0;               ///< proportional gain [1/s]
+  double kp = 4.0;               ///< proportional gain [1/s]
   double ki = 10.0;              ///< integral gain [1/s^2]
   double kd = 0.0;               ///< derivative gain [s]
   double integral_leak = 1.0;    ///< leak rate of the integral [1/s]
