@@ -296,6 +296,14 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
   (void)now;
 }
 
+Eigen::Vector2d WalkController::finalFeetShift() const noexcept {
+  const Eigen::Vector2d nominal_mid =
+      0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
+  const Eigen::Vector2d actual_mid =
+      0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
+  return actual_mid - nominal_mid;
+}
+
 void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
   const planning::SupportPolygon& sole = reference_.sole_polygon;
   const Eigen::Vector2d centre_offset(0.5 * (sole.x_min + sole.x_max),
@@ -359,11 +367,7 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
     } else {
       double weight = 0.0;
       const int k = reference_.sampleIndex(phase.end, weight);
-      const Eigen::Vector2d nominal_mid =
-          0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
-      const Eigen::Vector2d actual_mid =
-          0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
-      goal_c = reference_.com.col(k) - nominal_mid + actual_mid;
+      goal_c = reference_.com.col(k) + finalFeetShift();
       goal_v = reference_.com_velocity.col(k);
     }
     const Eigen::Matrix2d to_frame = ds_rotation_.transpose();
@@ -414,12 +418,9 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
   if (phase.step >= static_cast<int>(reference_.steps.size()) || finished_) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
-    const Eigen::Vector2d nominal_mid =
-        0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
-    const Eigen::Vector2d actual_mid =
-        0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
-    com_ref_ += actual_mid - nominal_mid;
-    cop_ref_ += actual_mid - nominal_mid;
+    const Eigen::Vector2d shift = finalFeetShift();
+    com_ref_ += shift;
+    cop_ref_ += shift;
   }
   dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
 }
@@ -455,9 +456,7 @@ void WalkController::fillTasks(double now) noexcept {
     row += 6;
   }
   if (single) {
-    const ReferenceStep& step = reference_.steps[phase.step];
-    guide::PathPoint point;
-    step.swing_path.evaluate(sigma_ref_, point);
+    const guide::PathPoint& point = swing_point_;
     const int offset = 6 + 6 * static_cast<int>(opposite(support));
     for (int i = 0; i < 6; ++i) {
       contacts.matrix(row + i, offset + i) = 1.0;
@@ -555,9 +554,7 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
             config_.support_damping.cwiseProduct(velocity_error);
   if (config_.feedforward) torque_ += feedforward_;
   if (single) {
-    const ReferenceStep& step = reference_.steps[phase.step];
-    guide::PathPoint point;
-    step.swing_path.evaluate(sigma_ref_, point);
+    const guide::PathPoint& point = swing_point_;
     const int offset = 6 * static_cast<int>(opposite(phase.support));
     torque_.segment<6>(offset) = guide::virtualGuideTorque(
         config_.guide, point.position, point.tangent, sigma_rate_,
@@ -611,6 +608,8 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
         now,
         config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time) ? raw : v_t,
         patient_time);
+    // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
+    step.swing_path.evaluate(sigma_ref_, swing_point_);
     log_.polygon = placed(step.polygon, sole_origin_, 0.0);
   } else {
     referenceDoubleSupport(now);

@@ -128,6 +128,9 @@ class WalkController {
   void referenceSingleSupport(double now, double v_t, double patient_time) noexcept;
   void referenceDoubleSupport(double now) noexcept;
   void doubleSupportFrame(Side taking_weight) noexcept;
+  /// Actual minus nominal midpoint of the final feet [m]: the final transfer and standing are
+  /// planned relative to where the feet are.
+  Eigen::Vector2d finalFeetShift() const noexcept;
   void fillTasks(double now) noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
   void computeFeedforward() noexcept;
@@ -150,6 +153,7 @@ class WalkController {
   Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian_;  ///< rows of the feet on ground
   int contact_count_ = 0;
   Vector12 feedforward_ = Vector12::Zero();  ///< inverse-dynamics torques [N m]
+  guide::PathPoint swing_point_;             ///< P(sigma*), T(sigma*) of this tick
   std::array<FramePlacement, 2> foot_reference_{};
   Vector12 torque_ = Vector12::Zero();
   Vector12 posture_ = Vector12::Zero();
