@@ -1,14 +1,10 @@
 // CSV output of the nominal gait.
 #include "exorehab/gait/gait_csv.hpp"
 
-#include <unistd.h>
-
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <ostream>
-#include <stdexcept>
-#include <system_error>
+
+#include "exorehab/io/atomic_file.hpp"
 
 namespace exorehab::gait {
 
@@ -43,28 +39,7 @@ void writeGaitCsv(const NominalGait& gait, std::ostream& out) {
 }
 
 void writeGaitCsvFile(const NominalGait& gait, const std::string& path) {
-  const std::filesystem::path target(path);
-  std::filesystem::path temporary = target;
-  temporary += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream file(temporary);
-    if (!file) throw std::runtime_error("gait: cannot write '" + temporary.string() + "'");
-    writeGaitCsv(gait, file);
-    file.flush();
-    if (!file) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw std::runtime_error("gait: error while writing '" + temporary.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error("gait: cannot rename '" + temporary.string() + "' to '" + path +
-                             "': " + error.message());
-  }
+  io::writeFileAtomically(path, [&gait](std::ostream& out) { writeGaitCsv(gait, out); });
 }
 
 }  // namespace exorehab::gait

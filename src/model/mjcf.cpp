@@ -1,16 +1,13 @@
 #include "exorehab/model/mjcf.hpp"
 
-#include <unistd.h>
-
 #include <array>
 #include <cstring>
-#include <filesystem>
-#include <fstream>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
 
+#include "exorehab/io/atomic_file.hpp"
 #include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
@@ -332,28 +329,7 @@ std::string generateMjcf(const ModelParameters& parameters) {
 
 void writeMjcfFile(const ModelParameters& parameters, const std::string& path) {
   const std::string text = generateMjcf(parameters);
-  const std::filesystem::path target(path);
-  std::filesystem::path temporary = target;
-  temporary += ".tmp." + std::to_string(::getpid());
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write '" + temporary.string() + "'");
-    out << text;
-    out.flush();
-    if (!out) {
-      std::error_code ignored;
-      std::filesystem::remove(temporary, ignored);
-      throw std::runtime_error("error while writing '" + temporary.string() + "'");
-    }
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, target, error);
-  if (error) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error("cannot rename '" + temporary.string() + "' to '" + path +
-                             "': " + error.message());
-  }
+  io::writeFileAtomically(path, [&text](std::ostream& out) { out << text; });
 }
 
 void MjModelDeleter::operator()(mjModel* model) const noexcept {

@@ -29,6 +29,7 @@
 #include <string_view>
 #include <vector>
 
+#include "exorehab/io/atomic_file.hpp"
 #include "exorehab/sim/walk_runner.hpp"
 
 namespace exorehab::io {
@@ -74,13 +75,6 @@ const char* walkOutcome(const sim::WalkResult& result) noexcept;
 /// simulated_time_s, wall_time_s, realtime_factor, max_help_force_N, then "setup" (the rest of
 /// `info`). Non-finite numbers are written as null.
 Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info);
-
-/// Writes `path` atomically: `write` fills a temporary file next to it (same directory), which
-/// is renamed to `path` only once written and flushed without error. On any failure (cannot
-/// open, `write` throws, stream error, rename fails) the temporary is removed, an existing file
-/// at `path` is left untouched, and std::runtime_error (or what `write` threw) propagates.
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream& out)>& write);
 
 /// writeWalkLog() into `path`, atomically.
 void writeWalkLogFile(const sim::WalkResult& result, const std::string& path);
