@@ -39,7 +39,7 @@ EstimatorData makeEstimatorData(const RobotModel& model, Side side,
   return data;
 }
 
-void reanchor(const EstimatorModel& /*estimator*/, EstimatorData& data, Side side) noexcept {
+void reanchor(EstimatorData& data, Side side) noexcept {
   data.anchor_side = side;
   data.anchor = data.state.sole[static_cast<int>(side)].position;
 }

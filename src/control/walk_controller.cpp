@@ -117,13 +117,14 @@ void WalkController::startPhase(int index, double now) noexcept {
   const Side anchor = phase.kind == PhaseKind::single_support || index == 0
                           ? phase.support
                           : estimator_data_.anchor_side;
-  if (anchor != estimator_data_.anchor_side) reanchor(estimator_model_, estimator_data_, anchor);
-  model_.update(q_target_, v_target_);
+  if (anchor != estimator_data_.anchor_side) reanchor(estimator_data_, anchor);
+  // Only placements are needed here (fillTasks() runs the full update every tick).
+  model_.updateKinematics(q_target_);
   const int anchor_frame = estimator_model_.sole_frame[static_cast<int>(anchor)];
   const Eigen::Vector3d shift =
       estimator_data_.anchor - model_.framePlacement(anchor_frame).position;
   q_target_.head<3>() += shift;
-  model_.update(q_target_, v_target_);
+  model_.updateKinematics(q_target_);
   for (int side = 0; side < 2; ++side) {
     // Feet on the ground are held where they are (flat, at the estimated position).
     FramePlacement placement = model_.framePlacement(estimator_model_.sole_frame[side]);

@@ -56,7 +56,7 @@ EstimatorData makeEstimatorData(const RobotModel& model, Side side,
 
 /// Moves the odometry anchor to `side` (a new support sole), keeping the current estimate of
 /// its position. Call at touch-down, after estimate(). No allocation.
-void reanchor(const EstimatorModel& estimator, EstimatorData& data, Side side) noexcept;
+void reanchor(EstimatorData& data, Side side) noexcept;
 
 /// One tick: base orientation from the IMU quaternion; joints from the encoders; base
 /// position p_b = p_anchor - p_sole(q with the pelvis at the origin); base velocity from the
