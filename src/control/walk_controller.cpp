@@ -80,8 +80,6 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& m
   acceleration_ = Eigen::VectorXd::Zero(model.velocitySize());
   jacobian_ = Eigen::MatrixXd::Zero(6, model.velocitySize());
   com_jacobian_ = Eigen::MatrixXd::Zero(3, model.velocitySize());
-  mass_ = Eigen::MatrixXd::Zero(model.velocitySize(), model.velocitySize());
-  effects_ = Eigen::VectorXd::Zero(model.velocitySize());
   generalized_ = Eigen::VectorXd::Zero(model.velocitySize());
   contact_jacobian_.setZero(12, model.velocitySize());
   ss_durations_.reserve(reference.steps.size());
@@ -297,6 +295,12 @@ void WalkController::referenceSingleSupport(double now, double v_t, double patie
   (void)now;
 }
 
+Eigen::Vector2d WalkController::landingError(int step) const noexcept {
+  const ReferenceStep& nominal = reference_.steps[static_cast<std::size_t>(step)];
+  return (foot_reference_[static_cast<int>(nominal.support)].position - nominal.support_sole)
+      .head<2>();
+}
+
 Eigen::Vector2d WalkController::finalFeetShift() const noexcept {
   const Eigen::Vector2d nominal_mid =
       0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
@@ -422,6 +426,17 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
     const Eigen::Vector2d shift = finalFeetShift();
     com_ref_ += shift;
     cop_ref_ += shift;
+  } else if (phase.step > 0) {
+    // Between two steps: the single supports are planned relative to the actual support
+    // soles, so the transfer is too. The landing error of the sole giving the weight is blended
+    // into that of the sole taking it, linearly over the phase: with s(t) = (1 - w) d_from +
+    // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
+    const double w = std::clamp(elapsed / std::max(phase_duration_, 1e-6), 0.0, 1.0);
+    const Eigen::Vector2d from = landingError(phase.step - 1);
+    const Eigen::Vector2d to = landingError(phase.step);
+    com_ref_ += (1.0 - w) * from + w * to;
+    cop_ref_ += (1.0 - w) * from + w * to;
+    if (w < 1.0) com_ref_velocity_ += (to - from) / std::max(phase_duration_, 1e-6);
   }
   dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
 }
@@ -510,10 +525,7 @@ void WalkController::fillTasks(double now) noexcept {
 void WalkController::computeFeedforward() noexcept {
   // tau = (M a + h)_joints - J_c,joints^T f, the contact wrenches f balancing the base rows:
   // J_c,base^T f = (M a + h)_base (one foot: exact; two: weighted least norm by load share).
-  model_.massMatrix(mass_);
-  model_.nonlinearEffects(effects_);
-  generalized_.noalias() = mass_ * acceleration_;
-  generalized_ += effects_;
+  model_.inverseDynamics(acceleration_, generalized_);
   const Eigen::Matrix<double, 6, 1> base = generalized_.head<6>();
   Eigen::Matrix<double, 12, 1> wrench = Eigen::Matrix<double, 12, 1>::Zero();
   if (contact_count_ == 1) {
@@ -584,13 +596,20 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     const ReferenceStep& step = reference_.steps[phase.step];
     const double nominal_speed = step.swing_path.length() / (step.touch_down - step.take_off);
     if (std::isfinite(pace_ratio)) {
-      // The pre-recorded pace: the patient's clock runs at `pace_ratio`, v_t = ratio s'(clock).
+      // The pre-recorded pace: the patient moves at `ratio` times the nominal path speed,
+      // v_t = ratio s'(tau), at the nominal time tau of the leg's progress. For TR that is the
+      // patient's own clock (no override: sigma* = s(clock)). OP may grant less or more than
+      // asked, so its tau is s^-1(sigma*): a patient whose clock has run past the step's end
+      // still asks to finish it at their pace, rather than for the swing's final rest speed.
       const double ratio = std::max(pace_ratio, 0.0);
       // Not clamped at the step's end: while the touch-down is awaited, TR keeps replaying the
       // nominal gait (which goes on into double support) instead of freezing its reference.
       patient_clock_ += ratio * dt;
       patient_time = patient_clock_;
-      v_t = ratio * step.swing_path.speed(std::min(patient_clock_, step.swing_path.duration()));
+      const double tau = config_.strategy == Strategy::time_rescaling
+                             ? std::min(patient_clock_, step.swing_path.duration())
+                             : step.swing_path.timeAt(sigma_ref_);
+      v_t = ratio * step.swing_path.speed(tau);
     } else {
       guide::PathPoint point;
       step.swing_path.evaluate(sigma_ref_, point);

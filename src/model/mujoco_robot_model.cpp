@@ -31,6 +31,7 @@ MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) 
   com_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   mass_matrix_ = RowMajorMatrix::Zero(m.nv, m.nv);
   nonlinear_effects_ = Eigen::VectorXd::Zero(m.nv);
+  inverse_dynamics_ = Eigen::VectorXd::Zero(m.nv);
   linear_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   angular_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   // A first pass at the model's default configuration, so that queries before the first
@@ -59,13 +60,33 @@ void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   velocity_ = v;
   mj_kinematics(m, d);
   mj_comPos(m, d);
-  mj_crb(m, d);
-  mj_fullM(m, mass_matrix_.data(), d->qM);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
-  mj_jacSubtreeCom(m, d, com_jacobian_.data(), root_body_);
-  com_jacobian_valid_ = true;
+  computeCenterOfMassJacobian();
   mj_comVel(m, d);
-  mj_rne(m, d, 0, nonlinear_effects_.data());
+  velocity_stage_valid_ = true;
+  // The mass matrix and h(q, v) are computed when asked: the controller's tick needs only
+  // M a + h, which inverseDynamics() gets in one O(nv) Newton-Euler pass.
+  mass_matrix_valid_ = false;
+  nonlinear_effects_valid_ = false;
+}
+
+void MujocoRobotModel::computeCenterOfMassJacobian() const noexcept {
+  // cdof_j = (angular; linear) motion of dof j at the root's subtree CoM c_0, world-aligned.
+  // Dof j moves every body of the subtree of its body b_j rigidly, so its column is
+  //   J_com[:, j] = m_sub(b_j) / m (linear_j + angular_j x (c_sub(b_j) - c_0)),
+  // O(nv) where mj_jacSubtreeCom costs a Jacobian per body.
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  const Eigen::Map<const Eigen::Vector3d> root_com(d->subtree_com + 3 * root_body_);
+  for (int j = 0; j < m->nv; ++j) {
+    const int body = m->dof_bodyid[j];
+    const Eigen::Map<const Eigen::Vector3d> angular(d->cdof + 6 * j);
+    const Eigen::Map<const Eigen::Vector3d> linear(d->cdof + 6 * j + 3);
+    const Eigen::Map<const Eigen::Vector3d> subtree_com(d->subtree_com + 3 * body);
+    com_jacobian_.col(j) = (m->body_subtreemass[body] / total_mass_) *
+                           (linear + angular.cross(subtree_com - root_com));
+  }
+  com_jacobian_valid_ = true;
 }
 
 void MujocoRobotModel::updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
@@ -76,10 +97,39 @@ void MujocoRobotModel::updateKinematics(const Eigen::Ref<const Eigen::VectorXd>&
   mj_comPos(m, d);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);
   com_jacobian_valid_ = false;  // computed on demand: the estimator's first pass needs none
+  velocity_stage_valid_ = false;
+  mass_matrix_valid_ = false;
+  nonlinear_effects_valid_ = false;
+}
+
+void MujocoRobotModel::ensureVelocityStage() const noexcept {
+  if (velocity_stage_valid_) return;
+  // After updateKinematics(): the velocity-dependent quantities are those of (q, 0).
+  mju_zero(data_->qvel, model_->nv);
+  mj_comVel(model_.get(), data_.get());
+  velocity_stage_valid_ = true;
 }
 
 void MujocoRobotModel::nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept {
+  ensureVelocityStage();
+  if (!nonlinear_effects_valid_) {
+    mj_rne(model_.get(), data_.get(), 0, nonlinear_effects_.data());
+    nonlinear_effects_valid_ = true;
+  }
   effects = nonlinear_effects_;
+}
+
+void MujocoRobotModel::inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& acceleration,
+                                       Eigen::Ref<Eigen::VectorXd> effort) const noexcept {
+  const mjModel* m = model_.get();
+  mjData* d = data_.get();
+  ensureVelocityStage();
+  Eigen::Map<Eigen::VectorXd>(d->qacc, m->nv) = acceleration;
+  mj_rne(m, d, 1, inverse_dynamics_.data());
+  // mj_rne is the rigid bodies only; the rotors' reflected inertia is MuJoCo's armature, a
+  // diagonal term of M (mj_crb adds it to qM).
+  effort = inverse_dynamics_ + Eigen::Map<const Eigen::VectorXd>(m->dof_armature, m->nv)
+                                   .cwiseProduct(acceleration);
 }
 
 control::FramePlacement MujocoRobotModel::framePlacement(int frame) const noexcept {
@@ -103,14 +153,16 @@ Eigen::Vector3d MujocoRobotModel::centerOfMass() const noexcept {
 }
 
 void MujocoRobotModel::centerOfMassJacobian(Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept {
-  if (!com_jacobian_valid_) {  // after updateKinematics(): positions are current, compute now
-    mj_jacSubtreeCom(model_.get(), data_.get(), com_jacobian_.data(), root_body_);
-    com_jacobian_valid_ = true;
-  }
+  if (!com_jacobian_valid_) computeCenterOfMassJacobian();  // after updateKinematics()
   jacobian = com_jacobian_;
 }
 
 void MujocoRobotModel::massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexcept {
+  if (!mass_matrix_valid_) {
+    mj_crb(model_.get(), data_.get());
+    mj_fullM(model_.get(), mass_matrix_.data(), data_->qM);
+    mass_matrix_valid_ = true;
+  }
   mass = mass_matrix_;
 }
 

@@ -208,6 +208,56 @@ TEST_F(RobotModelTest, MassMatrixIsSymmetricPositiveDefiniteAndMatchesMujoco) {
   }
 }
 
+// Newton-Euler inverse dynamics against the explicit M(q) a + h(q, v) of the same model, and
+// the O(nv) CoM Jacobian against MuJoCo's body-by-body mj_jacSubtreeCom.
+TEST_F(RobotModelTest, InverseDynamicsIsMassTimesAccelerationPlusBias) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  Eigen::MatrixXd mass(18, 18), com_jacobian(3, 18);
+  Eigen::VectorXd bias(18), effort(18), v(18), a(18);
+  const mjModel& m = robot_.mujocoModel();
+  const exorehab::model::MjDataPtr d(mj_makeData(&m));
+  Eigen::Matrix<double, 3, 18, Eigen::RowMajor> reference_jacobian;
+  for (int trial = 0; trial < 10; ++trial) {
+    const Eigen::VectorXd q = randomConfiguration(parameters_, rng);
+    for (int i = 0; i < 18; ++i) v(i) = 2.0 * unit(rng);
+    for (int i = 0; i < 18; ++i) a(i) = 5.0 * unit(rng);
+    robot_.update(q, v);
+    robot_.inverseDynamics(a, effort);  // before the explicit pieces: must not depend on them
+    robot_.massMatrix(mass);
+    robot_.nonlinearEffects(bias);
+    const Eigen::VectorXd expected = mass * a + bias;
+    EXPECT_LT((effort - expected).norm(), 1e-9 * expected.norm()) << "trial " << trial;
+    // Gravity alone at rest: the base's vertical force row carries the whole weight.
+    robot_.update(q, Eigen::VectorXd::Zero(18));
+    robot_.inverseDynamics(Eigen::VectorXd::Zero(18), effort);
+    EXPECT_NEAR(effort(2), robot_.totalMass() * -m.opt.gravity[2], 1e-9);
+    robot_.centerOfMassJacobian(com_jacobian);
+    Eigen::Map<Eigen::VectorXd>(d->qpos, 19) = q;
+    mj_kinematics(&m, d.get());
+    mj_comPos(&m, d.get());
+    mj_jacSubtreeCom(&m, d.get(), reference_jacobian.data(), m.jnt_bodyid[0]);
+    EXPECT_LT((com_jacobian - reference_jacobian).norm(), 1e-12);
+  }
+}
+
+// After updateKinematics(q), velocity-dependent queries are those of update(q, 0).
+TEST_F(RobotModelTest, KinematicsOnlyUpdateHasZeroVelocityDynamics) {
+  std::mt19937 rng(12);
+  const Eigen::VectorXd q = randomConfiguration(parameters_, rng);
+  Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(18, -1.0, 1.0);
+  Eigen::VectorXd from_kinematics(18), from_update(18), bias_kinematics(18), bias_update(18);
+  robot_.update(q, Eigen::VectorXd::Ones(18));  // leave a non-zero velocity behind
+  robot_.updateKinematics(q);
+  robot_.inverseDynamics(a, from_kinematics);
+  robot_.nonlinearEffects(bias_kinematics);
+  robot_.update(q, Eigen::VectorXd::Zero(18));
+  robot_.inverseDynamics(a, from_update);
+  robot_.nonlinearEffects(bias_update);
+  EXPECT_LT((from_kinematics - from_update).norm(), 1e-12 * from_update.norm());
+  EXPECT_LT((bias_kinematics - bias_update).norm(), 1e-12 * bias_update.norm());
+}
+
 TEST_F(RobotModelTest, IntegrateMatchesMujocoAndMayAlias) {
   std::mt19937 rng(6);
   const Eigen::VectorXd q = randomConfiguration(parameters_, rng);
@@ -228,7 +278,7 @@ TEST_F(RobotModelTest, NoHeapAllocationPerCall) {
   const Eigen::VectorXd q = randomConfiguration(parameters_, rng);
   const Eigen::VectorXd v = Eigen::VectorXd::Ones(18);
   Eigen::MatrixXd jacobian(6, 18), com_jacobian(3, 18), mass(18, 18);
-  Eigen::VectorXd q_out(19);
+  Eigen::VectorXd q_out(19), effort(18), bias(18);
   const int left = robot_.frameId("left_sole");
   const int right = robot_.frameId("right_sole");
   const int pelvis = robot_.frameId("pelvis");
@@ -244,8 +294,13 @@ TEST_F(RobotModelTest, NoHeapAllocationPerCall) {
     sink += robot_.centerOfMass().z() + robot_.totalMass();
     robot_.centerOfMassJacobian(com_jacobian);
     robot_.massMatrix(mass);
+    robot_.nonlinearEffects(bias);
+    robot_.inverseDynamics(v, effort);
+    robot_.updateKinematics(q);
+    robot_.centerOfMassJacobian(com_jacobian);
+    robot_.inverseDynamics(v, effort);
     robot_.integrate(q, v, 0.001, q_out);
-    sink += jacobian(0, 0) + com_jacobian(0, 0) + mass(0, 0) + q_out(0);
+    sink += jacobian(0, 0) + com_jacobian(0, 0) + mass(0, 0) + q_out(0) + effort(0) + bias(0);
   }
   g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);

@@ -38,13 +38,14 @@ class RobotModel {
   /// Index of a named frame ("pelvis", "left_sole", "right_sole", ...), or -1. Configuration time.
   virtual int frameId(std::string_view name) const = 0;
 
-  /// Computes kinematics (and the mass matrix) at q, v. Cost: one forward kinematics pass.
+  /// Computes kinematics at q, v; dynamic quantities follow from it. Cost: one forward
+  /// kinematics pass.
   virtual void update(const Eigen::Ref<const Eigen::VectorXd>& q,
                       const Eigen::Ref<const Eigen::VectorXd>& v) noexcept = 0;
 
   /// The position-level part of update() only: frame placements and Jacobians, CoM and its
-  /// Jacobian at q; the mass matrix and the nonlinear effects keep their previous values.
-  /// For estimators, which need no dynamics. Cost: well below update().
+  /// Jacobian at q, as update(q, 0) for the velocity-dependent queries. For estimators, which
+  /// need no dynamics. Cost: at most that of update().
   virtual void updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept = 0;
 
   /// Placement of frame `frame` at the last update().
@@ -65,6 +66,12 @@ class RobotModel {
   /// Nonlinear effects h(q, v) of M(q) v' + h(q, v) = tau (Coriolis, centrifugal, gravity;
   /// passive joint damping excluded) at the last update() [N, N m], size nv.
   virtual void nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept = 0;
+
+  /// Inverse dynamics at the last update(): effort = M(q) a + h(q, v) [N, N m] for the
+  /// generalized acceleration a (size nv), without forming M. What a whole-body feedforward
+  /// needs; cheaper than massMatrix() and nonlinearEffects() together.
+  virtual void inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& acceleration,
+                               Eigen::Ref<Eigen::VectorXd> effort) const noexcept = 0;
 
   /// Total mass [kg].
   virtual double totalMass() const noexcept = 0;

@@ -130,6 +130,8 @@ class WalkController {
   void doubleSupportFrame(Side taking_weight) noexcept;
   /// Actual minus nominal midpoint of the final feet [m]: the final transfer and standing are
   /// planned relative to where the feet are.
+  /// Where the support sole of step `step` actually is, minus its nominal place [m] (x, y).
+  Eigen::Vector2d landingError(int step) const noexcept;
   Eigen::Vector2d finalFeetShift() const noexcept;
   void fillTasks(double now) noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
@@ -148,8 +150,7 @@ class WalkController {
 
   Eigen::VectorXd q_target_, v_target_, acceleration_;
   Eigen::MatrixXd jacobian_, com_jacobian_;
-  Eigen::MatrixXd mass_;                                        ///< nv x nv
-  Eigen::VectorXd effects_, generalized_;                       ///< nv
+  Eigen::VectorXd generalized_;                                 ///< nv: M a + h
   Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian_;  ///< rows of the feet on ground
   int contact_count_ = 0;
   Vector12 feedforward_ = Vector12::Zero();  ///< inverse-dynamics torques [N m]

@@ -37,14 +37,14 @@ class MujocoRobotModel final : public control::RobotModel {
   /// MuJoCo site id of `name`, or -1. Configuration time (builds a string).
   int frameId(std::string_view name) const override;
 
-  /// Forward kinematics (mj_kinematics, mj_comPos), composite rigid bodies and the dense mass
-  /// matrix (mj_crb, mj_fullM, rotor armature included), whole-body CoM and its Jacobian
-  /// (mj_jacSubtreeCom). q has 19 entries, v 18 (v is stored; kinematics depend on q only).
-  /// Cost: about 10 us (O(nbody nv) for the CoM Jacobian, O(nv^2) for the mass matrix).
+  /// Forward kinematics (mj_kinematics, mj_comPos), whole-body CoM and its Jacobian, and the
+  /// velocity stage (mj_comVel). q has 19 entries, v 18. The mass matrix and the nonlinear
+  /// effects are computed when first asked for. Cost: about 5 us, O(nbody + nv).
   void update(const Eigen::Ref<const Eigen::VectorXd>& q,
               const Eigen::Ref<const Eigen::VectorXd>& v) noexcept override;
 
-  /// mj_kinematics, mj_comPos and the CoM Jacobian only (no mass matrix, no bias forces).
+  /// mj_kinematics and mj_comPos at q; the CoM Jacobian when asked. Velocity-dependent
+  /// queries then refer to (q, 0).
   void updateKinematics(const Eigen::Ref<const Eigen::VectorXd>& q) noexcept override;
 
   /// Site placement at the last update(). O(1).
@@ -57,15 +57,22 @@ class MujocoRobotModel final : public control::RobotModel {
   /// Whole-body CoM [m] at the last update(). O(1).
   Eigen::Vector3d centerOfMass() const noexcept override;
 
-  /// 3 x 18 CoM Jacobian at the last update() (a copy of the one update() computed).
+  /// 3 x 18 CoM Jacobian at the last update(), from MuJoCo's motion subspaces cdof and subtree
+  /// CoMs: column j = m_sub(b_j) / m (lin_j + ang_j x (c_sub(b_j) - c)). O(nv).
   void centerOfMassJacobian(Eigen::Ref<Eigen::MatrixXd> jacobian) const noexcept override;
 
-  /// 18 x 18 mass matrix at the last update() (a copy). Includes the joints' armature.
+  /// 18 x 18 mass matrix at the last update(). Includes the joints' armature. The first call
+  /// after an update costs mj_crb + mj_fullM, O(nv^2); later ones a copy.
   void massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexcept override;
 
-  /// Coriolis, centrifugal and gravity forces at the last update() (mj_comVel + mj_rne with
-  /// zero acceleration, computed in update()). A copy, O(nv).
+  /// Coriolis, centrifugal and gravity forces at the last update() (mj_rne with zero
+  /// acceleration, on the first call after an update). O(nv).
   void nonlinearEffects(Eigen::Ref<Eigen::VectorXd> effects) const noexcept override;
+
+  /// M(q) a + h(q, v) at the last update(), by recursive Newton-Euler (mj_rne with qacc = a)
+  /// plus the joints' armature times a, without forming M. O(nv).
+  void inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& acceleration,
+                       Eigen::Ref<Eigen::VectorXd> effort) const noexcept override;
 
   /// Sum of MuJoCo's body masses [kg].
   double totalMass() const noexcept override;
@@ -87,10 +94,17 @@ class MujocoRobotModel final : public control::RobotModel {
   double total_mass_ = 0.0;
   Eigen::VectorXd velocity_;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
+  void computeCenterOfMassJacobian() const noexcept;
+  void ensureVelocityStage() const noexcept;
+
   mutable RowMajorMatrix com_jacobian_;  ///< 3 x nv, computed on demand after updateKinematics
   mutable bool com_jacobian_valid_ = false;
-  RowMajorMatrix mass_matrix_;               ///< nv x nv
-  Eigen::VectorXd nonlinear_effects_;        ///< nv: Coriolis, centrifugal, gravity
+  mutable bool velocity_stage_valid_ = false;     ///< mj_comVel current
+  mutable RowMajorMatrix mass_matrix_;            ///< nv x nv, on demand
+  mutable bool mass_matrix_valid_ = false;
+  mutable Eigen::VectorXd nonlinear_effects_;     ///< nv: Coriolis, centrifugal, gravity
+  mutable bool nonlinear_effects_valid_ = false;
+  mutable Eigen::VectorXd inverse_dynamics_;      ///< nv scratch of inverseDynamics
   mutable RowMajorMatrix linear_jacobian_;   ///< 3 x nv scratch of frameJacobian
   mutable RowMajorMatrix angular_jacobian_;  ///< 3 x nv scratch of frameJacobian
 };
