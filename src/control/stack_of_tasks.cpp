@@ -48,32 +48,54 @@ StackStatus StackOfTasks::solve() noexcept {
     }
   }
   using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
+  int free_dimension = n;  // rank of N_{k-1}: n minus the directions removed so far
+  bool identity = true;    // N_{k-1} = I (nothing removed yet): M_k = A_k, no product
   for (int k = 0; k < levels_; ++k) {
     TaskLevel& l = level_[static_cast<std::size_t>(k)];
     const double scale = l.matrix.norm();
-    if (!(scale > 0.0)) continue;
-    TaskMatrix projected;
-    // Coefficient-wise (lazy) products: at these sizes they beat Eigen's blocked GEMM.
-    projected.noalias() = l.matrix.lazyProduct(projector_);  // M_k = A_k N_{k-1}
-    Gram gram;
-    gram.noalias() = projected.lazyProduct(projected.transpose());
+    if (!(scale > 0.0) || free_dimension == 0) continue;
+    const int rows = static_cast<int>(l.matrix.rows());
     TaskVector error = l.target;
     error.noalias() -= l.matrix * solution_;
     const double removal = kRemovalThreshold * scale;
     const double damping_start = kDampingThreshold * scale;
+    if (free_dimension < rows) {
+      // More rows than free directions: work in an orthonormal basis Z of range(N_{k-1})
+      // (N = Z Z^T), on B = A_k Z, whose r x r Gram matrix is the small side of the SVD.
+      free_dimension -=
+          smallNullSpaceLevel(l.matrix, error, free_dimension, removal, damping_start);
+      identity = false;
+      continue;
+    }
+    TaskMatrix projected;
+    if (identity) {
+      projected = l.matrix;
+    } else {
+      // Coefficient-wise (lazy) products: at these sizes they beat Eigen's blocked GEMM.
+      projected.noalias() = l.matrix.lazyProduct(projector_);  // M_k = A_k N_{k-1}
+    }
+    Gram gram;
+    gram.noalias() = projected.lazyProduct(projected.transpose());
     // Fast path: when every singular value of M is above the damping threshold, which the
-    // bound lambda_min(M M^T) >= 1 / trace((M M^T)^-1) certifies from a Cholesky factor, the
-    // level is an ordinary least-norm step and its exact projector.
+    // bound lambda_min(M M^T) >= 1 / trace((M M^T)^-1) = 1 / ||L^-1||_F^2 certifies from the
+    // Cholesky factor M M^T = L L^T, the level is an ordinary least-norm step. With
+    // W = L^-1 M: x += W^T L^-1 e, N -= W^T W (the projector onto range(M^T)).
     {
       const Eigen::LLT<Gram> factor(gram);
       if (factor.info() == Eigen::Success) {
-        Gram inverse_factor = Gram::Identity(gram.rows(), gram.cols());
+        Gram inverse_factor = Gram::Identity(rows, rows);
         factor.matrixL().solveInPlace(inverse_factor);  // L^-1
         const double trace_inverse = inverse_factor.squaredNorm();
         if (trace_inverse > 0.0 && 1.0 / trace_inverse >= damping_start * damping_start) {
-          solution_.noalias() += projected.transpose() * factor.solve(error);
-          TaskMatrix solved = factor.solve(projected);  // (M M^T)^-1 M
-          projector_.noalias() -= projected.transpose().lazyProduct(solved);
+          TaskMatrix whitened;
+          whitened.noalias() =
+              inverse_factor.triangularView<Eigen::Lower>() * projected;  // W = L^-1 M
+          TaskVector whitened_error;
+          whitened_error.noalias() = inverse_factor.triangularView<Eigen::Lower>() * error;
+          solution_.noalias() += whitened.transpose() * whitened_error;
+          projector_.noalias() -= whitened.transpose().lazyProduct(whitened);
+          free_dimension -= rows;
+          identity = false;
           continue;
         }
       }
@@ -81,25 +103,75 @@ StackStatus StackOfTasks::solve() noexcept {
     // General path: M = U S V^T from the eigen-decomposition of M M^T = U S^2 U^T,
     // v_i = M^T u_i / s_i, with damping below the threshold and removal of every direction used.
     const Eigen::SelfAdjointEigenSolver<Gram> eigen(gram);
-    for (int i = 0; i < static_cast<int>(gram.rows()); ++i) {
+    for (int i = 0; i < rows; ++i) {
       const double sigma = std::sqrt(std::max(eigen.eigenvalues()[i], 0.0));
       if (sigma < removal) continue;
       VariableVector direction = projected.transpose() * eigen.eigenvectors().col(i);
       direction /= sigma;  // v_i, unit, in the range of N_{k-1}
-      // sigma / (sigma^2 + lambda^2) with lambda^2 = damping_start^2 (1 - (sigma/start)^2)+.
-      const double ratio = sigma / damping_start;
-      const double lambda2 =
-          ratio < 1.0 ? damping_start * damping_start * (1.0 - ratio * ratio) : 0.0;
-      const double gain = sigma / (sigma * sigma + lambda2);
-      solution_.noalias() += direction * (gain * eigen.eigenvectors().col(i).dot(error));
-      projector_.noalias() -= direction * direction.transpose();
+      removeDirection(direction, sigma, eigen.eigenvectors().col(i).dot(error), damping_start);
+      --free_dimension;
     }
+    identity = false;
   }
   for (int k = 0; k < levels_; ++k) {
     TaskLevel& l = level_[static_cast<std::size_t>(k)];
     l.residual = (l.matrix * solution_ - l.target).norm();
   }
   return StackStatus::solved;
+}
+
+void StackOfTasks::removeDirection(const VariableVector& direction, double sigma,
+                                   double projected_error, double damping_start) noexcept {
+  // sigma / (sigma^2 + lambda^2) with lambda^2 = damping_start^2 (1 - (sigma/start)^2)+.
+  const double ratio = sigma / damping_start;
+  const double lambda2 = ratio < 1.0 ? damping_start * damping_start * (1.0 - ratio * ratio) : 0.0;
+  const double gain = sigma / (sigma * sigma + lambda2);
+  solution_.noalias() += direction * (gain * projected_error);
+  projector_.noalias() -= direction * direction.transpose();
+}
+
+int StackOfTasks::smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error,
+                                       int free_dimension, double removal,
+                                       double damping_start) noexcept {
+  const int n = variables_;
+  // Z by pivoted Gram-Schmidt on the columns of N: ||N e_j||^2 = N_jj for a projector, so the
+  // largest remaining diagonal picks the best-conditioned column each time.
+  ProjectorMatrix basis(n, free_dimension);
+  int found = 0;
+  VariableVector diagonal = projector_.diagonal();
+  for (; found < free_dimension; ++found) {
+    int pivot = 0;
+    const double largest = diagonal.maxCoeff(&pivot);
+    if (!(largest > kRemovalThreshold)) break;
+    VariableVector column = projector_.col(pivot);
+    for (int i = 0; i < found; ++i) column -= basis.col(i).dot(column) * basis.col(i);
+    const double norm = column.norm();
+    if (!(norm > kRemovalThreshold)) break;
+    basis.col(found) = column / norm;
+    diagonal -= basis.col(found).cwiseAbs2();
+  }
+  if (found == 0) return 0;
+  const auto z = basis.leftCols(found);
+  TaskMatrix reduced;  // B = A Z, rows x r
+  reduced.noalias() = matrix.lazyProduct(z);
+  using Small = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskVariables,
+                              kMaxTaskVariables>;
+  Small gram;
+  gram.noalias() = reduced.transpose().lazyProduct(reduced);  // B^T B = V S^2 V^T
+  const Eigen::SelfAdjointEigenSolver<Small> eigen(gram);
+  int removed = 0;
+  for (int i = 0; i < found; ++i) {
+    const double sigma = std::sqrt(std::max(eigen.eigenvalues()[i], 0.0));
+    if (sigma < removal) continue;
+    // Right singular vector of M = B Z^T: Z v_i; left: u_i = B v_i / sigma.
+    VariableVector direction;
+    direction.noalias() = z * eigen.eigenvectors().col(i);
+    TaskVector left;
+    left.noalias() = reduced * eigen.eigenvectors().col(i);
+    removeDirection(direction, sigma, left.dot(error) / sigma, damping_start);
+    ++removed;
+  }
+  return removed;
 }
 
 }  // namespace exorehab::control

@@ -197,6 +197,72 @@ TEST(StackOfTasks, HigherLevelExactWhileLowerConflicts) {
   }
 }
 
+// Every level against the explicit-basis reference, on the structures the walk uses (SoT2:
+// 12 + 3 + 2 rows leave one free direction for a 12-row posture) and on rank-deficient levels
+// (repeated rows), where the solver must take its damped / small-null-space paths.
+TEST(StackOfTasks, MatchesExplicitNullSpaceReferenceLevelByLevel) {
+  std::mt19937_64 rng(8);
+  std::normal_distribution<double> normal;
+  const std::vector<std::vector<int>> structures = {
+      {12, 3, 2, 12}, {6, 3, 2, 12}, {12, 12}, {4, 4, 4, 12}, {18, 5}};
+  int skipped = 0;
+  for (const auto& rows : structures) {
+    for (int trial = 0; trial < 50; ++trial) {
+      const int n = 18;
+      std::vector<Eigen::MatrixXd> a;
+      std::vector<Eigen::VectorXd> b;
+      for (const int r : rows) {
+        Eigen::MatrixXd m(r, n);
+        for (int i = 0; i < r; ++i)
+          for (int j = 0; j < n; ++j) m(i, j) = normal(rng);
+        Eigen::VectorXd t(r);
+        for (int i = 0; i < r; ++i) t[i] = normal(rng);
+        if (trial % 2 == 1 && r >= 4) {
+          m.row(r - 1) = m.row(0) + m.row(1);  // rank deficient, consistent
+          t[r - 1] = t[0] + t[1];
+        }
+        a.push_back(m);
+        b.push_back(t);
+      }
+      StackOfTasks stack(n, {rows[0], rows[1]});
+      if (rows.size() == 4) stack = StackOfTasks(n, {rows[0], rows[1], rows[2], rows[3]});
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        stack.level(static_cast<int>(k)).matrix = a[k];
+        stack.level(static_cast<int>(k)).target = b[k];
+      }
+      ASSERT_EQ(stack.solve(), StackStatus::solved);
+      const Eigen::VectorXd x = Eigen::VectorXd(stack.solution());
+      // Reference: x_k = x_{k-1} + Z_{k-1} y_k, y_k the least-norm least-squares solution of
+      // (A_k Z_{k-1}) y = b_k - A_k x_{k-1}, Z_k an orthonormal basis of null(A_0; ...; A_k).
+      Eigen::VectorXd reference = Eigen::VectorXd::Zero(n);
+      Eigen::MatrixXd z = Eigen::MatrixXd::Identity(n, n);
+      bool damped = false;
+      for (std::size_t k = 0; k < rows.size() && z.cols() > 0; ++k) {
+        const Eigen::MatrixXd reduced = a[k] * z;
+        Eigen::JacobiSVD<Eigen::MatrixXd> svd(reduced, Eigen::ComputeFullV | Eigen::ComputeFullU);
+        svd.setThreshold(1e-9);
+        reference += z * svd.solve(b[k] - a[k] * reference);
+        const int rank = static_cast<int>(svd.rank());
+        // A kept direction below the damping threshold: the solver is meant to differ there.
+        const double smallest = svd.singularValues()[rank - 1];
+        if (smallest < 10.0 * StackOfTasks::kDampingThreshold * a[k].norm()) damped = true;
+        z = (z * svd.matrixV().rightCols(z.cols() - rank)).eval();
+      }
+      if (damped) {
+        ++skipped;
+        continue;
+      }
+      EXPECT_LT((x - reference).norm(), 1e-7 * (1.0 + reference.norm()))
+          << "structure of " << rows.size() << " levels, trial " << trial;
+      for (std::size_t k = 0; k < rows.size(); ++k) {
+        EXPECT_NEAR(stack.level(static_cast<int>(k)).residual, (a[k] * reference - b[k]).norm(),
+                    1e-7 * (1.0 + b[k].norm()));
+      }
+    }
+  }
+  EXPECT_LT(skipped, 25) << "most random problems are well conditioned and compared exactly";
+}
+
 TEST(StackOfTasks, SolveAllocatesNothingAndRejectsNaN) {
   StackOfTasks stack(18, {12, 3, 2, 12});
   std::mt19937_64 rng(4);

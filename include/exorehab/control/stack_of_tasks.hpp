@@ -41,7 +41,9 @@ enum class StackStatus { solved, invalid };
 /// smoothly as s shrinks, so a nearly singular level cannot throw the solution; the direction
 /// is still removed from N, so no lower level ever disturbs a higher one.
 /// Sized at construction; solve() allocates nothing, throws nothing.
-/// Cost per level: an eigen-decomposition of rows x rows plus O(rows variables^2).
+/// Cost per level: a Cholesky factor of rows x rows plus O(rows variables^2); where a level
+/// is rank deficient, an eigen-decomposition of min(rows, r) x min(rows, r), r the number of
+/// directions still free.
 class StackOfTasks {
  public:
   static constexpr double kRemovalThreshold = 1e-6;
@@ -65,6 +67,14 @@ class StackOfTasks {
   const VariableVector& solution() const noexcept { return solution_; }
 
  private:
+  /// x += v gain(sigma) (u^T e), N -= v v^T: one singular direction, damped below the threshold.
+  void removeDirection(const VariableVector& direction, double sigma, double projected_error,
+                       double damping_start) noexcept;
+  /// A level with more rows than free directions, solved on an orthonormal basis of range(N).
+  /// Returns the number of directions it removed.
+  int smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error, int free_dimension,
+                           double removal, double damping_start) noexcept;
+
   int variables_ = 0;
   int levels_ = 0;
   std::array<TaskLevel, kMaxTaskLevels> level_;
