@@ -453,10 +453,12 @@ int runBenchTick(const BenchWalkOptions& options) {
   const sim::WalkSetup setup = benchWalkSetup(options, /*keep_log=*/true);
   std::vector<sim::WalkResult> runs;
   std::vector<double> all_us, solve_us;
+  std::size_t over_budget = 0;  // ticks at or above the max goal, every repeat
   for (int k = 0; k < options.repeats; ++k) {
     runs.push_back(sim::runWalk(setup));
     for (const sim::TickRow& row : runs.back().rows) {
       all_us.push_back(row.tick_us);
+      if (row.tick_us >= kGoalTickMaxUs) ++over_budget;
       if (row.log.phase == control::PhaseKind::single_support) {
         solve_us.push_back(row.log.solve_us);
       }
@@ -478,6 +480,7 @@ int runBenchTick(const BenchWalkOptions& options) {
     out["ticks"] = ticks;
     out["tick_us"] = toJson(all);
     out["tick_best_of_repeats_us"] = toJson(best);
+    out["ticks_over_max_goal"] = over_budget;
     out["deterministic"] = deterministic;
     out["single_support_solve_us"] = toJson(solve);
     out["goals"] = {{"mean_us", kGoalTickMeanUs},
@@ -509,6 +512,10 @@ int runBenchTick(const BenchWalkOptions& options) {
         "WARNING: the repeats did not run the same ticks; best of repeats is not "
         "meaningful\n");
   }
+  std::printf("ticks at or over %.0f us: %zu of %zu (%.4f %%)\n", kGoalTickMaxUs, over_budget,
+              all.solves, all.solves > 0 ? 100.0 * static_cast<double>(over_budget) /
+                                               static_cast<double>(all.solves)
+                                         : 0.0);
   std::printf("\ngoals: tick mean < %.0f us %s, tick max < %.0f us %s", kGoalTickMeanUs,
               verdict(mean_met), kGoalTickMaxUs, verdict(max_met));
   if (options.repeats > 1) std::printf(" (best of repeats: %s)", verdict(best_max_met));

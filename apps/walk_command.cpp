@@ -7,7 +7,8 @@
 // Parameters: configs/model.yaml (or --model-config), --mass/--height, each --set (both the
 // controller's model and the plant), then --plant-mass/--plant-height (the plant only);
 // configs/gait.yaml (or --gait-config), --steps; configs/controller.yaml (or --config),
-// --strategy, --planning-start.
+// --strategy, --planning-start; configs/simulator.yaml (or --sim-config), --help-force, --seed,
+// --noiseless. RUN_DIR/simulator.yaml records the simulator configuration used.
 #include <unistd.h>
 
 #include <algorithm>
@@ -28,6 +29,7 @@
 #include "exorehab/gait/gait_parameters.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
+#include "exorehab/io/simulator_config.hpp"
 #include "exorehab/io/walk_log.hpp"
 #include "exorehab/sim/walk_runner.hpp"
 
@@ -42,13 +44,15 @@ struct WalkOptions {
   std::optional<double> height;        // [m]
   std::optional<double> plant_mass;    // [kg]
   std::optional<double> plant_height;  // [m]
-  double help_force = 0.0;             // [N], 0 = no help
+  std::optional<double> help_force;    // [N], 0 = no help; absent: the simulator YAML's
   std::string planning_start;          // empty: the controller YAML's
   std::string config;
   std::string gait_config;
   std::string model_config;
+  std::string sim_config;
   std::vector<std::string> overrides;
-  std::uint64_t seed = 1;
+  std::optional<std::uint64_t> seed;  // absent: the simulator YAML's
+  bool noiseless = false;
   std::string output;
 };
 
@@ -157,6 +161,30 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
               output.c_str());
 }
 
+sim::SimulatorConfig simulatorConfig(const WalkOptions& options) {
+  const std::string path =
+      options.sim_config.empty() ? io::defaultSimulatorConfigPath() : options.sim_config;
+  sim::SimulatorConfig config =
+      options.sim_config.empty() && !std::filesystem::exists(path)
+          ? sim::SimulatorConfig{}
+          : io::loadSimulatorConfig(path);
+  if (options.help_force) {
+    const double force = *options.help_force;
+    if (!(force >= 0.0) || !std::isfinite(force)) {
+      throw std::invalid_argument("--help-force: expected a force >= 0 [N], got " +
+                                  std::to_string(force));
+    }
+    config.practitioner.enabled = force > 0.0;
+    if (config.practitioner.enabled) config.practitioner.force_cap = force;
+  }
+  if (options.seed) config.noise.seed = *options.seed;
+  if (options.noiseless) {
+    const std::uint64_t seed = config.noise.seed;
+    config.noise = sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, seed};
+  }
+  return config;
+}
+
 void runWalkCommand(const WalkOptions& options) {
   // 1. Everything read and checked: nothing runs or is written before this passes.
   sim::WalkSetup setup;
@@ -165,15 +193,7 @@ void runWalkCommand(const WalkOptions& options) {
   setup.controller_model = controllerModel(options);
   setup.plant_model = plantModel(options, setup.controller_model);
   setup.gait = gaitParameters(options);
-  if (!(options.help_force >= 0.0) || !std::isfinite(options.help_force)) {
-    throw std::invalid_argument("--help-force: expected a force >= 0 [N], got " +
-                                std::to_string(options.help_force));
-  }
-  setup.simulator.practitioner.enabled = options.help_force > 0.0;
-  if (setup.simulator.practitioner.enabled) {
-    setup.simulator.practitioner.force_cap = options.help_force;
-  }
-  setup.simulator.noise.seed = options.seed;
+  setup.simulator = simulatorConfig(options);
   setup.keep_log = true;
   checkOutputDirectory(options.output);
 
@@ -181,8 +201,9 @@ void runWalkCommand(const WalkOptions& options) {
   info.strategy = control::toString(setup.controller.strategy);
   info.planning_start = io::toString(setup.controller.planning_start);
   info.pace = options.pace;
-  info.seed = options.seed;
-  info.help_force_cap = setup.simulator.practitioner.enabled ? options.help_force : 0.0;
+  info.seed = setup.simulator.noise.seed;
+  info.help_force_cap =
+      setup.simulator.practitioner.enabled ? setup.simulator.practitioner.force_cap : 0.0;
   info.patient_mass = setup.controller_model.patient.mass;
   info.patient_height = setup.controller_model.patient.height;
   info.plant_mass = setup.plant_model.patient.mass;
@@ -199,6 +220,10 @@ void runWalkCommand(const WalkOptions& options) {
   io::writeFileAtomically((dir / "controller.yaml").string(), [&setup](std::ostream& out) {
     out << "# controller configuration of this run (exorehab walk)\n"
         << io::controllerConfigToYaml(setup.controller);
+  });
+  io::writeFileAtomically((dir / "simulator.yaml").string(), [&setup](std::ostream& out) {
+    out << "# simulator configuration of this run (exorehab walk)\n"
+        << io::simulatorConfigToYaml(setup.simulator);
   });
   io::writeWalkLogFile(result, (dir / "log.csv").string());
   io::writeWalkSummaryFile(io::walkSummaryJson(result, info), (dir / "summary.json").string());
@@ -226,8 +251,8 @@ void setupWalk(CLI::App& sub) {
   sub.add_option("--plant-height", options->plant_height,
                  "height of the simulated patient only [m] (the controller keeps --height)");
   sub.add_option("--help-force", options->help_force,
-                 "practitioner's light help at the pelvis, saturated at N [N]; 0 = off")
-      ->capture_default_str();
+                 "practitioner's light help at the pelvis, saturated at N [N]; 0 = off "
+                 "(default: the simulator YAML, off)");
   sub.add_option("--planning-start", options->planning_start,
                  "LIP state OP plans from: estimated or previous (default: the controller YAML)")
       ->check(CLI::IsMember({"estimated", "previous"}));
@@ -241,7 +266,11 @@ void setupWalk(CLI::App& sub) {
                  "override a model YAML key for the plant and the controller's model, e.g. "
                  "--set exo.sole.friction=0.8 (repeatable)")
       ->take_all();
-  sub.add_option("--seed", options->seed, "seed of the sensor noise")->capture_default_str();
+  sub.add_option("--sim-config", options->sim_config,
+                 "simulator YAML: sensor noise, practitioner, fall criteria, pushes (default: " +
+                     io::defaultSimulatorConfigPath() + ")");
+  sub.add_option("--seed", options->seed, "seed of the sensor noise (default: the simulator YAML)");
+  sub.add_flag("--noiseless", options->noiseless, "sensors without noise (every deviation 0)");
   sub.add_option("-o,--output", options->output, "run directory to write (created if needed)")
       ->required();
   sub.callback([options] { runWalkCommand(*options); });

@@ -1,5 +1,7 @@
 #include "exorehab/io/controller_config.hpp"
 
+#include "yaml_tree.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <array>
@@ -19,35 +21,12 @@ using control::WalkControllerConfig;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return std::string(text.substr(first, last - first + 1));
-}
-
 std::string quoted(std::string_view key) {
   return "controller parameter '" + std::string(key) + "'";
 }
 
-/// Shortest text that reads back as the same double.
-std::string formatNumber(double value) {
-  std::array<char, 32> buffer{};
-  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  if (error != std::errc()) return "nan";
-  return std::string(buffer.data(), end);
-}
-
 double parseNumber(std::string_view key, const std::string& text) {
-  const std::string value = trim(text);
-  double result = 0.0;
-  const char* begin = value.data();
-  const char* end = value.data() + value.size();
-  const auto [ptr, error] = std::from_chars(begin, end, result);
-  if (value.empty() || error != std::errc() || ptr != end || !std::isfinite(result)) {
-    throw std::invalid_argument(quoted(key) + ": '" + value + "' is not a number");
-  }
-  return result;
+  return detail::parseFiniteNumber(text, quoted(key));
 }
 
 void addGains(std::vector<ControllerParameterEntry>& table, const std::string& prefix,
@@ -82,7 +61,7 @@ void setVector(std::string_view key, const YAML::Node& node, Vector& vector) {
 
 std::string scalarWord(std::string_view key, const YAML::Node& node) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a word");
-  return trim(node.Scalar());
+  return detail::trimmed(node.Scalar());
 }
 
 /// Sets the table entry of `key` from the YAML leaf `node` (kinds checked, ranges not).
@@ -124,36 +103,27 @@ void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
       entry.value);
 }
 
-void applyNode(const YAML::Node& node, const std::string& prefix,
-               const std::vector<ControllerParameterEntry>& table) {
-  if (node.IsNull()) {
-    if (prefix.empty()) return;  // an empty file
-    throw std::invalid_argument(quoted(prefix) + " has no value");
-  }
-  if (node.IsMap()) {
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      applyNode(item.second, prefix.empty() ? key : prefix + "." + key, table);
-    }
-    return;
-  }
-  if (prefix.empty()) throw std::invalid_argument("controller configuration: expected a YAML map");
-  for (const ControllerParameterEntry& entry : table) {
-    if (entry.key == prefix) {
-      setEntry(entry, node);
-      return;
-    }
-  }
-  throw std::invalid_argument("controller configuration: unknown key '" + prefix + "'");
+void applyTree(const YAML::Node& root, const std::vector<ControllerParameterEntry>& table) {
+  detail::forEachLeaf(root, "controller configuration", "controller parameter",
+                      [&](const std::string& key, const YAML::Node& node) {
+                        for (const ControllerParameterEntry& entry : table) {
+                          if (entry.key == key) {
+                            setEntry(entry, node);
+                            return;
+                          }
+                        }
+                        throw std::invalid_argument("controller configuration: unknown key '" +
+                                                    key + "'");
+                      });
 }
 
 void checkRange(const ControllerParameterEntry& entry, double value, const std::string& where) {
   const bool above = entry.lower_exclusive ? value > entry.lower : value >= entry.lower;
   if (std::isfinite(value) && above && value <= entry.upper) return;
   std::ostringstream message;
-  message << quoted(entry.key) << where << ": " << formatNumber(value) << " is outside "
-          << (entry.lower_exclusive ? "(" : "[") << formatNumber(entry.lower) << ", "
-          << formatNumber(entry.upper) << "]";
+  message << quoted(entry.key) << where << ": " << detail::formatNumber(value) << " is outside "
+          << (entry.lower_exclusive ? "(" : "[") << detail::formatNumber(entry.lower) << ", "
+          << detail::formatNumber(entry.upper) << "]";
   if (!entry.unit.empty()) message << " [" << entry.unit << "]";
   throw std::invalid_argument(message.str());
 }
@@ -163,7 +133,7 @@ std::string formatVector(const Vector& vector) {
   std::string text = "[";
   for (Eigen::Index i = 0; i < vector.size(); ++i) {
     if (i > 0) text += ", ";
-    text += formatNumber(vector(i));
+    text += detail::formatNumber(vector(i));
   }
   return text + "]";
 }
@@ -212,16 +182,10 @@ std::string defaultControllerConfigPath() {
 }
 
 void applyControllerYaml(std::string_view yaml_text, WalkControllerConfig& config) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("controller configuration: malformed YAML: ") +
-                                e.what());
-  }
+  const YAML::Node root = detail::parseYaml(yaml_text, "controller configuration");
   // Into a copy: a file rejected half-way leaves `config` as it was.
   WalkControllerConfig updated = config;
-  applyNode(root, "", controllerParameterTable(updated));
+  applyTree(root, controllerParameterTable(updated));
   config = updated;
 }
 
@@ -243,8 +207,8 @@ void validate(const WalkControllerConfig& config) {
         entry.value);
   }
   if (!(config.pace_min < config.pace_max)) {
-    throw std::invalid_argument(quoted("pace_max") + ": " + formatNumber(config.pace_max) +
-                                " must be greater than pace_min (" + formatNumber(config.pace_min) +
+    throw std::invalid_argument(quoted("pace_max") + ": " + detail::formatNumber(config.pace_max) +
+                                " must be greater than pace_min (" + detail::formatNumber(config.pace_min) +
                                 ")");
   }
 }
@@ -257,12 +221,9 @@ WalkControllerConfig parseControllerConfig(std::string_view yaml_text) {
 }
 
 WalkControllerConfig loadControllerConfig(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("controller configuration: cannot read '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = detail::readTextFile(path, "controller configuration");
   try {
-    return parseControllerConfig(text.str());
+    return parseControllerConfig(text);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
@@ -288,7 +249,7 @@ std::string controllerConfigToYaml(const WalkControllerConfig& config) {
         [](const auto* target) -> std::string {
           using T = std::remove_const_t<std::remove_pointer_t<decltype(target)>>;
           if constexpr (std::is_same_v<T, double>) {
-            return formatNumber(*target);
+            return detail::formatNumber(*target);
           } else if constexpr (std::is_same_v<T, guide::Vector6> ||
                                std::is_same_v<T, control::Vector12>) {
             return formatVector(*target);

@@ -1,47 +1,13 @@
 #include "exorehab/io/model_config.hpp"
 
+#include "yaml_tree.hpp"
+
 #include <yaml-cpp/yaml.h>
 
-#include <charconv>
-#include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 namespace exorehab::io {
-namespace {
-
-std::string trim(std::string_view text) {
-  const auto first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string_view::npos) return {};
-  const auto last = text.find_last_not_of(" \t\r\n");
-  return std::string(text.substr(first, last - first + 1));
-}
-
-void applyNode(const YAML::Node& node, const std::string& prefix,
-               model::ModelParameters& parameters) {
-  if (node.IsNull()) {
-    if (prefix.empty()) return;  // an empty file
-    throw std::invalid_argument("model parameter '" + prefix + "' has no value");
-  }
-  if (node.IsMap()) {
-    for (const auto& item : node) {
-      const std::string key = item.first.as<std::string>();
-      applyNode(item.second, prefix.empty() ? key : prefix + "." + key, parameters);
-    }
-    return;
-  }
-  if (prefix.empty()) throw std::invalid_argument("model configuration: expected a YAML map");
-  if (!node.IsScalar()) {
-    throw std::invalid_argument("model parameter '" + prefix + "' must be a number, not a list");
-  }
-  // Fail on an unknown key before complaining about its value.
-  (void)model::getParameter(parameters, prefix);
-  model::setParameter(parameters, prefix, parseParameterValue(prefix, node.Scalar()));
-}
-
-}  // namespace
 
 std::string defaultModelConfigPath() {
 #ifdef EXOREHAB_SOURCE_DIR
@@ -52,35 +18,28 @@ std::string defaultModelConfigPath() {
 }
 
 double parseParameterValue(std::string_view key, std::string_view text) {
-  const std::string value = trim(text);
-  double result = 0.0;
-  const char* begin = value.data();
-  const char* end = value.data() + value.size();
-  const auto [ptr, error] = std::from_chars(begin, end, result);
-  if (value.empty() || error != std::errc() || ptr != end || !std::isfinite(result)) {
-    throw std::invalid_argument("model parameter '" + std::string(key) + "': '" + value +
-                                "' is not a number");
-  }
-  return result;
+  return detail::parseFiniteNumber(text, "model parameter '" + std::string(key) + "'");
 }
 
 void applyModelYaml(std::string_view yaml_text, model::ModelParameters& parameters) {
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("model configuration: malformed YAML: ") + e.what());
-  }
-  applyNode(root, "", parameters);
+  const YAML::Node root = detail::parseYaml(yaml_text, "model configuration");
+  detail::forEachLeaf(root, "model configuration", "model parameter",
+                      [&](const std::string& key, const YAML::Node& node) {
+                        if (!node.IsScalar()) {
+                          throw std::invalid_argument("model parameter '" + key +
+                                                      "' must be a number, not a list");
+                        }
+                        // Fail on an unknown key before complaining about its value.
+                        (void)model::getParameter(parameters, key);
+                        model::setParameter(parameters, key,
+                                            parseParameterValue(key, node.Scalar()));
+                      });
 }
 
 void applyModelYamlFile(const std::string& path, model::ModelParameters& parameters) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument("model configuration: cannot read '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
+  const std::string text = detail::readTextFile(path, "model configuration");
   try {
-    applyModelYaml(text.str(), parameters);
+    applyModelYaml(text, parameters);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }
@@ -99,7 +58,7 @@ void applyParameterOverride(std::string_view assignment, model::ModelParameters&
     throw std::invalid_argument("model parameter override '" + std::string(assignment) +
                                 "' must read key=value");
   }
-  const std::string key = trim(assignment.substr(0, equal));
+  const std::string key = detail::trimmed(assignment.substr(0, equal));
   (void)model::getParameter(parameters, key);  // unknown key: throws, naming it
   model::setParameter(parameters, key, parseParameterValue(key, assignment.substr(equal + 1)));
 }

@@ -42,10 +42,17 @@ Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
   return weighted / total;
 }
 
+// Noiseless sensors: the estimator is compared with the truth itself, not with noise.
+sim::SimulatorConfig noiseless() {
+  sim::SimulatorConfig config;
+  config.noise = sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, 1};
+  return config;
+}
+
 struct Standing : ::testing::Test {
   model::ModelParameters parameters;
   Eigen::VectorXd q0 = model::standingConfiguration(parameters);
-  sim::Simulator simulator{parameters, sim::SimulatorConfig{}};
+  sim::Simulator simulator{parameters, noiseless()};
 };
 
 // The plant stands under a joint PD; the soles carry the weight and the fall detector is quiet.

@@ -14,15 +14,17 @@
 namespace exorehab::sim {
 
 /// Standard deviations of the seeded Gaussian noise added to the sensors (MuJoCo's own sensor
-/// noise is not used, so that runs are reproducible from `seed`).
+/// noise is not used, so that runs are reproducible from `seed`). The defaults are of the order
+/// of an exoskeleton's sensors (configs/simulator.yaml repeats them); all zero gives the
+/// noiseless readings.
 struct SensorNoise {
-  double joint_position = 0.0;           ///< [rad]
-  double joint_velocity = 0.0;           ///< [rad/s]
-  double imu_orientation = 0.0;          ///< small-angle rotation noise [rad]
-  double imu_angular_velocity = 0.0;     ///< [rad/s]
-  double imu_linear_acceleration = 0.0;  ///< [m/s^2]
-  double force = 0.0;                    ///< [N]
-  double torque = 0.0;                   ///< [N m]
+  double joint_position = 1e-4;           ///< [rad] (a 16-bit absolute encoder's step)
+  double joint_velocity = 0.01;           ///< [rad/s]
+  double imu_orientation = 1e-3;          ///< small-angle rotation noise [rad]
+  double imu_angular_velocity = 5e-3;     ///< [rad/s]
+  double imu_linear_acceleration = 0.05;  ///< [m/s^2]
+  double force = 2.0;                     ///< [N]
+  double torque = 0.2;                    ///< [N m]
   std::uint64_t seed = 1;
 };
 

@@ -1,0 +1,149 @@
+// configs/simulator.yaml <-> sim::SimulatorConfig: the shipped file is the built-in defaults,
+// the writer round-trips, bad keys and values are refused naming the key; and a push read from
+// YAML acts on the plant as physics says (momentum change of the whole body = F dt).
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include "exorehab/io/simulator_config.hpp"
+#include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/simulator.hpp"
+
+namespace {
+
+using exorehab::io::parseSimulatorConfig;
+using exorehab::sim::SimulatorConfig;
+
+std::string readFile(const std::string& path) {
+  std::ifstream in(path);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
+  EXPECT_EQ(a.control_period, b.control_period);
+  EXPECT_EQ(a.noise.joint_position, b.noise.joint_position);
+  EXPECT_EQ(a.noise.joint_velocity, b.noise.joint_velocity);
+  EXPECT_EQ(a.noise.imu_orientation, b.noise.imu_orientation);
+  EXPECT_EQ(a.noise.imu_angular_velocity, b.noise.imu_angular_velocity);
+  EXPECT_EQ(a.noise.imu_linear_acceleration, b.noise.imu_linear_acceleration);
+  EXPECT_EQ(a.noise.force, b.noise.force);
+  EXPECT_EQ(a.noise.torque, b.noise.torque);
+  EXPECT_EQ(a.noise.seed, b.noise.seed);
+  EXPECT_EQ(a.practitioner.enabled, b.practitioner.enabled);
+  EXPECT_EQ(a.practitioner.stiffness, b.practitioner.stiffness);
+  EXPECT_EQ(a.practitioner.damping, b.practitioner.damping);
+  EXPECT_EQ(a.practitioner.force_cap, b.practitioner.force_cap);
+  EXPECT_EQ(a.fall.pelvis_height_ratio, b.fall.pelvis_height_ratio);
+  EXPECT_EQ(a.fall.pelvis_tilt_deg, b.fall.pelvis_tilt_deg);
+  ASSERT_EQ(a.pushes.size(), b.pushes.size());
+  for (std::size_t i = 0; i < a.pushes.size(); ++i) {
+    EXPECT_EQ(a.pushes[i].start_time, b.pushes[i].start_time);
+    EXPECT_EQ(a.pushes[i].duration, b.pushes[i].duration);
+    EXPECT_EQ(a.pushes[i].force, b.pushes[i].force);
+  }
+}
+
+TEST(SimulatorConfig, ShippedYamlEqualsStructDefaults) {
+  const std::string text = readFile(exorehab::io::defaultSimulatorConfigPath());
+  ASSERT_FALSE(text.empty());
+  expectSame(parseSimulatorConfig(text), SimulatorConfig{});
+  // Every field is in the table: a field added to the structs must be added to the YAML too.
+  EXPECT_EQ(sizeof(exorehab::sim::SensorNoise), 8 * sizeof(double));
+  EXPECT_EQ(sizeof(exorehab::sim::FallCriteria), 2 * sizeof(double));
+  EXPECT_EQ(sizeof(exorehab::sim::PractitionerHelp), 4 * sizeof(double));
+}
+
+TEST(SimulatorConfig, YamlWriterRoundTripsWithPushes) {
+  const SimulatorConfig c = parseSimulatorConfig(
+      "noise: {force: 0.1, seed: 7}\n"
+      "practitioner: {enabled: true, force_cap: 12.5}\n"
+      "pushes:\n"
+      "  - {start_time: 2.5, duration: 0.1, force: [0, 80, 0]}\n"
+      "  - {start_time: 4, duration: 0.2, force: [-30, 0, 0.5]}\n");
+  EXPECT_EQ(c.noise.force, 0.1);
+  EXPECT_EQ(c.noise.seed, 7u);
+  EXPECT_TRUE(c.practitioner.enabled);
+  ASSERT_EQ(c.pushes.size(), 2u);
+  EXPECT_EQ(c.pushes[1].force.x(), -30.0);
+  EXPECT_EQ(c.noise.torque, SimulatorConfig{}.noise.torque) << "absent keys keep the default";
+  expectSame(parseSimulatorConfig(exorehab::io::simulatorConfigToYaml(c)), c);
+  expectSame(parseSimulatorConfig(exorehab::io::simulatorConfigToYaml(SimulatorConfig{})),
+             SimulatorConfig{});
+}
+
+TEST(SimulatorConfig, RejectsBadKeysAndValuesNamingTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"noise: {forse: 1}", "noise.forse"},
+      {"noise: {force: -1}", "noise.force"},
+      {"noise: {force: abc}", "noise.force"},
+      {"noise: {seed: 1.5}", "noise.seed"},
+      {"noise: {seed: -2}", "noise.seed"},
+      {"control_period: 0", "control_period"},
+      {"fall: {pelvis_height_ratio: 1.5}", "fall.pelvis_height_ratio"},
+      {"practitioner: {enabled: maybe}", "practitioner.enabled"},
+      {"practitioner: {force_cap: 0}", "practitioner.force_cap"},
+      {"pushes: {start_time: 1}", "pushes"},
+      {"pushes: [{start_time: 1, duration: 0.1}]", "pushes[0]"},
+      {"pushes: [{start_time: 1, duration: 0, force: [1, 0, 0]}]", "pushes[0].duration"},
+      {"pushes: [{start_time: 1, duration: 0.1, force: [1, 0]}]", "pushes[0].force"},
+      {"pushes: [{start: 1, force: [1, 0, 0]}]", "pushes[0].start"},
+      {"noise:", "noise"},
+      {"[1, 2]", "expected a YAML map"},
+      {"noise: {force: [1", "malformed YAML"},
+  };
+  for (const auto& [yaml, name] : cases) {
+    try {
+      (void)parseSimulatorConfig(yaml);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos)
+          << yaml << " -> " << e.what();
+    }
+  }
+  EXPECT_THROW(exorehab::io::loadSimulatorConfig("/nonexistent/simulator.yaml"),
+               std::invalid_argument);
+}
+
+// A push read from YAML: over its duration the whole body's horizontal momentum grows by
+// F dt beyond what the (unchanged) ground reaction gives. Compared with the same standing
+// plant without the push, while both are still upright.
+TEST(SimulatorConfig, PushFromYamlChangesMomentumByItsImpulse) {
+  exorehab::model::ModelParameters parameters;
+  const Eigen::VectorXd q0 = exorehab::model::standingConfiguration(parameters);
+  SimulatorConfig quiet = parseSimulatorConfig("noise: {joint_position: 0, joint_velocity: 0}\n");
+  SimulatorConfig pushed = quiet;
+  pushed.pushes = parseSimulatorConfig(
+                      "pushes: [{start_time: 0.2, duration: 0.05, force: [0, 0, 0]}]")
+                      .pushes;
+  pushed.pushes[0].force = Eigen::Vector3d(0.0, 40.0, 0.0);
+  exorehab::sim::Simulator a(parameters, quiet);
+  exorehab::sim::Simulator b(parameters, pushed);
+  a.reset(q0, Eigen::VectorXd::Zero(18));
+  b.reset(q0, Eigen::VectorXd::Zero(18));
+  double mass = 0.0;
+  const mjModel& m = a.mujocoModel();
+  for (int i = 0; i < m.nbody; ++i) mass += m.body_mass[i];
+  // No torques at all: both collapse the same way; the push adds its impulse laterally.
+  for (int i = 0; i < 200; ++i) {
+    a.step();
+    b.step();
+  }
+  const double before = b.truth().com_velocity.y() - a.truth().com_velocity.y();
+  for (int i = 0; i < 50; ++i) {
+    a.step();
+    b.step();
+  }
+  const double after = b.truth().com_velocity.y() - a.truth().com_velocity.y();
+  const double expected = 40.0 * 0.05 / mass;  // [m/s]
+  EXPECT_NEAR(before, 0.0, 1e-9);
+  // Friction at the soles resists part of it once the feet load differently: within 30 %.
+  EXPECT_NEAR(after, expected, 0.3 * expected);
+  EXPECT_GT(after, 0.5 * expected);
+}
+
+}  // namespace
