@@ -10,6 +10,10 @@ strategy: op              # reference strategy: op (online planning) | tr (time 
                           # `exorehab walk --strategy` overrides it
 planning_start: previous  # LIP state OP plans from each tick: previous (the previous plan
                           # evaluated one tick later) | estimated (the estimated CoM state)
+double_support: nominal   # OP's double support: nominal (the nominal transfer, moved with the
+                          # landing errors of both soles: walked 42 of 42 robustness walks) |
+                          # planned (Problem 1 once at the phase start, in a rectangle of the
+                          # soles' hull along the DCM's way, else nominal: walked 39 of 42)
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 
 guide:                    # virtual guide of the swing leg, eq. (1)

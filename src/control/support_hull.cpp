@@ -72,4 +72,34 @@ Eigen::Vector2d projectOntoHull(const SupportHull& hull, const Eigen::Vector2d& 
   return best;
 }
 
+bool hullContains(const SupportHull& hull, const Eigen::Vector2d& p) noexcept {
+  if (hull.count < 3) return false;
+  for (int i = 0; i < hull.count; ++i) {
+    if (cross(hull.vertex[i], hull.vertex[(i + 1) % hull.count], p) < 0.0) return false;
+  }
+  return true;
+}
+
+double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& origin,
+                                const Eigen::Vector2d& axis, double back, double front) noexcept {
+  const Eigen::Vector2d across(-axis.y(), axis.x());
+  const auto fits = [&](double half_width) {
+    for (const double along : {-back, front}) {
+      for (const double side : {-1.0, 1.0}) {
+        if (!hullContains(hull, origin + along * axis + side * half_width * across)) return false;
+      }
+    }
+    return true;
+  };
+  if (!fits(0.0)) return 0.0;
+  // The hull is convex and the rectangle grows monotonically: bisection on the half-width.
+  double inside = 0.0;
+  double outside = 1.0;  // [m], wider than any pair of soles
+  for (int i = 0; i < 40; ++i) {
+    const double mid = 0.5 * (inside + outside);
+    (fits(mid) ? inside : outside) = mid;
+  }
+  return inside;
+}
+
 }  // namespace exorehab::control

@@ -150,7 +150,7 @@ void WalkController::startPhase(int index, double now) noexcept {
     phase_duration_ = step.touch_down - step.take_off;
   } else {
     ds_has_plan_ = false;
-    ds_plan_age_ = 0.0;
+    ds_solved_ = false;
     doubleSupportFrame(phase.support);
     referenceDoubleSupport(now);
   }
@@ -322,15 +322,17 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
   Eigen::Vector2d axis = b - a;
   const double distance = axis.norm();
   axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
-  ds_rotation_.col(0) = axis;
-  ds_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
-  ds_origin_ = 0.5 * (a + b);
+  corridor_rotation_.col(0) = axis;
+  corridor_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
+  corridor_origin_ = 0.5 * (a + b);
+  ds_rotation_ = corridor_rotation_;
+  ds_origin_ = corridor_origin_;
   // Half-width r of the corridor between the sole centres, and how far e it reaches past each
   // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
   const double r = 0.6 * half_width;
   const auto inside = [&](double e) {
     for (const double side : {-1.0, 1.0}) {
-      const Eigen::Vector2d corner = e * axis + side * r * ds_rotation_.col(1);
+      const Eigen::Vector2d corner = e * axis + side * r * corridor_rotation_.col(1);
       if (std::abs(corner.x()) > half_length || std::abs(corner.y()) > half_width) return false;
     }
     return true;
@@ -340,7 +342,8 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
     const double mid = 0.5 * (e_in + e_out);
     (inside(mid) ? e_in : e_out) = mid;
   }
-  ds_polygon_ = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
+  corridor_polygon_ = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
+  ds_polygon_ = corridor_polygon_;
   Eigen::Vector2d corners[8];
   for (int side = 0; side < 2; ++side) {
     const planning::SupportPolygon u =
@@ -356,7 +359,9 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
 void WalkController::referenceDoubleSupport(double now) noexcept {
   const ReferencePhase& phase = reference_.phases[phase_index_];
   const double omega = reference_.omega;
-  if (config_.strategy == Strategy::online_planning && !ds_has_plan_ && !finished_) {
+  if (config_.strategy == Strategy::online_planning &&
+      config_.double_support == DoubleSupportReference::planned && !ds_solved_ && !finished_) {
+    ds_solved_ = true;  // once per phase: an infeasible start replays the nominal transfer
     // Once, at the phase start: from the current state to the nominal state at the phase end,
     // in a duration scaled by the previous step's mean pace.
     const EstimatedState& s = estimator_data_.state;
@@ -375,26 +380,67 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
       goal_c = reference_.com.col(k) + finalFeetShift();
       goal_v = reference_.com_velocity.col(k);
     }
-    const Eigen::Matrix2d to_frame = ds_rotation_.transpose();
-    const Eigen::Vector2d c0 = to_frame * (s.com.head<2>() - ds_origin_);
-    const Eigen::Vector2d v0 = to_frame * s.com_velocity.head<2>();
-    const Eigen::Vector2d cf = to_frame * (goal_c - ds_origin_);
-    const Eigen::Vector2d vf = to_frame * goal_v;
-    planning::PlanRequest request;
-    request.start.x = {c0.x(), v0.x()};
-    request.start.y = {c0.y(), v0.y()};
-    request.goal.x = {cf.x(), vf.x()};
-    request.goal.y = {cf.y(), vf.y()};
-    request.polygon = ds_polygon_;
-    request.target_time =
+    const double target_time =
         (phase.end - phase.start) / std::clamp(previous_step_mean_rate_ratio_, 0.25, 4.0);
-    planning::PlannerModel model{omega, config_.planner_horizon};
-    const planning::PlanStatus status = planning::solve(model, request, ds_plan_);
+    const planning::PlannerModel model{omega, config_.planner_horizon};
+    const auto solveIn = [&](const Eigen::Matrix2d& rotation, const Eigen::Vector2d& origin,
+                             const planning::SupportPolygon& polygon) {
+      const Eigen::Matrix2d to_frame = rotation.transpose();
+      const Eigen::Vector2d c0 = to_frame * (s.com.head<2>() - origin);
+      const Eigen::Vector2d v0 = to_frame * s.com_velocity.head<2>();
+      const Eigen::Vector2d cf = to_frame * (goal_c - origin);
+      const Eigen::Vector2d vf = to_frame * goal_v;
+      planning::PlanRequest request;
+      request.start.x = {c0.x(), v0.x()};
+      request.start.y = {c0.y(), v0.y()};
+      request.goal.x = {cf.x(), vf.x()};
+      request.goal.y = {cf.y(), vf.y()};
+      request.polygon = polygon;
+      request.target_time = target_time;
+      const planning::PlanStatus result = planning::solve(model, request, ds_plan_);
+      const bool planned =
+          result == planning::PlanStatus::granted || result == planning::PlanStatus::overridden;
+      if (planned) {
+        ds_rotation_ = rotation;
+        ds_origin_ = origin;
+        ds_polygon_ = polygon;
+      }
+      return result;
+    };
+    // Rectangles inside the hull of both soles, which X/Y-decoupled planning needs, tried in
+    // turn (one solve each, a few microseconds, once per phase): aligned with the DCM's way
+    // from now to the goal and as wide as the hull allows there, with 5, 3, then 1.5 cm of
+    // room for the CoP past both ends; then the corridor between the sole centres.
+    planning::PlanStatus status = planning::PlanStatus::infeasible;
+    const Eigen::Vector2d dcm_start = s.com.head<2>() + s.com_velocity.head<2>() / omega;
+    const Eigen::Vector2d dcm_goal = goal_c + goal_v / omega;
+    const Eigen::Vector2d way = dcm_goal - dcm_start;
+    if (way.norm() > 1e-3) {
+      const Eigen::Vector2d axis = way.normalized();
+      Eigen::Matrix2d rotation;
+      rotation.col(0) = axis;
+      rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
+      const Eigen::Vector2d origin = 0.5 * (dcm_start + dcm_goal);
+      const double half = 0.5 * way.norm();
+      for (const double room : {0.05, 0.03, 0.015}) {
+        const double width =
+            widestRectangleHalfWidth(ds_hull_, origin, axis, half + room, half + room);
+        if (width < 0.01) continue;
+        status = solveIn(rotation, origin, {-half - room, half + room, -width, width});
+        if (status == planning::PlanStatus::granted ||
+            status == planning::PlanStatus::overridden) {
+          break;
+        }
+      }
+    }
+    if (status != planning::PlanStatus::granted && status != planning::PlanStatus::overridden) {
+      status = solveIn(corridor_rotation_, corridor_origin_, corridor_polygon_);
+    }
     ds_has_plan_ =
         status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
     if (ds_has_plan_) phase_duration_ = ds_plan_.result.time;
     log_.planner_status = status;
-    log_.target_time = request.target_time;
+    log_.target_time = target_time;
     log_.planned_time = ds_has_plan_ ? ds_plan_.result.time : 0.0;
   }
   const double elapsed = now - phase_start_;

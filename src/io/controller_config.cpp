@@ -92,6 +92,8 @@ void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
               *target = parseStrategy(word);
             } else if constexpr (std::is_same_v<T, control::PlanningStart>) {
               *target = parsePlanningStart(word);
+            } else if constexpr (std::is_same_v<T, control::DoubleSupportReference>) {
+              *target = parseDoubleSupportReference(word);
             } else {
               *target = parseDerivativeConvention(word);
             }
@@ -144,6 +146,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   std::vector<ControllerParameterEntry> t;
   t.push_back({"strategy", &c.strategy, 0.0, 0.0, false, ""});
   t.push_back({"planning_start", &c.planning_start, 0.0, 0.0, false, ""});
+  t.push_back({"double_support", &c.double_support, 0.0, 0.0, false, ""});
   t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
   t.push_back({"guide.stiffness", &c.guide.stiffness, 0.0, 1e5, false, "N m/rad"});
   t.push_back({"guide.damping", &c.guide.damping, 0.0, 1e4, true, "N m s/rad"});
@@ -280,6 +283,17 @@ control::PlanningStart parsePlanningStart(std::string_view text) {
 
 const char* toString(control::PlanningStart start) noexcept {
   return start == control::PlanningStart::estimated_state ? "estimated" : "previous";
+}
+
+control::DoubleSupportReference parseDoubleSupportReference(std::string_view text) {
+  if (text == "nominal") return control::DoubleSupportReference::nominal;
+  if (text == "planned") return control::DoubleSupportReference::planned;
+  throw std::invalid_argument("double-support reference must be 'nominal' or 'planned', got '" +
+                              std::string(text) + "'");
+}
+
+const char* toString(control::DoubleSupportReference reference) noexcept {
+  return reference == control::DoubleSupportReference::planned ? "planned" : "nominal";
 }
 
 control::DerivativeConvention parseDerivativeConvention(std::string_view text) {

@@ -68,6 +68,10 @@ WalkControllerConfig perturbed() {
             *target = *target == control::PlanningStart::previous_plan
                           ? control::PlanningStart::estimated_state
                           : control::PlanningStart::previous_plan;
+          } else if constexpr (std::is_same_v<T, control::DoubleSupportReference>) {
+            *target = *target == control::DoubleSupportReference::nominal
+                          ? control::DoubleSupportReference::planned
+                          : control::DoubleSupportReference::nominal;
           } else {
             *target = *target == control::DerivativeConvention::hrp4
                           ? control::DerivativeConvention::published
@@ -103,7 +107,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
       << "AdmittanceGains changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(guide::VirtualGuideGains), 12 * sizeof(double))
       << "VirtualGuideGains changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 560u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 576u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

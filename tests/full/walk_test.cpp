@@ -48,6 +48,49 @@ TEST(Walk, SlowPaceWithOnlinePlanningCompletes) {
   }
 }
 
+// The patient pushes the leg at 1.3x for the first 0.4 s of every step: faster than the LIP can
+// follow from the nominal states, so OP overrides to the shortest feasible steps and walks.
+TEST(Walk, FastPaceWithOnlinePlanningIsOverriddenAndCompletes) {
+  const sim::WalkResult r = walk(control::Strategy::online_planning, "square:1.3,400");
+  EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
+                           << " s after " << r.steps_completed << " steps";
+  EXPECT_EQ(r.max_reference_cop_outside, 0.0);
+  int overridden = 0;
+  for (const sim::TickRow& row : r.rows) {
+    overridden += row.log.phase == control::PhaseKind::single_support &&
+                  row.log.planner_status == planning::PlanStatus::overridden;
+  }
+  EXPECT_GT(overridden, 1000) << "the patient's pace was not overridden";
+  // Shorter steps than the nominal ~0.85 s, and than the nominal-pace walk's.
+  for (std::size_t i = 1; i + 1 < r.single_support_durations.size(); ++i) {
+    EXPECT_LT(r.single_support_durations[i], 0.8);
+  }
+}
+
+// OP's double support planned once at the phase start (SYSTEM.md section 6), selectable: it
+// finds a plan in most transfers and walks at the nominal pace.
+TEST(Walk, PlannedDoubleSupportFindsPlansAndWalks) {
+  sim::WalkSetup setup;
+  setup.controller.strategy = control::Strategy::online_planning;
+  setup.controller.double_support = control::DoubleSupportReference::planned;
+  const sim::WalkResult r = sim::runWalk(setup);
+  EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
+                           << " s after " << r.steps_completed << " steps";
+  int planned = 0, replayed = 0;
+  for (std::size_t i = 1; i < r.rows.size(); ++i) {
+    const control::TickLog& now = r.rows[i].log;
+    const control::TickLog& before = r.rows[i - 1].log;
+    if (now.phase != control::PhaseKind::double_support ||
+        before.phase != control::PhaseKind::single_support) {
+      continue;  // phase starts only
+    }
+    const bool ok = now.planner_status == planning::PlanStatus::granted ||
+                    now.planner_status == planning::PlanStatus::overridden;
+    (ok ? planned : replayed) += 1;
+  }
+  EXPECT_GE(planned, 7) << planned << " planned, " << replayed << " replayed transfers";
+}
+
 TEST(Walk, BadPaceIsRefusedBeforeAnythingRuns) {
   EXPECT_THROW(sim::parsePace("square:abc"), std::invalid_argument);
   EXPECT_THROW(sim::parsePace("square:0.5"), std::invalid_argument);

@@ -19,4 +19,14 @@ SupportHull convexHull(const Eigen::Vector2d* points, int count) noexcept;
 /// The point of the hull nearest to p: p itself when inside [m]. Cost: O(vertices).
 Eigen::Vector2d projectOntoHull(const SupportHull& hull, const Eigen::Vector2d& p) noexcept;
 
+/// Whether p lies in the hull (boundary included); false for fewer than 3 vertices.
+/// Cost: O(vertices).
+bool hullContains(const SupportHull& hull, const Eigen::Vector2d& p) noexcept;
+
+/// Half-width [m] of the widest rectangle {origin + a axis + b axis_perp : -back <= a <= front,
+/// |b| <= half-width} inside the hull (axis a unit vector; back, front [m]); 0 when not even
+/// the segment fits. Bisection to 1e-12 m. Cost: O(40 x vertices).
+double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& origin,
+                                const Eigen::Vector2d& axis, double back, double front) noexcept;
+
 }  // namespace exorehab::control

@@ -31,6 +31,12 @@ enum class PlanningStart {
   previous_plan,    ///< the previous plan evaluated one tick later (feedback by the admittance)
 };
 
+/// OP's reference in double support.
+enum class DoubleSupportReference {
+  nominal,  ///< the nominal transfer, moved with the landing errors of both soles
+  planned,  ///< Problem 1 solved once at the phase start (SYSTEM.md section 6), else nominal
+};
+
 /// Gains of the tasks of the stack (accelerations [1/s^2] and [1/s]).
 struct TaskGains {
   double foot_stiffness = 400.0, foot_damping = 40.0;
@@ -44,6 +50,7 @@ struct TaskGains {
 struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
+  DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
   double period = 0.001;                                     ///< control period [s]
   guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
   Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
@@ -170,13 +177,16 @@ class WalkController {
   double previous_step_mean_rate_ratio_ = 1.0;  ///< mean pace of the previous step / nominal
   Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
   double plan_age_ = 0.0;  ///< time since the stored plan was solved [s]
-  double ds_plan_age_ = 0.0;
+  bool ds_solved_ = false;  ///< OP's double-support solve of this phase was attempted
   // Double support: a rectangle inscribed in the hull of both soles, in a frame whose x axis
   // runs from the sole being left to the sole taking the weight (the LIP is isotropic, so the
   // planner works in any orthonormal frame).
   Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();  ///< world <- frame
   Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();        ///< frame origin, world [m]
   planning::SupportPolygon ds_polygon_;                        ///< in the frame [m]
+  Eigen::Matrix2d corridor_rotation_ = Eigen::Matrix2d::Identity();  ///< sole centre to centre
+  Eigen::Vector2d corridor_origin_ = Eigen::Vector2d::Zero();        ///< [m]
+  planning::SupportPolygon corridor_polygon_;                        ///< [m]
   SupportHull ds_hull_;  ///< hull of both soles (shrunk by the margin), where u_d may go
   bool ds_has_plan_ = false;
   double tau_ = 0.0, tau_rate_ = 0.0;  ///< TR: nominal time within the step and its rate

@@ -23,7 +23,8 @@ namespace exorehab::io {
 struct ControllerParameterEntry {
   std::string key;  ///< e.g. "admittance_x.kp"
   std::variant<double*, guide::Vector6*, control::Vector12*, bool*, control::Strategy*,
-               control::PlanningStart*, control::DerivativeConvention*>
+               control::PlanningStart*, control::DerivativeConvention*,
+               control::DoubleSupportReference*>
       value;
   double lower = 0.0;            ///< admissible minimum
   double upper = 0.0;            ///< admissible maximum (inclusive)
@@ -66,6 +67,10 @@ control::Strategy parseStrategy(std::string_view text);
 control::PlanningStart parsePlanningStart(std::string_view text);
 /// "estimated" / "previous".
 const char* toString(control::PlanningStart start) noexcept;
+/// "nominal" / "planned"; throws std::invalid_argument otherwise.
+control::DoubleSupportReference parseDoubleSupportReference(std::string_view text);
+/// "nominal" / "planned".
+const char* toString(control::DoubleSupportReference reference) noexcept;
 /// "published" / "hrp4"; throws std::invalid_argument otherwise.
 control::DerivativeConvention parseDerivativeConvention(std::string_view text);
 /// "published" / "hrp4".
