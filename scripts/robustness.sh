@@ -2,7 +2,8 @@
 # Robustness set of README "What it measures today": fourteen patient/pace variants, each walked
 # with OP and with TR (10 steps) for every sensor-noise seed in SEEDS (default "1"), one line per
 # walk and a count per strategy.
-#   [SEEDS="1 2 3"] scripts/robustness.sh [EXOREHAB_BIN] [OUT_DIR]
+#   [SEEDS="1 2 3"] [EXTRA="--sim-config FILE ..."] scripts/robustness.sh [EXOREHAB_BIN] [OUT_DIR]
+# EXTRA: more `exorehab walk` options for every walk (e.g. another simulator or controller YAML).
 # Walks run two at a time; every walk is deterministic, so the table is reproducible.
 set -euo pipefail
 bin="${1:-build/exorehab}"
@@ -38,10 +39,10 @@ run_one() {
   IFS='|' read -r seed strategy name flags <<<"$1"
   local dir="$out/${strategy}_${name}_seed${seed}"
   # shellcheck disable=SC2086
-  "$bin" walk --strategy "$strategy" $flags --seed "$seed" -o "$dir" >"$dir.stdout" 2>&1 || true
+  "$bin" walk --strategy "$strategy" $flags ${EXTRA:-} --seed "$seed" -o "$dir" >"$dir.stdout" 2>&1 || true
 }
 export -f run_one
-export bin out
+export bin out EXTRA
 printf '%s\n' "${jobs[@]}" | xargs -P 2 -I{} bash -c 'run_one "$@"' _ {}
 for strategy in op tr; do
   done_count=0

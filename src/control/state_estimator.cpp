@@ -82,7 +82,15 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   // the kinematics at the origin serve, shifted, for the estimated base position.
   s.com = model.centerOfMass() + base_position;
   model.centerOfMassJacobian(data.com_jacobian);
-  s.com_velocity.noalias() = data.com_jacobian * s.v;
+  data.raw_com_velocity.noalias() = data.com_jacobian * s.v;
+  const double dt = sensors.time - data.last_time;
+  if (estimator.com_velocity_filter_time > 0.0 && data.last_time >= 0.0 && dt > 0.0) {
+    const double blend = dt / (estimator.com_velocity_filter_time + dt);
+    s.com_velocity += blend * (data.raw_com_velocity - s.com_velocity);
+  } else {
+    s.com_velocity = data.raw_com_velocity;
+  }
+  data.last_time = sensors.time;
   // Centre of pressure.
   double total = 0.0;
   Eigen::Vector2d weighted = Eigen::Vector2d::Zero();

@@ -67,6 +67,10 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& m
   }
   validate(config.admittance_x, reference.omega);
   validate(config.admittance_y, reference.omega);
+  if (!(config.com_velocity_filter_time >= 0.0)) {
+    throw std::invalid_argument("walk controller: com_velocity_filter_time must be >= 0");
+  }
+  estimator_model_.com_velocity_filter_time = config.com_velocity_filter_time;
   model_.update(initial_q, Eigen::VectorXd::Zero(model.velocitySize()));
   estimator_data_ = makeEstimatorData(
       model_, Side::left, model_.framePlacement(estimator_model_.sole_frame[0]).position);

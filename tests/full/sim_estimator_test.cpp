@@ -125,3 +125,47 @@ TEST_F(Standing, EstimatorMatchesTruth) {
 }
 
 }  // namespace
+
+namespace {
+
+// The CoM-velocity low-pass: with T > 0 the estimate follows c'_f += a (J_com v - c'_f),
+// a = dt / (T + dt), tick by tick (checked against that recursion on the raw J_com v), and on
+// noisy sensors it is closer to the simulator's true CoM velocity than the raw one.
+TEST(EstimatorFilter, LowPassFollowsItsRecursionAndReducesNoise) {
+  model::ModelParameters parameters;
+  const Eigen::VectorXd q0 = model::standingConfiguration(parameters);
+  sim::SimulatorConfig noisy;  // the default, realistic sensor noise
+  noisy.noise.joint_velocity = 0.05;
+  sim::Simulator simulator(parameters, noisy);
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  model::MujocoRobotModel robot(parameters);
+  control::EstimatorModel em = control::makeEstimatorModel(robot, q0);
+  em.com_velocity_filter_time = 0.01;
+  const double dt = 1e-3;
+  const double blend = dt / (em.com_velocity_filter_time + dt);
+  robot.update(q0, Eigen::VectorXd::Zero(18));
+  control::EstimatorData ed = control::makeEstimatorData(
+      robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
+  Eigen::Vector3d expected = Eigen::Vector3d::Zero();
+  double raw_error = 0.0, filtered_error = 0.0;
+  for (int i = 0; i < 2000; ++i) {
+    Eigen::VectorXd q_ref = q0;
+    const double lean = 0.02 * (1.0 - std::cos(2.0 * M_PI * 0.5 * i * 1e-3));  // [rad]
+    for (int leg = 0; leg < 2; ++leg) {
+      q_ref[7 + 6 * leg + 0] -= lean;
+      q_ref[7 + 6 * leg + 4] += lean;
+    }
+    simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
+    simulator.step();
+    ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
+    expected = i == 0 ? ed.raw_com_velocity : Eigen::Vector3d(expected + blend * (ed.raw_com_velocity - expected));
+    EXPECT_LT((ed.state.com_velocity - expected).norm(), 1e-12) << "tick " << i;
+    if (i >= 200) {
+      raw_error += (ed.raw_com_velocity - simulator.truth().com_velocity).squaredNorm();
+      filtered_error += (ed.state.com_velocity - simulator.truth().com_velocity).squaredNorm();
+    }
+  }
+  EXPECT_LT(filtered_error, 0.5 * raw_error) << "the filter should remove most of the noise";
+}
+
+}  // namespace

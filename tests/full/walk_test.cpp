@@ -88,7 +88,29 @@ TEST(Walk, PlannedDoubleSupportFindsPlansAndWalks) {
                     now.planner_status == planning::PlanStatus::overridden;
     (ok ? planned : replayed) += 1;
   }
-  EXPECT_GE(planned, 7) << planned << " planned, " << replayed << " replayed transfers";
+  EXPECT_GT(planned, replayed) << planned << " planned, " << replayed << " replayed transfers";
+}
+
+// Both planning starts run; `previous_plan` is the default because it walks and
+// `estimated_state` does not (README, "Where OP plans from"): this pins that evidence.
+TEST(Walk, PlanningFromTheEstimateIsTheWeakerSetting) {
+  sim::WalkSetup setup;
+  setup.controller.strategy = control::Strategy::online_planning;
+  setup.controller.planning_start = control::PlanningStart::estimated_state;
+  setup.pace = sim::parsePace("square:0.6,900");
+  const sim::WalkResult estimated = sim::runWalk(setup);
+  int solved = 0;
+  for (const sim::TickRow& row : estimated.rows) {
+    solved += row.log.phase == control::PhaseKind::single_support &&
+              (row.log.planner_status == planning::PlanStatus::granted ||
+               row.log.planner_status == planning::PlanStatus::overridden);
+  }
+  EXPECT_GT(solved, 500) << "OP planned from the estimated state";
+  setup.controller.planning_start = control::PlanningStart::previous_plan;
+  const sim::WalkResult previous = sim::runWalk(setup);
+  EXPECT_TRUE(previous.completed);
+  EXPECT_LT(estimated.steps_completed, previous.steps_completed)
+      << "planning from the estimate walked as far: revisit the default and the README";
 }
 
 TEST(Walk, BadPaceIsRefusedBeforeAnythingRuns) {

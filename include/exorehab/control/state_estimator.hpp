@@ -17,6 +17,10 @@ struct EstimatorModel {
   int pelvis_frame = -1;                  ///< frame id of the pelvis origin
   double sensor_height = 0.02;            ///< F/T sensor origin above the sole bottom [m]
   double contact_force = 30.0;            ///< vertical force above which a sole is loaded [N]
+  /// Time constant of the first-order low-pass on the CoM velocity, c'_f += a (c' - c'_f) with
+  /// a = dt / (T + dt) [s]; 0 keeps the raw c' = J_com v (whose noise is the joint-rate noise
+  /// through the CoM Jacobian, straight into the DCM).
+  double com_velocity_filter_time = 0.0;
 };
 
 /// Builds the estimator's model from a RobotModel (frame ids, sensor height from the distance
@@ -47,6 +51,8 @@ struct EstimatorData {
   Eigen::MatrixXd com_jacobian;                      ///< 3 x nv
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world position of the support sole [m]
   Side anchor_side = Side::left;
+  Eigen::Vector3d raw_com_velocity = Eigen::Vector3d::Zero();  ///< J_com v before the filter
+  double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
 };
 
 /// Sizes the data for `model` and anchors the odometry at the sole `side`, whose world position
@@ -63,7 +69,8 @@ void reanchor(EstimatorData& data, Side side) noexcept;
 /// support sole at rest, J_sole,lin v = 0 with the IMU's angular velocity; CoM and
 /// c' = J_com v from the model; each sole's CoP from its wrench,
 ///   p_x = (-tau_y - h f_x) / f_z,  p_y = (tau_x - h f_y) / f_z  (h: sensor height),
-/// mapped to the world and averaged by normal force. A non-finite reading leaves the previous
+/// mapped to the world and averaged by normal force. With com_velocity_filter_time T > 0, c'
+/// is low-passed over the sensor-time steps (the first estimate starts the filter at J_com v). A non-finite reading leaves the previous
 /// estimate in place with valid = false. No allocation. Cost: one position-level model update.
 bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
               EstimatorData& data) noexcept;

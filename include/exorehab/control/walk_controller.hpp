@@ -66,6 +66,7 @@ struct WalkControllerConfig {
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
   double planner_horizon = 5.0;     ///< T_max [s]
   double tr_filter_time = 0.02;     ///< TR: low-pass time constant of tau'' [s]
+  double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
 };
 
 /// Status of one tick.
