@@ -512,10 +512,10 @@ int runBenchTick(const BenchWalkOptions& options) {
         "WARNING: the repeats did not run the same ticks; best of repeats is not "
         "meaningful\n");
   }
-  std::printf("ticks at or over %.0f us: %zu of %zu (%.4f %%)\n", kGoalTickMaxUs, over_budget,
-              all.solves, all.solves > 0 ? 100.0 * static_cast<double>(over_budget) /
-                                               static_cast<double>(all.solves)
-                                         : 0.0);
+  std::printf(
+      "ticks at or over %.0f us: %zu of %zu (%.4f %%)\n", kGoalTickMaxUs, over_budget, all.solves,
+      all.solves > 0 ? 100.0 * static_cast<double>(over_budget) / static_cast<double>(all.solves)
+                     : 0.0);
   std::printf("\ngoals: tick mean < %.0f us %s, tick max < %.0f us %s", kGoalTickMeanUs,
               verdict(mean_met), kGoalTickMaxUs, verdict(max_met));
   if (options.repeats > 1) std::printf(" (best of repeats: %s)", verdict(best_max_met));

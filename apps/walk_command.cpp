@@ -164,10 +164,9 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
 sim::SimulatorConfig simulatorConfig(const WalkOptions& options) {
   const std::string path =
       options.sim_config.empty() ? io::defaultSimulatorConfigPath() : options.sim_config;
-  sim::SimulatorConfig config =
-      options.sim_config.empty() && !std::filesystem::exists(path)
-          ? sim::SimulatorConfig{}
-          : io::loadSimulatorConfig(path);
+  sim::SimulatorConfig config = options.sim_config.empty() && !std::filesystem::exists(path)
+                                    ? sim::SimulatorConfig{}
+                                    : io::loadSimulatorConfig(path);
   if (options.help_force) {
     const double force = *options.help_force;
     if (!(force >= 0.0) || !std::isfinite(force)) {

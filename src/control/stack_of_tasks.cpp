@@ -131,8 +131,8 @@ void StackOfTasks::removeDirection(const VariableVector& direction, double sigma
 }
 
 int StackOfTasks::smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error,
-                                       int free_dimension, double removal,
-                                       double damping_start) noexcept {
+                                      int free_dimension, double removal,
+                                      double damping_start) noexcept {
   const int n = variables_;
   // Z by pivoted Gram-Schmidt on the columns of N: ||N e_j||^2 = N_jj for a projector, so the
   // largest remaining diagonal picks the best-conditioned column each time.

@@ -431,8 +431,7 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
             widestRectangleHalfWidth(ds_hull_, origin, axis, half + room, half + room);
         if (width < 0.01) continue;
         status = solveIn(rotation, origin, {-half - room, half + room, -width, width});
-        if (status == planning::PlanStatus::granted ||
-            status == planning::PlanStatus::overridden) {
+        if (status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden) {
           break;
         }
       }

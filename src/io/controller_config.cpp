@@ -106,17 +106,17 @@ void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
 }
 
 void applyTree(const YAML::Node& root, const std::vector<ControllerParameterEntry>& table) {
-  detail::forEachLeaf(root, "controller configuration", "controller parameter",
-                      [&](const std::string& key, const YAML::Node& node) {
-                        for (const ControllerParameterEntry& entry : table) {
-                          if (entry.key == key) {
-                            setEntry(entry, node);
-                            return;
-                          }
-                        }
-                        throw std::invalid_argument("controller configuration: unknown key '" +
-                                                    key + "'");
-                      });
+  detail::forEachLeaf(
+      root, "controller configuration", "controller parameter",
+      [&](const std::string& key, const YAML::Node& node) {
+        for (const ControllerParameterEntry& entry : table) {
+          if (entry.key == key) {
+            setEntry(entry, node);
+            return;
+          }
+        }
+        throw std::invalid_argument("controller configuration: unknown key '" + key + "'");
+      });
 }
 
 void checkRange(const ControllerParameterEntry& entry, double value, const std::string& where) {
@@ -212,8 +212,8 @@ void validate(const WalkControllerConfig& config) {
   }
   if (!(config.pace_min < config.pace_max)) {
     throw std::invalid_argument(quoted("pace_max") + ": " + detail::formatNumber(config.pace_max) +
-                                " must be greater than pace_min (" + detail::formatNumber(config.pace_min) +
-                                ")");
+                                " must be greater than pace_min (" +
+                                detail::formatNumber(config.pace_min) + ")");
   }
 }
 

@@ -23,17 +23,16 @@ double parseParameterValue(std::string_view key, std::string_view text) {
 
 void applyModelYaml(std::string_view yaml_text, model::ModelParameters& parameters) {
   const YAML::Node root = detail::parseYaml(yaml_text, "model configuration");
-  detail::forEachLeaf(root, "model configuration", "model parameter",
-                      [&](const std::string& key, const YAML::Node& node) {
-                        if (!node.IsScalar()) {
-                          throw std::invalid_argument("model parameter '" + key +
-                                                      "' must be a number, not a list");
-                        }
-                        // Fail on an unknown key before complaining about its value.
-                        (void)model::getParameter(parameters, key);
-                        model::setParameter(parameters, key,
-                                            parseParameterValue(key, node.Scalar()));
-                      });
+  detail::forEachLeaf(
+      root, "model configuration", "model parameter",
+      [&](const std::string& key, const YAML::Node& node) {
+        if (!node.IsScalar()) {
+          throw std::invalid_argument("model parameter '" + key + "' must be a number, not a list");
+        }
+        // Fail on an unknown key before complaining about its value.
+        (void)model::getParameter(parameters, key);
+        model::setParameter(parameters, key, parseParameterValue(key, node.Scalar()));
+      });
 }
 
 void applyModelYamlFile(const std::string& path, model::ModelParameters& parameters) {

@@ -121,7 +121,8 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
             throw std::invalid_argument(quoted(key) + " must be a list of pushes");
           }
           config.pushes.clear();
-          for (std::size_t i = 0; i < node.size(); ++i) config.pushes.push_back(parsePush(node[i], i));
+          for (std::size_t i = 0; i < node.size(); ++i)
+            config.pushes.push_back(parsePush(node[i], i));
           return;
         }
         if (key == "noise.seed") {
@@ -175,8 +176,7 @@ std::string simulatorConfigToYaml(const sim::SimulatorConfig& config) {
         out += prefix + ":\n";
         if (prefix == "noise") out += "  seed: " + std::to_string(copy.noise.seed) + "\n";
         if (prefix == "practitioner") {
-          out += std::string("  enabled: ") + (copy.practitioner.enabled ? "true" : "false") +
-                 "\n";
+          out += std::string("  enabled: ") + (copy.practitioner.enabled ? "true" : "false") + "\n";
         }
       }
       section = prefix;

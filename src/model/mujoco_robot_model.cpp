@@ -128,8 +128,8 @@ void MujocoRobotModel::inverseDynamics(const Eigen::Ref<const Eigen::VectorXd>& 
   mj_rne(m, d, 1, inverse_dynamics_.data());
   // mj_rne is the rigid bodies only; the rotors' reflected inertia is MuJoCo's armature, a
   // diagonal term of M (mj_crb adds it to qM).
-  effort = inverse_dynamics_ + Eigen::Map<const Eigen::VectorXd>(m->dof_armature, m->nv)
-                                   .cwiseProduct(acceleration);
+  effort = inverse_dynamics_ +
+           Eigen::Map<const Eigen::VectorXd>(m->dof_armature, m->nv).cwiseProduct(acceleration);
 }
 
 control::FramePlacement MujocoRobotModel::framePlacement(int frame) const noexcept {

@@ -103,9 +103,9 @@ TEST(SupportHull, WidestRectangleMatchesAGridSearch) {
   // Not even the segment fits: 0.
   const TwoSoles soles(rng);
   const SupportHull hull = convexHull(soles.corner, 8);
-  EXPECT_EQ(widestRectangleHalfWidth(hull, Eigen::Vector2d(5.0, 5.0), Eigen::Vector2d::UnitX(),
-                                     0.1, 0.1),
-            0.0);
+  EXPECT_EQ(
+      widestRectangleHalfWidth(hull, Eigen::Vector2d(5.0, 5.0), Eigen::Vector2d::UnitX(), 0.1, 0.1),
+      0.0);
 }
 
 }  // namespace

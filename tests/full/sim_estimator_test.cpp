@@ -158,7 +158,8 @@ TEST(EstimatorFilter, LowPassFollowsItsRecursionAndReducesNoise) {
     simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
     simulator.step();
     ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
-    expected = i == 0 ? ed.raw_com_velocity : Eigen::Vector3d(expected + blend * (ed.raw_com_velocity - expected));
+    expected = i == 0 ? ed.raw_com_velocity
+                      : Eigen::Vector3d(expected + blend * (ed.raw_com_velocity - expected));
     EXPECT_LT((ed.state.com_velocity - expected).norm(), 1e-12) << "tick " << i;
     if (i >= 200) {
       raw_error += (ed.raw_com_velocity - simulator.truth().com_velocity).squaredNorm();

@@ -101,8 +101,7 @@ TEST(SimulatorConfig, RejectsBadKeysAndValuesNamingTheKey) {
       (void)parseSimulatorConfig(yaml);
       ADD_FAILURE() << "accepted: " << yaml;
     } catch (const std::invalid_argument& e) {
-      EXPECT_NE(std::string(e.what()).find(name), std::string::npos)
-          << yaml << " -> " << e.what();
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << yaml << " -> " << e.what();
     }
   }
   EXPECT_THROW(exorehab::io::loadSimulatorConfig("/nonexistent/simulator.yaml"),
@@ -117,9 +116,8 @@ TEST(SimulatorConfig, PushFromYamlChangesMomentumByItsImpulse) {
   const Eigen::VectorXd q0 = exorehab::model::standingConfiguration(parameters);
   SimulatorConfig quiet = parseSimulatorConfig("noise: {joint_position: 0, joint_velocity: 0}\n");
   SimulatorConfig pushed = quiet;
-  pushed.pushes = parseSimulatorConfig(
-                      "pushes: [{start_time: 0.2, duration: 0.05, force: [0, 0, 0]}]")
-                      .pushes;
+  pushed.pushes =
+      parseSimulatorConfig("pushes: [{start_time: 0.2, duration: 0.05, force: [0, 0, 0]}]").pushes;
   pushed.pushes[0].force = Eigen::Vector3d(0.0, 40.0, 0.0);
   exorehab::sim::Simulator a(parameters, quiet);
   exorehab::sim::Simulator b(parameters, pushed);

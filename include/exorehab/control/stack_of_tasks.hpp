@@ -73,7 +73,7 @@ class StackOfTasks {
   /// A level with more rows than free directions, solved on an orthonormal basis of range(N).
   /// Returns the number of directions it removed.
   int smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error, int free_dimension,
-                           double removal, double damping_start) noexcept;
+                          double removal, double damping_start) noexcept;
 
   int variables_ = 0;
   int levels_ = 0;

@@ -70,8 +70,9 @@ void reanchor(EstimatorData& data, Side side) noexcept;
 /// c' = J_com v from the model; each sole's CoP from its wrench,
 ///   p_x = (-tau_y - h f_x) / f_z,  p_y = (tau_x - h f_y) / f_z  (h: sensor height),
 /// mapped to the world and averaged by normal force. With com_velocity_filter_time T > 0, c'
-/// is low-passed over the sensor-time steps (the first estimate starts the filter at J_com v). A non-finite reading leaves the previous
-/// estimate in place with valid = false. No allocation. Cost: one position-level model update.
+/// is low-passed over the sensor-time steps (the first estimate starts the filter at J_com v). A
+/// non-finite reading leaves the previous estimate in place with valid = false. No allocation.
+/// Cost: one position-level model update.
 bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
               EstimatorData& data) noexcept;
 

@@ -51,7 +51,7 @@ struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
   DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
-  double period = 0.001;                                     ///< control period [s]
+  double period = 0.001;                                                    ///< control period [s]
   guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
   Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
   Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
@@ -177,14 +177,14 @@ class WalkController {
   double sigma_ = 0.0, sigma_ref_ = 0.0, sigma_rate_ = 0.0;
   double previous_step_mean_rate_ratio_ = 1.0;  ///< mean pace of the previous step / nominal
   Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
-  double plan_age_ = 0.0;  ///< time since the stored plan was solved [s]
+  double plan_age_ = 0.0;   ///< time since the stored plan was solved [s]
   bool ds_solved_ = false;  ///< OP's double-support solve of this phase was attempted
   // Double support: a rectangle inscribed in the hull of both soles, in a frame whose x axis
   // runs from the sole being left to the sole taking the weight (the LIP is isotropic, so the
   // planner works in any orthonormal frame).
-  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();  ///< world <- frame
-  Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();        ///< frame origin, world [m]
-  planning::SupportPolygon ds_polygon_;                        ///< in the frame [m]
+  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();        ///< world <- frame
+  Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();              ///< frame origin, world [m]
+  planning::SupportPolygon ds_polygon_;                              ///< in the frame [m]
   Eigen::Matrix2d corridor_rotation_ = Eigen::Matrix2d::Identity();  ///< sole centre to centre
   Eigen::Vector2d corridor_origin_ = Eigen::Vector2d::Zero();        ///< [m]
   planning::SupportPolygon corridor_polygon_;                        ///< [m]

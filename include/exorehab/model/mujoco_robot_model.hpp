@@ -99,14 +99,14 @@ class MujocoRobotModel final : public control::RobotModel {
 
   mutable RowMajorMatrix com_jacobian_;  ///< 3 x nv, computed on demand after updateKinematics
   mutable bool com_jacobian_valid_ = false;
-  mutable bool velocity_stage_valid_ = false;     ///< mj_comVel current
-  mutable RowMajorMatrix mass_matrix_;            ///< nv x nv, on demand
+  mutable bool velocity_stage_valid_ = false;  ///< mj_comVel current
+  mutable RowMajorMatrix mass_matrix_;         ///< nv x nv, on demand
   mutable bool mass_matrix_valid_ = false;
-  mutable Eigen::VectorXd nonlinear_effects_;     ///< nv: Coriolis, centrifugal, gravity
+  mutable Eigen::VectorXd nonlinear_effects_;  ///< nv: Coriolis, centrifugal, gravity
   mutable bool nonlinear_effects_valid_ = false;
-  mutable Eigen::VectorXd inverse_dynamics_;      ///< nv scratch of inverseDynamics
-  mutable RowMajorMatrix linear_jacobian_;   ///< 3 x nv scratch of frameJacobian
-  mutable RowMajorMatrix angular_jacobian_;  ///< 3 x nv scratch of frameJacobian
+  mutable Eigen::VectorXd inverse_dynamics_;  ///< nv scratch of inverseDynamics
+  mutable RowMajorMatrix linear_jacobian_;    ///< 3 x nv scratch of frameJacobian
+  mutable RowMajorMatrix angular_jacobian_;   ///< 3 x nv scratch of frameJacobian
 };
 
 }  // namespace exorehab::model
