@@ -64,3 +64,6 @@ planner_horizon: 5.0      # T_max, longest step duration OP searches [s]
 tr_filter_time: 0.02      # TR: low-pass time constant of the nominal clock's acceleration [s]
 com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM velocity [s]; 0 = raw.
                           # 0.01 walked 14 of 14 OP robustness walks at 3x the sensor noise, 0 11
+imu_orientation_filter_time: 0.02  # estimator: complementary attitude filter (gyroscope + IMU
+                          # attitude) time constant [s]; 0 = the IMU attitude as it is. 0.02
+                          # walked 13 of 14 OP robustness walks at 5x the sensor noise, 0 6

@@ -57,7 +57,22 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
     s.valid = false;
     return false;
   }
-  const Eigen::Quaterniond orientation = sensors.imu_orientation.normalized();
+  const double dt = sensors.time - data.last_time;
+  const bool filtering = data.last_time >= 0.0 && dt > 0.0;
+  Eigen::Quaterniond orientation = sensors.imu_orientation.normalized();
+  if (estimator.imu_orientation_filter_time > 0.0 && filtering) {
+    // Complementary filter: the previous attitude turned by the gyroscope over dt (body rates,
+    // q+ = q exp(w dt / 2)), pulled toward the IMU's attitude by a = dt / (T + dt).
+    const Eigen::Vector3d turn = sensors.imu_angular_velocity * dt;
+    const double angle = turn.norm();
+    const Eigen::Quaterniond increment =
+        angle > 0.0 ? Eigen::Quaterniond(Eigen::AngleAxisd(angle, turn / angle))
+                    : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond predicted = (data.orientation * increment).normalized();
+    const double blend = dt / (estimator.imu_orientation_filter_time + dt);
+    orientation = predicted.slerp(blend, orientation).normalized();
+  }
+  data.orientation = orientation;
   // Kinematics with the pelvis at the origin: where the support sole is relative to it.
   Eigen::VectorXd& q = data.q_local;
   q.head<3>().setZero();
@@ -83,8 +98,7 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   s.com = model.centerOfMass() + base_position;
   model.centerOfMassJacobian(data.com_jacobian);
   data.raw_com_velocity.noalias() = data.com_jacobian * s.v;
-  const double dt = sensors.time - data.last_time;
-  if (estimator.com_velocity_filter_time > 0.0 && data.last_time >= 0.0 && dt > 0.0) {
+  if (estimator.com_velocity_filter_time > 0.0 && filtering) {
     const double blend = dt / (estimator.com_velocity_filter_time + dt);
     s.com_velocity += blend * (data.raw_com_velocity - s.com_velocity);
   } else {

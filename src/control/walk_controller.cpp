@@ -70,7 +70,11 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& m
   if (!(config.com_velocity_filter_time >= 0.0)) {
     throw std::invalid_argument("walk controller: com_velocity_filter_time must be >= 0");
   }
+  if (!(config.imu_orientation_filter_time >= 0.0)) {
+    throw std::invalid_argument("walk controller: imu_orientation_filter_time must be >= 0");
+  }
   estimator_model_.com_velocity_filter_time = config.com_velocity_filter_time;
+  estimator_model_.imu_orientation_filter_time = config.imu_orientation_filter_time;
   model_.update(initial_q, Eigen::VectorXd::Zero(model.velocitySize()));
   estimator_data_ = makeEstimatorData(
       model_, Side::left, model_.framePlacement(estimator_model_.sole_frame[0]).position);

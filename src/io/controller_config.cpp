@@ -174,6 +174,8 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"planner_horizon", &c.planner_horizon, 0.0, 60.0, true, "s"});
   t.push_back({"tr_filter_time", &c.tr_filter_time, 0.0, 1.0, false, "s"});
   t.push_back({"com_velocity_filter_time", &c.com_velocity_filter_time, 0.0, 1.0, false, "s"});
+  t.push_back(
+      {"imu_orientation_filter_time", &c.imu_orientation_filter_time, 0.0, 10.0, false, "s"});
   return t;
 }
 

@@ -107,7 +107,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
       << "AdmittanceGains changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(guide::VirtualGuideGains), 12 * sizeof(double))
       << "VirtualGuideGains changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 576u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 592u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -170,3 +170,47 @@ TEST(EstimatorFilter, LowPassFollowsItsRecursionAndReducesNoise) {
 }
 
 }  // namespace
+
+namespace {
+
+// The complementary attitude filter: on a swaying robot with a noisy IMU attitude, the filtered
+// attitude is closer to the simulator's true pelvis attitude than the raw one, and it carries
+// no lag of its own beyond the noise it removes (its error stays small while the pelvis turns).
+TEST(EstimatorFilter, AttitudeFilterRemovesIMUNoiseWithoutLag) {
+  model::ModelParameters parameters;
+  const Eigen::VectorXd q0 = model::standingConfiguration(parameters);
+  sim::SimulatorConfig noisy;
+  noisy.noise.imu_orientation = 0.005;  // [rad], 5x the default
+  sim::Simulator simulator(parameters, noisy);
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  model::MujocoRobotModel robot(parameters);
+  control::EstimatorModel em = control::makeEstimatorModel(robot, q0);
+  em.imu_orientation_filter_time = 0.02;
+  robot.update(q0, Eigen::VectorXd::Zero(18));
+  control::EstimatorData ed = control::makeEstimatorData(
+      robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
+  double raw_error = 0.0, filtered_error = 0.0, worst_filtered = 0.0;
+  for (int i = 0; i < 3000; ++i) {
+    Eigen::VectorXd q_ref = q0;
+    const double lean = 0.05 * std::sin(2.0 * M_PI * 1.0 * i * 1e-3);  // [rad], pelvis pitch
+    for (int leg = 0; leg < 2; ++leg) {
+      q_ref[7 + 6 * leg + 0] -= lean;
+      q_ref[7 + 6 * leg + 4] += lean;
+    }
+    simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
+    simulator.step();
+    ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
+    const Eigen::VectorXd& q = simulator.truth().q;
+    const Eigen::Quaterniond truth(q[3], q[4], q[5], q[6]);
+    if (i < 200) continue;
+    const double raw = truth.angularDistance(simulator.sensors().imu_orientation.normalized());
+    const double filtered = truth.angularDistance(ed.orientation);
+    raw_error += raw * raw;
+    filtered_error += filtered * filtered;
+    worst_filtered = std::max(worst_filtered, filtered);
+  }
+  EXPECT_LT(filtered_error, 0.2 * raw_error);
+  EXPECT_LT(worst_filtered, 0.005) << "[rad]: below the raw noise's standard deviation";
+}
+
+}  // namespace

@@ -21,6 +21,10 @@ struct EstimatorModel {
   /// a = dt / (T + dt) [s]; 0 keeps the raw c' = J_com v (whose noise is the joint-rate noise
   /// through the CoM Jacobian, straight into the DCM).
   double com_velocity_filter_time = 0.0;
+  /// Time constant of the complementary attitude filter [s]: the previous attitude turned by
+  /// the gyroscope, pulled toward the IMU's attitude by a = dt / (T + dt); 0 takes the IMU's
+  /// attitude as it is.
+  double imu_orientation_filter_time = 0.0;
 };
 
 /// Builds the estimator's model from a RobotModel (frame ids, sensor height from the distance
@@ -52,6 +56,7 @@ struct EstimatorData {
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world position of the support sole [m]
   Side anchor_side = Side::left;
   Eigen::Vector3d raw_com_velocity = Eigen::Vector3d::Zero();  ///< J_com v before the filter
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< pelvis attitude used
   double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
 };
 

@@ -67,6 +67,7 @@ struct WalkControllerConfig {
   double planner_horizon = 5.0;     ///< T_max [s]
   double tr_filter_time = 0.02;     ///< TR: low-pass time constant of tau'' [s]
   double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
+  double imu_orientation_filter_time = 0.02;  ///< estimator: complementary attitude filter [s]
 };
 
 /// Status of one tick.
