@@ -585,9 +585,16 @@ void WalkController::computeFeedforward() noexcept {
     const Eigen::Matrix<double, 6, 6> a = contact_jacobian_.topLeftCorner<6, 6>().transpose();
     wrench.head<6>() = a.partialPivLu().solve(base);
   } else {
-    // Share of the weight on the left foot from where the commanded CoP lies between the feet.
-    const Eigen::Vector2d left = foot_reference_[0].position.head<2>();
-    const Eigen::Vector2d right = foot_reference_[1].position.head<2>();
+    // Share of the weight on the left foot from where the commanded CoP lies between the sole
+    // centres (not the sole frames, which sit under the ankles: with the feet a step apart, the
+    // frames would put a CoP at the rear sole's centre about a quarter of the way across).
+    const planning::SupportPolygon& sole = reference_.sole_polygon;
+    const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
+                                 0.0);
+    const Eigen::Vector2d left =
+        (foot_reference_[0].position + foot_reference_[0].rotation * centre).head<2>();
+    const Eigen::Vector2d right =
+        (foot_reference_[1].position + foot_reference_[1].rotation * centre).head<2>();
     const Eigen::Vector2d across = left - right;
     const double share = std::clamp(across.squaredNorm() > 0.0
                                         ? (log_.cop_cmd - right).dot(across) / across.squaredNorm()
