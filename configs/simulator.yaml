@@ -21,6 +21,11 @@ practitioner:                 # light help at the pelvis handles: spring-damper 
   damping: 80                 # [N s/m]
   force_cap: 20               # saturation of the horizontal force [N]
 
+patient:                      # the simulated patient of `exorehab walk --pace patient:R1,R2,...`:
+  stiffness: 400              # a PD on each swing-leg joint toward the patient's own point of
+  damping: 20                 # the swing path [N m/rad], [N m s/rad],
+  torque_limit: 40            # saturated per joint [N m]
+
 fall:                         # the robot has fallen when
   pelvis_height_ratio: 0.7    # the pelvis is below this fraction of its initial height [-]
   pelvis_tilt_deg: 30         # or the pelvis tilts more than this [deg]

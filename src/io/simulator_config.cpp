@@ -41,6 +41,9 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
       {"practitioner.stiffness", &c.practitioner.stiffness, 0.0, 1e5, false, "N/m"},
       {"practitioner.damping", &c.practitioner.damping, 0.0, 1e4, false, "N s/m"},
       {"practitioner.force_cap", &c.practitioner.force_cap, 0.0, 1000.0, true, "N"},
+      {"patient.stiffness", &c.patient.stiffness, 0.0, 1e5, false, "N m/rad"},
+      {"patient.damping", &c.patient.damping, 0.0, 1e4, false, "N m s/rad"},
+      {"patient.torque_limit", &c.patient.torque_limit, 0.0, 1000.0, false, "N m"},
       {"fall.pelvis_height_ratio", &c.fall.pelvis_height_ratio, 0.0, 1.0, true, "-"},
       {"fall.pelvis_tilt_deg", &c.fall.pelvis_tilt_deg, 0.0, 90.0, true, "deg"},
   };

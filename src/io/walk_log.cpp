@@ -39,7 +39,7 @@ const std::vector<std::string_view>& walkLogColumns() {
       "u_d_y",         "u_ref_x",       "u_ref_y",        "polygon_x_min", "polygon_x_max",
       "polygon_y_min", "polygon_y_max", "planner_status", "solve_us",      "tick_us",
       "help_force",    "fallen",        "tick_status",    "joint_error",   "com_truth_x",
-      "com_truth_y"};
+      "com_truth_y",   "patient_torque"};
   return columns;
 }
 
@@ -106,7 +106,8 @@ void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
   word(toString(log.status));
   num(log.joint_error);
   num(row.com_truth.x());
-  appendNumber(line, row.com_truth.y());
+  num(row.com_truth.y());
+  appendNumber(line, row.patient_torque);
   line += '\n';
   out << line;
 }

@@ -23,6 +23,7 @@ double PaceProfile::ratioAt(double time_in_step) const noexcept {
     case Kind::square:
       return time_in_step < duration ? magnitude : 1.0;
     case Kind::estimate:
+    case Kind::patient:
       return std::numeric_limits<double>::quiet_NaN();
     case Kind::table: {
       if (table_time.empty()) return 1.0;
@@ -42,6 +43,29 @@ PaceProfile parsePace(const std::string& text) {
   if (text == "nominal") return pace;
   if (text == "estimate") {
     pace.kind = PaceProfile::Kind::estimate;
+    return pace;
+  }
+  if (text.rfind("patient:", 0) == 0) {
+    pace.kind = PaceProfile::Kind::patient;
+    std::stringstream list(text.substr(8));
+    std::string item;
+    while (std::getline(list, item, ',')) {
+      std::size_t used = 0;
+      double ratio = 0.0;
+      try {
+        ratio = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used == 0 || used != item.size() || !(ratio > 0.0) || !std::isfinite(ratio)) {
+        throw std::invalid_argument("--pace patient:R1,R2,...: '" + item +
+                                    "' is not a positive ratio");
+      }
+      pace.step_ratios.push_back(ratio);
+    }
+    if (pace.step_ratios.empty()) {
+      throw std::invalid_argument("--pace patient:R1,R2,...: expected at least one ratio");
+    }
     return pace;
   }
   if (text.rfind("square:", 0) == 0) {
@@ -146,6 +170,12 @@ WalkResult runWalk(const WalkSetup& setup) {
   double step_start = 0.0;
   int last_step = -1;
   double finished_at = -1.0;
+  // The simulated patient (pace `patient:...`): their own clock along the nominal swing path of
+  // the current step, at their own ratio; a saturated PD toward that point of the path.
+  const bool patient = setup.pace.kind == PaceProfile::Kind::patient;
+  double patient_clock = 0.0;  // [s]
+  Eigen::Matrix<double, 12, 1> patient_torque = Eigen::Matrix<double, 12, 1>::Zero();
+  guide::PathPoint patient_point;
   while (simulator.time() < limit) {
     const control::SensorReadings& sensors = simulator.sensors();
     const double in_step = sensors.time - step_start;
@@ -156,8 +186,34 @@ WalkResult runWalk(const WalkSetup& setup) {
     const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
     ticks.push_back(tick_us);
     const control::TickLog& log = controller.log();
-    if (log.step != last_step && log.step >= 0) step_start = sensors.time;
+    if (log.step != last_step && log.step >= 0) {
+      step_start = sensors.time;
+      patient_clock = 0.0;
+    }
     last_step = log.step;
+    patient_torque.setZero();
+    if (patient && log.phase == control::PhaseKind::single_support && log.step >= 0) {
+      const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
+      const std::vector<double>& ratios = setup.pace.step_ratios;
+      const double ratio = ratios[static_cast<std::size_t>(log.step) % ratios.size()];
+      patient_clock += ratio * config.period;
+      const double tau = std::min(patient_clock, step.swing_path.duration());
+      step.swing_path.evaluate(step.swing_path.arcLength(tau), patient_point);
+      const double speed = patient_clock < step.swing_path.duration()
+                               ? ratio * step.swing_path.speed(tau)
+                               : 0.0;  // [rad/s] along the path
+      const SimulatedPatientGains& g = setup.simulator.patient;
+      const int offset = 6 * static_cast<int>(control::opposite(step.support));
+      const TruthState& truth = simulator.truth();
+      for (int i = 0; i < 6; ++i) {
+        const double q = truth.q[7 + offset + i];
+        const double v = truth.v[6 + offset + i];
+        const double t = g.stiffness * (patient_point.position[i] - q) +
+                         g.damping * (patient_point.tangent[i] * speed - v);
+        patient_torque[offset + i] = std::clamp(t, -g.torque_limit, g.torque_limit);
+      }
+    }
+    simulator.setPatientTorques(patient_torque);
     if (log.phase == control::PhaseKind::single_support) {
       result.max_reference_cop_outside =
           std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
@@ -173,7 +229,8 @@ WalkResult runWalk(const WalkSetup& setup) {
     if (setup.keep_log) {
       const TruthState& truth = simulator.truth();
       result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help,
-                             truth.sole_position, truth.sole_contact, truth.com});
+                             patient_torque.cwiseAbs().maxCoeff(), truth.sole_position,
+                             truth.sole_contact, truth.com});
     }
     if (simulator.fallReason() != FallReason::none) {
       result.fall = simulator.fallReason();

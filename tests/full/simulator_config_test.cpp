@@ -38,6 +38,9 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
   EXPECT_EQ(a.practitioner.stiffness, b.practitioner.stiffness);
   EXPECT_EQ(a.practitioner.damping, b.practitioner.damping);
   EXPECT_EQ(a.practitioner.force_cap, b.practitioner.force_cap);
+  EXPECT_EQ(a.patient.stiffness, b.patient.stiffness);
+  EXPECT_EQ(a.patient.damping, b.patient.damping);
+  EXPECT_EQ(a.patient.torque_limit, b.patient.torque_limit);
   EXPECT_EQ(a.fall.pelvis_height_ratio, b.fall.pelvis_height_ratio);
   EXPECT_EQ(a.fall.pelvis_tilt_deg, b.fall.pelvis_tilt_deg);
   ASSERT_EQ(a.pushes.size(), b.pushes.size());
@@ -56,6 +59,7 @@ TEST(SimulatorConfig, ShippedYamlEqualsStructDefaults) {
   EXPECT_EQ(sizeof(exorehab::sim::SensorNoise), 8 * sizeof(double));
   EXPECT_EQ(sizeof(exorehab::sim::FallCriteria), 2 * sizeof(double));
   EXPECT_EQ(sizeof(exorehab::sim::PractitionerHelp), 4 * sizeof(double));
+  EXPECT_EQ(sizeof(exorehab::sim::SimulatedPatientGains), 3 * sizeof(double));
 }
 
 TEST(SimulatorConfig, YamlWriterRoundTripsWithPushes) {

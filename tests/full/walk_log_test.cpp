@@ -70,6 +70,7 @@ sim::TickRow fakeRow(int k) {
   row.tick_us = 41.25 + b;
   row.fallen = true;
   row.help_force = 7.5 + b;
+  row.patient_torque = 12.25 + b;
   row.com_truth = {b + 0.25, -(b + 0.26), 0.9};
   return row;
 }
@@ -199,6 +200,7 @@ TEST(WalkLog, RowRoundTrips) {
       {"joint_error", log.joint_error},
       {"com_truth_x", row.com_truth.x()},
       {"com_truth_y", row.com_truth.y()},
+      {"patient_torque", row.patient_torque},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;

@@ -1,6 +1,8 @@
 // Closed-loop walks on the simulated patient-exoskeleton (MuJoCo plant, real contacts).
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include "exorehab/sim/walk_runner.hpp"
 
 namespace {
@@ -113,11 +115,37 @@ TEST(Walk, PlanningFromTheEstimateIsTheWeakerSetting) {
       << "planning from the estimate walked as far: revisit the default and the README";
 }
 
+// A simulated patient drives the swing leg (a saturated PD toward their own point of the path)
+// and eq. (2) reads their pace from the leg: holding back at 60 % gives long steps, the
+// nominal pace nominal ones; OP walks both.
+TEST(Walk, SimulatedPatientSetsThePaceThroughTheVirtualGuide) {
+  const sim::WalkResult slow = walk(control::Strategy::online_planning, "patient:0.6");
+  EXPECT_TRUE(slow.completed) << "fell: " << sim::toString(slow.fall) << " after "
+                              << slow.steps_completed << " steps";
+  const sim::WalkResult nominal = walk(control::Strategy::online_planning, "patient:1.0");
+  EXPECT_TRUE(nominal.completed) << "fell: " << sim::toString(nominal.fall) << " after "
+                                 << nominal.steps_completed << " steps";
+  double patient_torque = 0.0;
+  for (const sim::TickRow& row : slow.rows) {
+    patient_torque = std::max(patient_torque, row.patient_torque);
+  }
+  EXPECT_GT(patient_torque, 5.0) << "[N m]: the patient did push";
+  for (std::size_t i = 1; i + 1 < slow.single_support_durations.size(); ++i) {
+    EXPECT_GT(slow.single_support_durations[i], 1.2);
+    EXPECT_LT(nominal.single_support_durations[i], 0.95);
+    EXPECT_GT(nominal.single_support_durations[i], 0.75);
+  }
+}
+
 TEST(Walk, BadPaceIsRefusedBeforeAnythingRuns) {
   EXPECT_THROW(sim::parsePace("square:abc"), std::invalid_argument);
   EXPECT_THROW(sim::parsePace("square:0.5"), std::invalid_argument);
   EXPECT_THROW(sim::parsePace("square:-1,100"), std::invalid_argument);
   EXPECT_THROW(sim::parsePace("/nonexistent/pace.csv"), std::invalid_argument);
+  EXPECT_THROW(sim::parsePace("patient:"), std::invalid_argument);
+  EXPECT_THROW(sim::parsePace("patient:0.8,abc"), std::invalid_argument);
+  EXPECT_THROW(sim::parsePace("patient:0.8,-1"), std::invalid_argument);
+  EXPECT_EQ(sim::parsePace("patient:0.6,1.2").step_ratios.size(), 2u);
 }
 
 }  // namespace

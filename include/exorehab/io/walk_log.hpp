@@ -16,7 +16,8 @@
 //   of the last solve); solve_us [us] (planner); tick_us [us] (whole controller tick);
 //   help_force [N] (practitioner, horizontal); fallen (0|1); then tick_status
 //   (ok|held_invalid_sensors|finished); joint_error [rad] (largest |q* - q|); com_truth_x,
-//   com_truth_y [m] (the simulator's CoM, never seen by the controller).
+//   com_truth_y [m] (the simulator's CoM, never seen by the controller); patient_torque [N m]
+//   (largest joint torque of the simulated patient, 0 without one).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once

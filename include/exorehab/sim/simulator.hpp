@@ -37,6 +37,15 @@ struct PractitionerHelp {
   double force_cap = 20.0;   ///< saturation of the horizontal force [N]
 };
 
+/// The simulated patient's leg (used by walks whose pace is `patient:...`): a saturated PD on
+/// the swing leg's joints toward the patient's own point of the nominal swing path, which the
+/// patient moves along at their own pace; eq. (2) then reads that intent from the leg.
+struct SimulatedPatientGains {
+  double stiffness = 400.0;    ///< per swing-leg joint [N m/rad]
+  double damping = 20.0;       ///< [N m s/rad]
+  double torque_limit = 40.0;  ///< saturation of each joint's torque [N m]
+};
+
 /// A push: a constant horizontal force on the pelvis over a short time (an impulse).
 struct Push {
   double start_time = 0.0;                          ///< [s]
@@ -55,6 +64,7 @@ struct SimulatorConfig {
   double control_period = 0.001;  ///< one step() [s]; physics runs at the model's timestep
   SensorNoise noise;
   PractitionerHelp practitioner;
+  SimulatedPatientGains patient;
   std::vector<Push> pushes;
   FallCriteria fall;
 };

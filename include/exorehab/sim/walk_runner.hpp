@@ -19,19 +19,23 @@ struct PaceProfile {
     square,    ///< ratio `magnitude` during the first `duration` of every single support
     table,     ///< ratio from a (time since take-off, ratio) table, linear in between
     estimate,  ///< eq. (2) on the measured swing leg (a patient must then drive it)
+    patient,   ///< a simulated patient drives the swing leg (step_ratios); eq. (2) reads it
   };
   Kind kind = Kind::nominal;
   double magnitude = 1.0;           ///< [-]
   double duration = 0.0;            ///< [s]
   std::vector<double> table_time;   ///< [s], increasing
   std::vector<double> table_ratio;  ///< [-], > 0
+  std::vector<double> step_ratios;  ///< patient: own pace of step k is step_ratios[k % n] [-]
 
-  /// Ratio to the nominal path speed at `time_in_step` [s] after take-off; NaN for estimate.
+  /// Ratio to the nominal path speed at `time_in_step` [s] after take-off; NaN for estimate and
+  /// patient (eq. 2 then gives v_t).
   double ratioAt(double time_in_step) const noexcept;
 };
 
-/// Parses "nominal", "estimate", "square:MAGNITUDE,DURATION_MS" or a CSV file path with a header
-/// line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
+/// Parses "nominal", "estimate", "square:MAGNITUDE,DURATION_MS", "patient:R1,R2,..." (a
+/// simulated patient whose own pace in step k is R_(k mod n) x nominal) or a CSV file path with
+/// a header line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
 PaceProfile parsePace(const std::string& text);
 
 /// Everything one walk needs.
@@ -54,6 +58,7 @@ struct TickRow {
   double tick_us = 0.0;  ///< whole controller tick [us]
   bool fallen = false;
   double help_force = 0.0;                              ///< practitioner's horizontal force [N]
+  double patient_torque = 0.0;                          ///< largest |tau_u| of the tick [N m]
   std::array<Eigen::Vector3d, 2> sole_truth{};          ///< simulator's sole frames [m]
   std::array<bool, 2> contact_truth{};                  ///< simulator's sole contacts
   Eigen::Vector3d com_truth = Eigen::Vector3d::Zero();  ///< [m]
