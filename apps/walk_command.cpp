@@ -138,7 +138,9 @@ void setupWalk(CLI::App& sub) {
   sub.add_option("--pace", options->pace,
                  "patient's pace: nominal, estimate (eq. 2 on the swing leg), "
                  "square:MAGNITUDE,DURATION_MS (ratio MAGNITUDE over the first DURATION_MS of "
-                 "each single support) or a CSV file of 'time_s,ratio' rows after a header")
+                 "each single support), patient:R1,R2,... (a simulated patient on the swing leg, "
+                 "own pace R_(k mod n) in step k, read by eq. 2) or a CSV file of "
+                 "'time_s,ratio' rows after a header")
       ->capture_default_str();
   addWalkSetupOptions(sub, options->setup);
   sub.add_option("-o,--output", options->output, "run directory to write (created if needed)")

@@ -55,7 +55,7 @@ struct EstimatorData {
   Eigen::MatrixXd com_jacobian;                      ///< 3 x nv
   Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  ///< world position of the support sole [m]
   Side anchor_side = Side::left;
-  Eigen::Vector3d raw_com_velocity = Eigen::Vector3d::Zero();  ///< J_com v before the filter
+  Eigen::Vector3d raw_com_velocity = Eigen::Vector3d::Zero();       ///< J_com v before the filter
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< pelvis attitude used
   double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
 };
