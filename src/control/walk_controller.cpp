@@ -156,6 +156,7 @@ void WalkController::startPhase(int index, double now) noexcept {
     plan_age_ = 0.0;
     planner_.reset();
     phase_duration_ = step.touch_down - step.take_off;
+    step.swing_path.evaluate(sigma_ref_, swing_point_);  // the new path's start, until the tick
   } else {
     ds_has_plan_ = false;
     ds_solved_ = false;
@@ -668,11 +669,12 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
       patient_time = patient_clock_;
       const double tau = config_.strategy == Strategy::time_rescaling
                              ? std::min(patient_clock_, step.swing_path.duration())
-                             : step.swing_path.timeAt(sigma_ref_);
+                             : swing_point_.time;  // s^-1(sigma*)
       v_t = ratio * step.swing_path.speed(tau);
     } else {
-      guide::PathPoint point;
-      step.swing_path.evaluate(sigma_ref_, point);
+      // swing_point_ is P(sigma*), T(sigma*) at the current sigma* (evaluated at the end of the
+      // previous tick, or at the phase start).
+      const guide::PathPoint& point = swing_point_;
       const int offset = 6 * static_cast<int>(opposite(step.support));
       v_t = guide::targetVelocity(config_.guide, point.position, point.tangent,
                                   sensors.joint_position.segment<6>(offset),

@@ -27,7 +27,6 @@ MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) 
   data_.reset(mj_makeData(model_.get()));
   if (!data_) throw std::runtime_error("MujocoRobotModel: mj_makeData failed");
   total_mass_ = m.body_subtreemass[root_body_];
-  velocity_ = Eigen::VectorXd::Zero(m.nv);
   com_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   mass_matrix_ = RowMajorMatrix::Zero(m.nv, m.nv);
   nonlinear_effects_ = Eigen::VectorXd::Zero(m.nv);
@@ -36,7 +35,7 @@ MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) 
   angular_jacobian_ = RowMajorMatrix::Zero(3, m.nv);
   // A first pass at the model's default configuration, so that queries before the first
   // update() return consistent numbers.
-  update(Eigen::Map<const Eigen::VectorXd>(m.qpos0, m.nq), velocity_);
+  update(Eigen::Map<const Eigen::VectorXd>(m.qpos0, m.nq), Eigen::VectorXd::Zero(m.nv));
 }
 
 int MujocoRobotModel::configurationSize() const noexcept {
@@ -57,7 +56,6 @@ void MujocoRobotModel::update(const Eigen::Ref<const Eigen::VectorXd>& q,
   mjData* d = data_.get();
   Eigen::Map<Eigen::VectorXd>(d->qpos, m->nq) = q;
   Eigen::Map<Eigen::VectorXd>(d->qvel, m->nv) = v;
-  velocity_ = v;
   mj_kinematics(m, d);
   mj_comPos(m, d);
   com_ = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * root_body_);

@@ -92,7 +92,6 @@ class MujocoRobotModel final : public control::RobotModel {
   MjDataPtr data_;
   int root_body_ = 1;  ///< pelvis body id: its subtree is the whole robot
   double total_mass_ = 0.0;
-  Eigen::VectorXd velocity_;
   Eigen::Vector3d com_ = Eigen::Vector3d::Zero();
   void computeCenterOfMassJacobian() const noexcept;
   void ensureVelocityStage() const noexcept;
