@@ -6,7 +6,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,28 +26,6 @@ struct MapOptions {
   WalkSetupOptions setup;
   std::string output;
 };
-
-std::vector<double> parseList(const std::string& text, const std::string& flag) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    const bool trailing = item.find_first_not_of(" \t", used) != std::string::npos;
-    if (used == 0 || trailing || !(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(flag + ": '" + item + "' is not a positive number");
-    }
-    values.push_back(value);
-  }
-  if (values.empty()) throw std::invalid_argument(flag + ": expected a comma-separated list");
-  return values;
-}
 
 char symbol(sim::CellOutcome outcome) {
   switch (outcome) {
@@ -75,8 +52,8 @@ void runMapCommand(const MapOptions& options) {
       throw std::invalid_argument(std::string("--strategy: ") + e.what() + " (or 'both')");
     }
   }
-  map.magnitudes = parseList(options.magnitudes, "--magnitudes");
-  std::vector<double> durations_ms = parseList(options.durations_ms, "--durations");
+  map.magnitudes = sim::parsePositiveList(options.magnitudes, "--magnitudes");
+  std::vector<double> durations_ms = sim::parsePositiveList(options.durations_ms, "--durations");
   for (const double d : durations_ms) map.durations.push_back(d * 1e-3);
   map.walk = buildWalkSetup(options.setup, "op");  // strategy set per cell
   if (options.setup.help_force) {

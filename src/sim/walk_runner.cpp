@@ -38,6 +38,27 @@ double PaceProfile::ratioAt(double time_in_step) const noexcept {
   return 1.0;
 }
 
+std::vector<double> parsePositiveList(const std::string& text, const std::string& what) {
+  std::vector<double> values;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !(value > 0.0) || !std::isfinite(value)) {
+      throw std::invalid_argument(what + ": '" + item + "' is not a positive number");
+    }
+    values.push_back(value);
+  }
+  if (values.empty()) throw std::invalid_argument(what + ": expected a comma-separated list");
+  return values;
+}
+
 PaceProfile parsePace(const std::string& text) {
   PaceProfile pace;
   if (text == "nominal") return pace;
@@ -47,25 +68,7 @@ PaceProfile parsePace(const std::string& text) {
   }
   if (text.rfind("patient:", 0) == 0) {
     pace.kind = PaceProfile::Kind::patient;
-    std::stringstream list(text.substr(8));
-    std::string item;
-    while (std::getline(list, item, ',')) {
-      std::size_t used = 0;
-      double ratio = 0.0;
-      try {
-        ratio = std::stod(item, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used == 0 || used != item.size() || !(ratio > 0.0) || !std::isfinite(ratio)) {
-        throw std::invalid_argument("--pace patient:R1,R2,...: '" + item +
-                                    "' is not a positive ratio");
-      }
-      pace.step_ratios.push_back(ratio);
-    }
-    if (pace.step_ratios.empty()) {
-      throw std::invalid_argument("--pace patient:R1,R2,...: expected at least one ratio");
-    }
+    pace.step_ratios = parsePositiveList(text.substr(8), "--pace patient:R1,R2,...");
     return pace;
   }
   if (text.rfind("square:", 0) == 0) {

@@ -146,6 +146,16 @@ TEST(Walk, BadPaceIsRefusedBeforeAnythingRuns) {
   EXPECT_THROW(sim::parsePace("patient:0.8,abc"), std::invalid_argument);
   EXPECT_THROW(sim::parsePace("patient:0.8,-1"), std::invalid_argument);
   EXPECT_EQ(sim::parsePace("patient:0.6,1.2").step_ratios.size(), 2u);
+  EXPECT_EQ(sim::parsePositiveList("0.4,2.5", "--magnitudes"), (std::vector<double>{0.4, 2.5}));
+  EXPECT_THROW(sim::parsePositiveList("", "--magnitudes"), std::invalid_argument);
+  EXPECT_THROW(sim::parsePositiveList("0.4,0", "--magnitudes"), std::invalid_argument);
+  EXPECT_THROW(sim::parsePositiveList("0.4x", "--magnitudes"), std::invalid_argument);
+  try {
+    (void)sim::parsePositiveList("1,nan", "--durations");
+    ADD_FAILURE() << "accepted nan";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("--durations: 'nan'"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

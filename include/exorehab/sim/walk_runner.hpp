@@ -33,6 +33,11 @@ struct PaceProfile {
   double ratioAt(double time_in_step) const noexcept;
 };
 
+/// Comma-separated positive finite numbers, e.g. "0.6,1.2" (nothing else in an item). Throws
+/// std::invalid_argument "<what>: '<item>' is not a positive number", or "<what>: expected a
+/// comma-separated list" when there is none.
+std::vector<double> parsePositiveList(const std::string& text, const std::string& what);
+
 /// Parses "nominal", "estimate", "square:MAGNITUDE,DURATION_MS", "patient:R1,R2,..." (a
 /// simulated patient whose own pace in step k is R_(k mod n) x nominal) or a CSV file path with
 /// a header line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
