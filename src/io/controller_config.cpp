@@ -7,9 +7,7 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
@@ -120,14 +118,8 @@ void applyTree(const YAML::Node& root, const std::vector<ControllerParameterEntr
 }
 
 void checkRange(const ControllerParameterEntry& entry, double value, const std::string& where) {
-  const bool above = entry.lower_exclusive ? value > entry.lower : value >= entry.lower;
-  if (std::isfinite(value) && above && value <= entry.upper) return;
-  std::ostringstream message;
-  message << quoted(entry.key) << where << ": " << detail::formatNumber(value) << " is outside "
-          << (entry.lower_exclusive ? "(" : "[") << detail::formatNumber(entry.lower) << ", "
-          << detail::formatNumber(entry.upper) << "]";
-  if (!entry.unit.empty()) message << " [" << entry.unit << "]";
-  throw std::invalid_argument(message.str());
+  detail::checkInRange(quoted(entry.key) + where, value, entry.lower, entry.upper,
+                       entry.lower_exclusive, entry.unit);
 }
 
 template <typename Vector>

@@ -56,11 +56,7 @@ double number(std::string_view key, const YAML::Node& node) {
 
 void checkRange(std::string_view key, double value, double lower, double upper, bool exclusive,
                 std::string_view unit) {
-  const bool above = exclusive ? value > lower : value >= lower;
-  if (std::isfinite(value) && above && value <= upper) return;
-  throw std::invalid_argument(quoted(key) + ": " + detail::formatNumber(value) + " is outside " +
-                              (exclusive ? "(" : "[") + detail::formatNumber(lower) + ", " +
-                              detail::formatNumber(upper) + "] [" + std::string(unit) + "]");
+  detail::checkInRange(quoted(key), value, lower, upper, exclusive, unit);
 }
 
 sim::Push parsePush(const YAML::Node& node, std::size_t index) {

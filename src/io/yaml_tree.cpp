@@ -54,6 +54,17 @@ double parseFiniteNumber(std::string_view text, const std::string& what) {
   return result;
 }
 
+void checkInRange(const std::string& name, double value, double lower, double upper,
+                  bool lower_exclusive, std::string_view unit) {
+  const bool above = lower_exclusive ? value > lower : value >= lower;
+  if (std::isfinite(value) && above && value <= upper) return;
+  std::string message = name + ": " + formatNumber(value) + " is outside " +
+                        (lower_exclusive ? "(" : "[") + formatNumber(lower) + ", " +
+                        formatNumber(upper) + "]";
+  if (!unit.empty()) message += " [" + std::string(unit) + "]";
+  throw std::invalid_argument(message);
+}
+
 YAML::Node parseYaml(std::string_view text, std::string_view configuration) {
   try {
     return YAML::Load(std::string(text));

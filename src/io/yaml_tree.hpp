@@ -21,6 +21,12 @@ std::string formatNumber(double value);
 /// std::invalid_argument "<what>: '<text>' is not a number".
 double parseFiniteNumber(std::string_view text, const std::string& what);
 
+/// Throws std::invalid_argument "<name>: <value> is outside [lower, upper] [unit]" ("(" when
+/// the lower bound is exclusive; no unit when `unit` is empty) unless value is finite and in
+/// the range.
+void checkInRange(const std::string& name, double value, double lower, double upper,
+                  bool lower_exclusive, std::string_view unit);
+
 /// The YAML document `text`. Throws std::invalid_argument "<configuration>: malformed YAML: ...".
 YAML::Node parseYaml(std::string_view text, std::string_view configuration);
 
