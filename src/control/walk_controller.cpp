@@ -334,8 +334,6 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
   corridor_rotation_.col(0) = axis;
   corridor_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
   corridor_origin_ = 0.5 * (a + b);
-  ds_rotation_ = corridor_rotation_;
-  ds_origin_ = corridor_origin_;
   // Half-width r of the corridor between the sole centres, and how far e it reaches past each
   // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
   const double r = 0.6 * half_width;
@@ -352,7 +350,6 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
     (inside(mid) ? e_in : e_out) = mid;
   }
   corridor_polygon_ = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
-  ds_polygon_ = corridor_polygon_;
   Eigen::Vector2d corners[8];
   for (int side = 0; side < 2; ++side) {
     const planning::SupportPolygon u =
@@ -412,7 +409,6 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
       if (planned) {
         ds_rotation_ = rotation;
         ds_origin_ = origin;
-        ds_polygon_ = polygon;
       }
       return result;
     };

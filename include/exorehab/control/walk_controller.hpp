@@ -180,12 +180,11 @@ class WalkController {
   Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
   double plan_age_ = 0.0;   ///< time since the stored plan was solved [s]
   bool ds_solved_ = false;  ///< OP's double-support solve of this phase was attempted
-  // Double support: a rectangle inscribed in the hull of both soles, in a frame whose x axis
-  // runs from the sole being left to the sole taking the weight (the LIP is isotropic, so the
-  // planner works in any orthonormal frame).
-  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();        ///< world <- frame
+  // Planned double support: ds_plan_ lives in a frame of its own (along the DCM's way, or the
+  // corridor whose x axis runs from the sole being left to the sole taking the weight; the LIP
+  // is isotropic, so the planner works in any orthonormal frame).
+  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();        ///< world <- frame of ds_plan_
   Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();              ///< frame origin, world [m]
-  planning::SupportPolygon ds_polygon_;                              ///< in the frame [m]
   Eigen::Matrix2d corridor_rotation_ = Eigen::Matrix2d::Identity();  ///< sole centre to centre
   Eigen::Vector2d corridor_origin_ = Eigen::Vector2d::Zero();        ///< [m]
   planning::SupportPolygon corridor_polygon_;                        ///< [m]
