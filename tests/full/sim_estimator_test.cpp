@@ -21,6 +21,17 @@ Vector12 holdPosture(const control::SensorReadings& s, const Eigen::VectorXd& q_
   return kp.cwiseProduct(q_ref.tail<12>() - s.joint_position) - kd.cwiseProduct(s.joint_velocity);
 }
 
+/// The standing posture leaned forward by `lean` [rad] about the ankles, soles flat: hip
+/// extension and ankle dorsiflexion together, both legs.
+Eigen::VectorXd leaning(const Eigen::VectorXd& q0, double lean) {
+  Eigen::VectorXd q_ref = q0;
+  for (int leg = 0; leg < 2; ++leg) {
+    q_ref[7 + 6 * leg + 0] -= lean;  // hip flexion
+    q_ref[7 + 6 * leg + 4] += lean;  // ankle flexion
+  }
+  return q_ref;
+}
+
 /// The true CoP: MuJoCo's contact forces with the floor, averaged by normal force, from a full
 /// forward pass on a copy of the simulator's state.
 Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
@@ -99,12 +110,8 @@ TEST_F(Standing, EstimatorMatchesTruth) {
       robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
   double worst_base = 0, worst_com = 0, worst_velocity = 0, worst_cop = 0;
   for (int i = 0; i < 3000; ++i) {
-    Eigen::VectorXd q_ref = q0;
     const double lean = 0.02 * (1.0 - std::cos(2.0 * M_PI * 0.5 * i * 1e-3));  // [rad], forward
-    for (int leg = 0; leg < 2; ++leg) {
-      q_ref[7 + 6 * leg + 0] -= lean;  // hip flexion
-      q_ref[7 + 6 * leg + 4] += lean;  // ankle flexion
-    }
+    const Eigen::VectorXd q_ref = leaning(q0, lean);
     simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
     simulator.step();
     ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
@@ -149,12 +156,8 @@ TEST(EstimatorFilter, LowPassFollowsItsRecursionAndReducesNoise) {
   Eigen::Vector3d expected = Eigen::Vector3d::Zero();
   double raw_error = 0.0, filtered_error = 0.0;
   for (int i = 0; i < 2000; ++i) {
-    Eigen::VectorXd q_ref = q0;
     const double lean = 0.02 * (1.0 - std::cos(2.0 * M_PI * 0.5 * i * 1e-3));  // [rad]
-    for (int leg = 0; leg < 2; ++leg) {
-      q_ref[7 + 6 * leg + 0] -= lean;
-      q_ref[7 + 6 * leg + 4] += lean;
-    }
+    const Eigen::VectorXd q_ref = leaning(q0, lean);
     simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
     simulator.step();
     ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
@@ -191,12 +194,8 @@ TEST(EstimatorFilter, AttitudeFilterRemovesIMUNoiseWithoutLag) {
       robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
   double raw_error = 0.0, filtered_error = 0.0, worst_filtered = 0.0;
   for (int i = 0; i < 3000; ++i) {
-    Eigen::VectorXd q_ref = q0;
     const double lean = 0.05 * std::sin(2.0 * M_PI * 1.0 * i * 1e-3);  // [rad], pelvis pitch
-    for (int leg = 0; leg < 2; ++leg) {
-      q_ref[7 + 6 * leg + 0] -= lean;
-      q_ref[7 + 6 * leg + 4] += lean;
-    }
+    const Eigen::VectorXd q_ref = leaning(q0, lean);
     simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q_ref));
     simulator.step();
     ASSERT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
