@@ -31,6 +31,31 @@ HermiteWeights rateWeights(double u, double h) noexcept {
   return {(6 * u2 - 6 * u) / h, 3 * u2 - 4 * u + 1, (-6 * u2 + 6 * u) / h, 3 * u2 - 2 * u};
 }
 
+// The sample interval [k, k+1] holding `time` (clamped to the samples), and where in it, u.
+struct SampleInterval {
+  Eigen::Index k = 0;
+  double u = 0.0;
+  double time = 0.0;  ///< the clamped time [s]
+};
+SampleInterval sampleInterval(double time, double h, Eigen::Index samples) noexcept {
+  const Eigen::Index last = samples - 1;
+  SampleInterval i;
+  i.time = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
+  i.k = std::min<Eigen::Index>(static_cast<Eigen::Index>(i.time / h), last - 1);
+  i.u = std::clamp(i.time / h - static_cast<double>(i.k), 0.0, 1.0);
+  return i;
+}
+
+// w.y0 y_k + w.m0 m_k + w.y1 y_k+1 + w.m1 m_k+1 over N rows, from row `row_y` of the values and
+// row `row_m` of the slopes.
+template <int N>
+Eigen::Matrix<double, N, 1> hermite(const HermiteWeights& w, const Eigen::MatrixXd& values,
+                                    const Eigen::MatrixXd& slopes, Eigen::Index k,
+                                    Eigen::Index row_y, Eigen::Index row_m) noexcept {
+  return w.y0 * values.col(k).segment<N>(row_y) + w.m0 * slopes.col(k).segment<N>(row_m) +
+         w.y1 * values.col(k + 1).segment<N>(row_y) + w.m1 * slopes.col(k + 1).segment<N>(row_m);
+}
+
 std::string formatTime(double t) {
   std::ostringstream out;
   out << t << " s";
@@ -164,48 +189,28 @@ NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotM
 }
 
 Eigen::Matrix<double, 12, 1> NominalGait::joints(double time) const noexcept {
-  const double h = period_;
-  const Eigen::Index last = configurations_.cols() - 1;
-  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
-  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
-  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
-  const HermiteWeights w = valueWeights(u, h);
-  return w.y0 * configurations_.col(k).segment<12>(kBaseConfiguration) +
-         w.m0 * velocities_.col(k).segment<12>(kBaseVelocity) +
-         w.y1 * configurations_.col(k + 1).segment<12>(kBaseConfiguration) +
-         w.m1 * velocities_.col(k + 1).segment<12>(kBaseVelocity);
+  const SampleInterval i = sampleInterval(time, period_, configurations_.cols());
+  return hermite<12>(valueWeights(i.u, period_), configurations_, velocities_, i.k,
+                     kBaseConfiguration, kBaseVelocity);
 }
 
 Eigen::Matrix<double, 12, 1> NominalGait::jointVelocities(double time) const noexcept {
-  const double h = period_;
-  const Eigen::Index last = configurations_.cols() - 1;
-  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
-  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
-  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
-  const HermiteWeights w = rateWeights(u, h);
-  return w.y0 * configurations_.col(k).segment<12>(kBaseConfiguration) +
-         w.m0 * velocities_.col(k).segment<12>(kBaseVelocity) +
-         w.y1 * configurations_.col(k + 1).segment<12>(kBaseConfiguration) +
-         w.m1 * velocities_.col(k + 1).segment<12>(kBaseVelocity);
+  const SampleInterval i = sampleInterval(time, period_, configurations_.cols());
+  return hermite<12>(rateWeights(i.u, period_), configurations_, velocities_, i.k,
+                     kBaseConfiguration, kBaseVelocity);
 }
 
 Eigen::VectorXd NominalGait::configuration(double time) const {
-  const double h = period_;
-  const Eigen::Index last = configurations_.cols() - 1;
-  const double t = std::clamp(std::isnan(time) ? 0.0 : time, 0.0, static_cast<double>(last) * h);
-  const Eigen::Index k = std::min<Eigen::Index>(static_cast<Eigen::Index>(t / h), last - 1);
-  const double u = std::clamp(t / h - static_cast<double>(k), 0.0, 1.0);
-  const HermiteWeights w = valueWeights(u, h);
+  const SampleInterval i = sampleInterval(time, period_, configurations_.cols());
+  const Eigen::Index k = i.k;
   Eigen::VectorXd q = configurations_.col(k);
   // Pelvis position: Hermite on the world-frame linear velocity.
-  q.head<3>() = w.y0 * configurations_.col(k).head<3>() + w.m0 * velocities_.col(k).head<3>() +
-                w.y1 * configurations_.col(k + 1).head<3>() +
-                w.m1 * velocities_.col(k + 1).head<3>();
+  q.head<3>() = hermite<3>(valueWeights(i.u, period_), configurations_, velocities_, k, 0, 0);
   // Pelvis orientation (level throughout, up to the IK tolerance): normalised blend.
-  const Eigen::Vector4d quaternion = (1.0 - u) * configurations_.col(k).segment<4>(3) +
-                                     u * configurations_.col(k + 1).segment<4>(3);
+  const Eigen::Vector4d quaternion = (1.0 - i.u) * configurations_.col(k).segment<4>(3) +
+                                     i.u * configurations_.col(k + 1).segment<4>(3);
   q.segment<4>(3) = quaternion.normalized();
-  q.tail<12>() = joints(t);
+  q.tail<12>() = joints(i.time);
   return q;
 }
 
