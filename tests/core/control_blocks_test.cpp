@@ -5,33 +5,12 @@
 #include <Eigen/SVD>
 
 #include <cmath>
-#include <cstdlib>
-#include <new>
 #include <random>
 
+#include "allocation_counter.hpp"
 #include "exorehab/control/dcm_admittance.hpp"
 #include "exorehab/control/stack_of_tasks.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
-
-namespace {
-
-// Heap allocations counted while `counting` is set (global operator new replaced).
-bool counting = false;
-long allocations = 0;
-
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -274,10 +253,12 @@ TEST(StackOfTasks, SolveAllocatesNothingAndRejectsNaN) {
       l.target[i] = normal(rng);
     }
   }
-  allocations = 0;
-  counting = true;
-  for (int i = 0; i < 100; ++i) stack.solve();
-  counting = false;
+  long allocations = 0;
+  {
+    exorehab::testing::CountAllocations count;
+    for (int i = 0; i < 100; ++i) stack.solve();
+    allocations = count.news();
+  }
   EXPECT_EQ(allocations, 0);
   EXPECT_LT(stack.level(0).residual, 1e-9);
   stack.level(1).target[0] = std::nan("");

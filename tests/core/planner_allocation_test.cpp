@@ -3,12 +3,10 @@
 // under test.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <vector>
 
 #include "exorehab/lip/pendulum.hpp"
@@ -18,133 +16,7 @@
 #include "exorehab/planning/time_intervals.hpp"
 #include "reference.hpp"
 
-// ---------------------------------------------------------------------------------------------
-// Counting allocator.
-
-namespace {
-
-std::atomic<bool> g_armed{false};
-std::atomic<long> g_news{0};
-std::atomic<long> g_mallocs{0};
-
-void countNew() {
-  if (g_armed.load(std::memory_order_relaxed)) g_news.fetch_add(1, std::memory_order_relaxed);
-}
-
-void* allocate(std::size_t size) {
-  countNew();
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-
-void* allocateAligned(std::size_t size, std::align_val_t align) {
-  countNew();
-  const std::size_t a = static_cast<std::size_t>(align);
-  const std::size_t rounded = (size + a - 1) / a * a;
-  if (void* p = std::aligned_alloc(a, rounded == 0 ? a : rounded)) return p;
-  throw std::bad_alloc();
-}
-
-}  // namespace
-
-void* operator new(std::size_t size) {
-  return allocate(size);
-}
-void* operator new[](std::size_t size) {
-  return allocate(size);
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  countNew();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  countNew();
-  return std::malloc(size == 0 ? 1 : size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  return allocateAligned(size, align);
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return allocateAligned(size, align);
-}
-void* operator new(std::size_t size, std::align_val_t align, const std::nothrow_t&) noexcept {
-  try {
-    return allocateAligned(size, align);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void* operator new[](std::size_t size, std::align_val_t align, const std::nothrow_t&) noexcept {
-  try {
-    return allocateAligned(size, align);
-  } catch (...) {
-    return nullptr;
-  }
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, const std::nothrow_t&) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-
-// malloc itself, through glibc's exported implementation: catches C-level allocation too.
-#if defined(__GLIBC__) && !defined(EXOREHAB_NO_MALLOC_HOOK)
-#define EXOREHAB_COUNTS_MALLOC 1
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-void* __libc_memalign(std::size_t align, std::size_t size);
-void __libc_free(void* p);
-
-void* malloc(std::size_t size) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_malloc(size);
-}
-void* calloc(std::size_t n, std::size_t size) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_calloc(n, size);
-}
-void* realloc(void* p, std::size_t size) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_realloc(p, size);
-}
-void* aligned_alloc(std::size_t align, std::size_t size) noexcept {
-  if (g_armed.load(std::memory_order_relaxed)) g_mallocs.fetch_add(1, std::memory_order_relaxed);
-  return __libc_memalign(align, size);
-}
-void free(void* p) noexcept {
-  __libc_free(p);
-}
-}
-#else
-#define EXOREHAB_COUNTS_MALLOC 0
-#endif
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -152,23 +24,9 @@ using exorehab::planning::PlannerModel;
 using exorehab::planning::PlanRequest;
 namespace planning = exorehab::planning;
 namespace ref = exorehab::reference;
+using exorehab::testing::CountAllocations;
 
 volatile double g_sink = 0.0;
-
-/// Arms the counters for its lifetime.
-class CountAllocations {
- public:
-  CountAllocations() {
-    g_news.store(0);
-    g_mallocs.store(0);
-    g_armed.store(true);
-  }
-  ~CountAllocations() { g_armed.store(false); }
-  CountAllocations(const CountAllocations&) = delete;
-  CountAllocations& operator=(const CountAllocations&) = delete;
-  long news() const { return g_news.load(); }
-  long mallocs() const { return g_mallocs.load(); }
-};
 
 struct Query {
   PlannerModel model;

@@ -3,61 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
-#include <atomic>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <new>
 #include <random>
 
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/mujoco_robot_model.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
-// ---------------------------------------------------------------------------------------------
-// Heap allocation counter: every global operator new of this test binary goes through here.
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-namespace {
-// Out of line, so that the compiler does not pair malloc/free with new/delete expressions.
-[[gnu::noinline]] void* acquire(std::size_t size) noexcept {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  return std::malloc(size == 0 ? 1 : size);
-}
-[[gnu::noinline]] void release(void* p) noexcept {
-  std::free(p);
-}
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (void* p = acquire(size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  if (void* p = acquire(size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new(std::size_t size, const std::nothrow_t&) noexcept {
-  return acquire(size);
-}
-void* operator new[](std::size_t size, const std::nothrow_t&) noexcept {
-  return acquire(size);
-}
-void operator delete(void* p) noexcept {
-  release(p);
-}
-void operator delete[](void* p) noexcept {
-  release(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  release(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  release(p);
-}
+#include "allocation_counter.hpp"
 
 namespace {
 
@@ -283,8 +237,7 @@ TEST_F(RobotModelTest, NoHeapAllocationPerCall) {
   const int right = robot_.frameId("right_sole");
   const int pelvis = robot_.frameId("pelvis");
   double sink = 0.0;
-  g_allocations = 0;
-  g_counting = true;
+  exorehab::testing::CountAllocations count;
   for (int i = 0; i < 100; ++i) {
     robot_.update(q, v);
     for (int frame : {left, right, pelvis}) {
@@ -302,19 +255,23 @@ TEST_F(RobotModelTest, NoHeapAllocationPerCall) {
     robot_.integrate(q, v, 0.001, q_out);
     sink += jacobian(0, 0) + com_jacobian(0, 0) + mass(0, 0) + q_out(0) + effort(0) + bias(0);
   }
-  g_counting = false;
-  EXPECT_EQ(g_allocations.load(), 0);
+  const long allocations = count.news();
+  count.pause();
+  EXPECT_EQ(allocations, 0);
   EXPECT_TRUE(std::isfinite(sink));
 }
 
 // The counter itself works: a test that allocates is caught.
 TEST(ModelAllocationCounter, CountsAllocations) {
-  g_allocations = 0;
-  g_counting = true;
-  auto* p = new Eigen::VectorXd(100);
-  g_counting = false;
-  delete p;
-  EXPECT_GE(g_allocations.load(), 1);
+  long allocations = 0;
+  {
+    exorehab::testing::CountAllocations count;
+    auto* p = new Eigen::VectorXd(100);
+    allocations = count.news();
+    count.pause();
+    delete p;
+  }
+  EXPECT_GE(allocations, 1);
 }
 
 // The reflected rotor inertia (MJCF armature) is part of the controller's mass matrix.

@@ -2,9 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdlib>
-#include <new>
 
+#include "allocation_counter.hpp"
 #include "exorehab/control/walk_controller.hpp"
 #include "exorehab/gait/gait_model.hpp"
 #include "exorehab/gait/nominal_gait.hpp"
@@ -12,34 +11,6 @@
 #include "exorehab/model/standing_posture.hpp"
 #include "exorehab/sim/simulator.hpp"
 #include "exorehab/sim/walk_reference_builder.hpp"
-
-namespace {
-bool counting = false;
-long allocations = 0;
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  if (counting) ++allocations;
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace {
 
@@ -80,23 +51,26 @@ TEST(WalkController, TickAllocatesNothing) {
        {control::Strategy::online_planning, control::Strategy::time_rescaling}) {
     Loop loop(strategy);
     loop.run(200);  // warm-up inside the first double support
-    allocations = 0;
-    counting = true;
-    for (int i = 0; i < 2000; ++i) {
-      const control::Vector12& torque = loop.controller.tick(loop.simulator.sensors(), 1.0);
-      counting = false;
-      loop.simulator.setExoskeletonTorques(torque);
-      loop.simulator.step();
-      counting = true;
+    long allocations = 0;
+    {
+      exorehab::testing::CountAllocations count;
+      for (int i = 0; i < 2000; ++i) {
+        const control::Vector12& torque = loop.controller.tick(loop.simulator.sensors(), 1.0);
+        count.pause();
+        loop.simulator.setExoskeletonTorques(torque);
+        loop.simulator.step();
+        count.resume();
+      }
+      allocations = count.news();
     }
-    counting = false;
     EXPECT_EQ(allocations, 0) << control::toString(strategy);
     // The counter does see an allocation.
-    allocations = 0;
-    counting = true;
-    void* volatile probe = ::operator new(16);  // an explicit call, never elided
-    ::operator delete(probe);
-    counting = false;
+    {
+      exorehab::testing::CountAllocations count;
+      void* volatile probe = ::operator new(16);  // an explicit call, never elided
+      ::operator delete(probe);
+      allocations = count.news();
+    }
     EXPECT_EQ(allocations, 1);
     EXPECT_GE(loop.controller.stepsCompleted(), 1) << "the window covers a single support";
   }
