@@ -24,7 +24,13 @@ practitioner:                 # light help at the pelvis handles: spring-damper 
 patient:                      # the simulated patient of `exorehab walk --pace patient:R1,R2,...`:
   stiffness: 400              # a PD on each swing-leg joint toward the patient's own point of
   damping: 20                 # the swing path [N m/rad], [N m s/rad],
-  torque_limit: 40            # saturated per joint [N m]
+  torque_limit:               # saturated per joint [N m]
+    hip_flexion: 40
+    hip_abduction: 40
+    hip_rotation: 40
+    knee: 40
+    ankle_flexion: 40
+    ankle_inversion: 40
 
 fall:                         # the robot has fallen when
   pelvis_height_ratio: 0.7    # the pelvis is below this fraction of its initial height [-]

@@ -43,7 +43,12 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
       {"practitioner.force_cap", &c.practitioner.force_cap, 0.0, 1000.0, true, "N"},
       {"patient.stiffness", &c.patient.stiffness, 0.0, 1e5, false, "N m/rad"},
       {"patient.damping", &c.patient.damping, 0.0, 1e4, false, "N m s/rad"},
-      {"patient.torque_limit", &c.patient.torque_limit, 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.hip_flexion", &c.patient.torque_limit[0], 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.hip_abduction", &c.patient.torque_limit[1], 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.hip_rotation", &c.patient.torque_limit[2], 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.knee", &c.patient.torque_limit[3], 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.ankle_flexion", &c.patient.torque_limit[4], 0.0, 1000.0, false, "N m"},
+      {"patient.torque_limit.ankle_inversion", &c.patient.torque_limit[5], 0.0, 1000.0, false, "N m"},
       {"fall.pelvis_height_ratio", &c.fall.pelvis_height_ratio, 0.0, 1.0, true, "-"},
       {"fall.pelvis_tilt_deg", &c.fall.pelvis_tilt_deg, 0.0, 90.0, true, "deg"},
   };

@@ -93,6 +93,7 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   nominal_pelvis_height_ = data_->xpos[3 * pelvis_body_ + 2];
   exo_torque_.setZero();
   patient_torque_.setZero();
+  push_force_.setZero();
   practitioner_position_ = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * pelvis_body_);
   practitioner_velocity_.setZero();
   readSensors();
@@ -164,6 +165,7 @@ void Simulator::step() noexcept {
         force += push.force;
       }
     }
+    force += push_force_;
     double* wrench = d->xfrc_applied + 6 * pelvis_body_;
     for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
     for (int i = 0; i < 3; ++i) wrench[i] = force[i];

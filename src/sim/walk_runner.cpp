@@ -213,7 +213,8 @@ WalkResult runWalk(const WalkSetup& setup) {
         const double v = truth.v[6 + offset + i];
         const double t = g.stiffness * (patient_point.position[i] - q) +
                          g.damping * (patient_point.tangent[i] * speed - v);
-        patient_torque[offset + i] = std::clamp(t, -g.torque_limit, g.torque_limit);
+        const double cap = g.torque_limit[static_cast<std::size_t>(i)];
+        patient_torque[offset + i] = std::clamp(t, -cap, cap);
       }
     }
     simulator.setPatientTorques(patient_torque);

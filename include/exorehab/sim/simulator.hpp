@@ -3,6 +3,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <random>
 #include <vector>
@@ -28,22 +29,59 @@ struct SensorNoise {
   std::uint64_t seed = 1;
 };
 
-/// The practitioner's light help: a horizontal spring-damper at the pelvis handles toward the
-/// nominal pelvis path, saturated. Off unless enabled.
-struct PractitionerHelp {
-  bool enabled = false;
-  double stiffness = 400.0;  ///< [N/m]
-  double damping = 80.0;     ///< [N s/m]
-  double force_cap = 20.0;   ///< saturation of the horizontal force [N]
+/// How the practitioner's hand on the pelvis handle acts.
+enum class PractitionerMode {
+  tipping,       ///< only while the robot starts to tip, toward upright over its own support
+  nominal_path,  ///< always, toward the nominal pelvis at the nominal clock (the first model)
 };
 
-/// The simulated patient's leg (used by walks whose pace is `patient:...`): a saturated PD on
-/// the swing leg's joints toward the patient's own point of the nominal swing path, which the
-/// patient moves along at their own pace; eq. (2) then reads that intent from the leg.
+/// The practitioner's light help at the pelvis handle: a horizontal spring-damper, saturated.
+/// Off unless enabled. In `tipping` mode (the default) the practitioner walks behind the robot
+/// and acts only while the pelvis tilts more than `tilt_threshold_deg` or the DCM (from the
+/// truth) lies more than `dcm_margin` outside the soles in contact, pulling the pelvis toward
+/// the point above the centre of those soles.
+struct PractitionerHelp {
+  bool enabled = false;
+  PractitionerMode mode = PractitionerMode::tipping;
+  double stiffness = 400.0;         ///< [N/m]
+  double damping = 80.0;            ///< [N s/m]
+  double force_cap = 20.0;          ///< saturation of the horizontal force [N]
+  double tilt_threshold_deg = 5.0;  ///< tipping: acts above this pelvis tilt [deg]
+  double dcm_margin = 0.03;         ///< tipping: or with the DCM this far outside the support [m]
+};
+
+/// How the simulated patient's effort answers the exoskeleton.
+enum class PatientBehaviour {
+  insistent,  ///< keeps driving toward their own point of the path, whatever the guide does
+  adaptive,   ///< eases their own pace while the guide resists (the leg lags their point)
+};
+
+/// How the patient's own pace ratio changes within one single support, around the step's ratio.
+enum class EffortVariation {
+  constant,     ///< the step's ratio R throughout
+  ramp,         ///< from R - effort_ramp / 2 at take-off to R + effort_ramp / 2 at the path's end
+  random_walk,  ///< R plus a seeded random walk of intensity effort_walk_std
+};
+
+/// The simulated patient's leg (walks whose pace is `patient:...`): a saturated PD on the swing
+/// leg's joints toward the patient's own point of the nominal swing path, which the patient
+/// moves along at their own pace; eq. (2) then reads that intent from the leg. The torques act
+/// on the plant only; the controller never reads them.
 struct SimulatedPatientGains {
-  double stiffness = 400.0;    ///< per swing-leg joint [N m/rad]
-  double damping = 20.0;       ///< [N m s/rad]
-  double torque_limit = 40.0;  ///< saturation of each joint's torque [N m]
+  double stiffness = 400.0;  ///< per swing-leg joint [N m/rad]
+  double damping = 20.0;     ///< [N m s/rad]
+  /// Saturation of each swing-leg joint's torque, in the order hip_flexion, hip_abduction,
+  /// hip_rotation, knee, ankle_flexion, ankle_inversion [N m].
+  std::array<double, 6> torque_limit{40.0, 40.0, 40.0, 40.0, 40.0, 40.0};
+  PatientBehaviour behaviour = PatientBehaviour::insistent;
+  double reaction_delay = 0.0;  ///< the patient acts on the leg state this long ago [s]
+  EffortVariation effort_variation = EffortVariation::constant;
+  double effort_ramp = 0.0;      ///< ramp: change of the ratio over the step [-]
+  double effort_walk_std = 0.0;  ///< random_walk: intensity of the ratio's walk [1/sqrt(s)]
+  double sideways_torque = 0.0;  ///< across the path: hip abduction, foot outward [N m]
+  double lift_torque = 0.0;      ///< across the path: hip and knee flexion, foot up [N m]
+  double adaptive_gain = 4.0;    ///< adaptive: pace eased by 1 / (1 + gain x lag) [1/rad]
+  double adaptive_time = 0.1;    ///< adaptive: time constant of the easing [s]
 };
 
 /// A push: a constant horizontal force on the pelvis over a short time (an impulse).
@@ -111,6 +149,9 @@ class Simulator {
   /// Where the practitioner guides the pelvis (world, horizontal used) [m, m/s].
   void setPractitionerTarget(const Eigen::Vector3d& position,
                              const Eigen::Vector3d& velocity) noexcept;
+  /// Extra horizontal force on the pelvis for the next step (a push the caller times, e.g. at a
+  /// phase of a step) [N], world frame; added to the configured time pushes.
+  void setPushForce(const Eigen::Vector3d& force) noexcept { push_force_ = force; }
 
   /// Advances the plant by one control period (physics substeps with mj_step1/mj_step2).
   void step() noexcept;
@@ -150,6 +191,7 @@ class Simulator {
   Eigen::Matrix<double, 12, 1> patient_torque_ = Eigen::Matrix<double, 12, 1>::Zero();
   Eigen::Vector3d practitioner_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d practitioner_velocity_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
   control::SensorReadings readings_;
