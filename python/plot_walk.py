@@ -29,15 +29,11 @@ runs off the axis rather than squashing the plot.
 Exit status: 0 on success, 2 on a usage error: a RUN_DIR without log.csv or summary.json, a
 missing column or summary key, a log without ticks, or a step no run reaches.
 Needs Debian's python3-matplotlib and python3-numpy; Agg backend; the PNG is written atomically
-(a temporary file in the output directory, then renamed).
+(a temporary file in the output directory, then renamed). Runs are read by walk_data.py (next to
+this script), shared with plot_e6.py.
 """
 import argparse
-import csv
-import json
-import math
-import os
 import sys
-import tempfile
 
 import matplotlib
 
@@ -47,15 +43,16 @@ import numpy as np  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 from matplotlib.patches import Patch  # noqa: E402
 
+from walk_data import UsageError, read_run, save_atomically, spans  # noqa: E402
+
 PROG = "plot_walk"
 
 NUMERIC_COLUMNS = (
-    "time", "step", "sigma_ref_rate", "v_t", "band_min", "band_max",
+    "sigma_ref_rate", "v_t", "band_min", "band_max",
     "com_x", "com_y", "com_ref_x", "com_ref_y", "cop_x", "cop_y", "u_ref_x", "u_ref_y",
-    "polygon_x_min", "polygon_x_max", "polygon_y_min", "polygon_y_max", "fallen",
-)
-TEXT_COLUMNS = ("phase", "support", "planner_status")
-SUMMARY_KEYS = ("outcome", "strategy", "pace", "steps_completed", "steps_planned")
+    "polygon_x_min", "polygon_x_max", "polygon_y_min", "polygon_y_max",
+)  # besides walk_data's time, step, fallen and phase
+TEXT_COLUMNS = ("support", "planner_status")
 
 RUN_COLOURS = ("tab:blue", "tab:orange", "tab:green", "tab:purple", "tab:brown", "tab:pink",
                "tab:olive", "tab:cyan")
@@ -64,141 +61,8 @@ MEASURED_COP_COLOUR = "0.25"
 FALL_COLOUR = "tab:red"
 
 
-class UsageError(Exception):
-    """A problem with the inputs: reported on stderr, exit status 2."""
-
-
-# ----------------------------------------------------------------------------------------------
-# Reading a run
-
-
-class Run:
-    """One run directory: its log columns (numpy arrays) and its summary."""
-
-    def __init__(self, path, columns, summary, dropped_rows):
-        self.path = path
-        self.col = columns
-        self.summary = summary
-        self.dropped_rows = dropped_rows
-        self.colour = None
-
-    @property
-    def strategy(self):
-        return str(self.summary["strategy"]).lower()
-
-    @property
-    def time(self):
-        return self.col["time"]
-
-    def fall_time(self):
-        """Time of the fall [s] from the summary (or the log's `fallen` flag), else None."""
-        if self.summary.get("outcome") != "fell" and not np.any(self.col["fallen"] > 0.5):
-            return None
-        value = self.summary.get("fall_time_s")
-        if isinstance(value, (int, float)) and math.isfinite(value):
-            return float(value)
-        fallen = np.nonzero(self.col["fallen"] > 0.5)[0]
-        if fallen.size:
-            return float(self.time[fallen[0]])
-        return float(self.time[-1]) if self.time.size else None
-
-    def label(self):
-        s = self.summary
-        parts = [f"{self.strategy.upper()}", f"pace {s['pace']}", str(s["outcome"])]
-        fall = self.fall_time()
-        if fall is not None:
-            reason = s.get("fall_reason")
-            parts[-1] += f" at {fall:.2f} s" + (f" ({reason})" if reason else "")
-        parts.append(f"{s['steps_completed']}/{s['steps_planned']} steps")
-        errors = s.get("end_of_step_com_error_m")
-        if isinstance(errors, list) and errors:
-            parts.append(f"end-of-step CoM error ≤ {1000.0 * max(errors):.1f} mm")
-        outside = s.get("max_reference_cop_outside_m")
-        if isinstance(outside, (int, float)):
-            parts.append(f"u* outside polygon ≤ {1000.0 * outside:.1f} mm")
-        return "  ·  ".join(parts)
-
-    def short_label(self):
-        return f"{self.strategy.upper()} ({os.path.basename(os.path.normpath(self.path))})"
-
-
-def read_run(path):
-    if not os.path.isdir(path):
-        raise UsageError(f"{path}: not a run directory (no such directory)")
-    log_path = os.path.join(path, "log.csv")
-    summary_path = os.path.join(path, "summary.json")
-    for needed in (log_path, summary_path):
-        if not os.path.isfile(needed):
-            raise UsageError(f"{path}: no {os.path.basename(needed)} (not an `exorehab walk` run "
-                             "directory?)")
-    try:
-        with open(summary_path) as f:
-            summary = json.load(f)
-    except (OSError, ValueError) as error:
-        raise UsageError(f"{summary_path}: cannot read: {error}") from None
-    if not isinstance(summary, dict):
-        raise UsageError(f"{summary_path}: not a JSON object")
-    missing = [key for key in SUMMARY_KEYS if key not in summary]
-    if missing:
-        raise UsageError(f"{summary_path}: missing key(s) {', '.join(missing)}")
-    columns, dropped = read_log(log_path)
-    return Run(path, columns, summary, dropped)
-
-
-def read_log(log_path):
-    """The needed columns of log.csv; rows that do not parse (a truncated last line) are dropped."""
-    try:
-        with open(log_path, newline="") as f:
-            reader = csv.reader(f)
-            header = next(reader, None)
-            if header is None:
-                raise UsageError(f"{log_path}: empty file (no header)")
-            header = [name.strip() for name in header]
-            index = {name: i for i, name in enumerate(header)}
-            missing = [c for c in NUMERIC_COLUMNS + TEXT_COLUMNS if c not in index]
-            if missing:
-                raise UsageError(f"{log_path}: missing column(s) {', '.join(missing)}")
-            numeric = [(c, index[c]) for c in NUMERIC_COLUMNS]
-            text = [(c, index[c]) for c in TEXT_COLUMNS]
-            values = {c: [] for c in NUMERIC_COLUMNS + TEXT_COLUMNS}
-            dropped = 0
-            for row in reader:
-                if len(row) != len(header):
-                    dropped += 1
-                    continue
-                try:
-                    parsed = [float(row[i]) for _, i in numeric]
-                except ValueError:
-                    dropped += 1
-                    continue
-                for (c, _), v in zip(numeric, parsed):
-                    values[c].append(v)
-                for c, i in text:
-                    values[c].append(row[i].strip())
-    except OSError as error:
-        raise UsageError(f"{log_path}: cannot read: {error}") from None
-    except csv.Error as error:
-        raise UsageError(f"{log_path}: malformed CSV: {error}") from None
-    if not values["time"]:
-        raise UsageError(f"{log_path}: no tick rows")
-    columns = {c: np.asarray(values[c], dtype=float) for c in NUMERIC_COLUMNS}
-    columns.update({c: np.asarray(values[c]) for c in TEXT_COLUMNS})
-    return columns, dropped
-
-
 # ----------------------------------------------------------------------------------------------
 # Time handling
-
-
-def spans(mask, time):
-    """(start, end) times of the runs of True in `mask`; a span ends at the next tick."""
-    if not mask.any():
-        return []
-    dt = float(np.median(np.diff(time))) if time.size > 1 else 0.001
-    edges = np.diff(np.concatenate(([0], mask.astype(np.int8), [0])))
-    starts = np.nonzero(edges == 1)[0]
-    ends = np.nonzero(edges == -1)[0] - 1
-    return [(float(time[s]), float(time[e]) + dt) for s, e in zip(starts, ends)]
 
 
 def step_window(run, k):
@@ -426,23 +290,6 @@ def default_title(runs, step):
     return title
 
 
-def save_atomically(fig, out_path):
-    directory = os.path.dirname(os.path.abspath(out_path))
-    if not os.path.isdir(directory):
-        raise UsageError(f"{out_path}: output directory {directory} does not exist")
-    fd, tmp = tempfile.mkstemp(dir=directory, prefix="." + os.path.basename(out_path) + ".",
-                               suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            fig.savefig(f, format="png", dpi=110)
-        os.chmod(tmp, 0o644)
-        os.replace(tmp, out_path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
 def main(argv=None):
     parser = argparse.ArgumentParser(
         prog="plot_walk.py",
@@ -459,7 +306,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
 
     try:
-        runs = [read_run(path) for path in args.runs]
+        runs = [read_run(path, NUMERIC_COLUMNS, TEXT_COLUMNS) for path in args.runs]
         for i, run in enumerate(runs):
             run.colour = RUN_COLOURS[i % len(RUN_COLOURS)]
             if run.dropped_rows:

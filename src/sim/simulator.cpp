@@ -5,6 +5,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace exorehab::sim {
 
@@ -37,11 +38,17 @@ constexpr const char* kJointNames[6] = {"hip_flexion", "hip_abduction", "hip_rot
 }  // namespace
 
 Simulator::Simulator(const model::ModelParameters& plant, const SimulatorConfig& config)
+    : Simulator(plant, model::loadMjcfString(model::generateMjcf(plant)), config) {}
+
+Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr compiled,
+                     const SimulatorConfig& config)
     : config_(config), rng_(config.noise.seed) {
+  (void)plant;
   if (!(config.control_period > 0.0)) {
     throw std::invalid_argument("simulator: control_period must be > 0 [s]");
   }
-  model_ = model::loadMjcfString(model::generateMjcf(plant));
+  if (!compiled) throw std::invalid_argument("simulator: no compiled model");
+  model_ = std::move(compiled);
   data_.reset(mj_makeData(model_.get()));
   const double ratio = config.control_period / model_->opt.timestep;
   substeps_ = static_cast<int>(std::lround(ratio));

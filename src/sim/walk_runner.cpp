@@ -7,9 +7,11 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <variant>
 
 #include "exorehab/gait/gait_model.hpp"
 #include "exorehab/gait/nominal_gait.hpp"
+#include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/mujoco_robot_model.hpp"
 #include "exorehab/model/standing_posture.hpp"
 #include "exorehab/sim/walk_reference_builder.hpp"
@@ -147,17 +149,130 @@ double distanceOutside(const Eigen::Vector2d& p, const planning::SupportPolygon&
   return std::hypot(dx, dy);
 }
 
-WalkResult runWalk(const WalkSetup& setup) {
-  // Configuration: every object built (and every error thrown) before the first tick.
-  model::MujocoRobotModel belief(setup.controller_model);
+namespace {
+
+// Every numeric gait parameter, the first swing side and the sole: what the gait depends on.
+bool sameGait(const gait::GaitParameters& a, const gait::GaitParameters& b) {
+  gait::GaitParameters x = a, y = b;
+  const auto table_x = gait::gaitParameterTable(x);
+  const auto table_y = gait::gaitParameterTable(y);
+  for (std::size_t i = 0; i < table_x.size(); ++i) {
+    const double vx = std::visit([](auto* p) { return static_cast<double>(*p); }, table_x[i].value);
+    const double vy = std::visit([](auto* p) { return static_cast<double>(*p); }, table_y[i].value);
+    if (vx != vy) return false;
+  }
+  const planning::SupportPolygon &u = a.sole, &w = b.sole;
+  return a.footsteps.first_swing == b.footsteps.first_swing && u.x_min == w.x_min &&
+         u.x_max == w.x_max && u.y_min == w.y_min && u.y_max == w.y_max;
+}
+
+std::shared_ptr<const mjModel> shareModel(model::MjModelPtr model) {
+  return std::shared_ptr<const mjModel>(model.release(), model::MjModelDeleter{});
+}
+
+model::MjModelPtr copyModel(const mjModel& model) {
+  model::MjModelPtr copy(mj_copyModel(nullptr, &model));
+  if (!copy) throw std::runtime_error("walk: MuJoCo could not copy a compiled model");
+  return copy;
+}
+
+// Figures of a walk gathered tick by tick without a tick log: planner solve times, CoP
+// tracking, overridden single-support ticks.
+class WalkFigures {
+ public:
+  explicit WalkFigures(std::size_t ticks) { solves_us_.reserve(ticks); }
+
+  void add(const control::TickLog& log) noexcept {
+    if (log.solve_us > 0.0 && solves_us_.size() < solves_us_.capacity()) {
+      solves_us_.push_back(log.solve_us);
+    }
+    if (log.status == control::TickStatus::ok) {
+      max_cop_error_ = std::max(max_cop_error_, (log.cop - log.cop_cmd).norm());
+    }
+    if (log.phase == control::PhaseKind::single_support) {
+      ++single_support_ticks_;
+      if (log.planner_status == planning::PlanStatus::overridden) ++overridden_ticks_;
+    }
+  }
+
+  void writeTo(WalkResult& result) {
+    result.max_cop_tracking_error = max_cop_error_;
+    result.overridden_share =
+        single_support_ticks_ > 0
+            ? static_cast<double>(overridden_ticks_) / static_cast<double>(single_support_ticks_)
+            : 0.0;
+    if (!solves_us_.empty()) {
+      std::sort(solves_us_.begin(), solves_us_.end());
+      result.solve_p99_us =
+          solves_us_[std::min(solves_us_.size() - 1, solves_us_.size() * 99 / 100)];
+    }
+  }
+
+ private:
+  std::vector<double> solves_us_;
+  double max_cop_error_ = 0.0;
+  std::size_t single_support_ticks_ = 0, overridden_ticks_ = 0;
+};
+
+// The force of the step pushes acting at `now` [N]; a push starts once its step's single
+// support has lasted `phase` x the nominal single support, then lasts its duration.
+Eigen::Vector3d stepPushForce(const std::vector<StepPush>& pushes, const control::TickLog& log,
+                              double in_step, double nominal_single_support, double now,
+                              std::vector<double>& started) noexcept {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  for (std::size_t i = 0; i < pushes.size(); ++i) {
+    const StepPush& push = pushes[i];
+    if (started[i] < 0.0 && log.phase == control::PhaseKind::single_support &&
+        log.step == push.step && in_step >= push.phase * nominal_single_support) {
+      started[i] = now;
+    }
+    if (started[i] >= 0.0 && now < started[i] + push.duration) force += push.force;
+  }
+  return force;
+}
+
+}  // namespace
+
+bool PreparedWalk::matches(const WalkSetup& setup) const {
+  return model::generateMjcf(controller_model) == model::generateMjcf(setup.controller_model) &&
+         model::generateMjcf(plant_model) == model::generateMjcf(setup.plant_model) &&
+         sameGait(gait, setup.gait);
+}
+
+std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
+  auto prepared = std::make_shared<PreparedWalk>();
+  prepared->controller_model = setup.controller_model;
+  prepared->plant_model = setup.plant_model;
+  prepared->gait = setup.gait;
+  const std::string belief_mjcf = model::generateMjcf(setup.controller_model);
+  const std::string plant_mjcf = model::generateMjcf(setup.plant_model);
+  prepared->belief = shareModel(model::loadMjcfString(belief_mjcf));
+  prepared->plant =
+      plant_mjcf == belief_mjcf ? prepared->belief : shareModel(model::loadMjcfString(plant_mjcf));
+  model::MujocoRobotModel belief(copyModel(*prepared->belief));
   const Eigen::VectorXd standing = model::standingConfiguration(setup.controller_model);
   const gait::NominalGait nominal =
       gait::NominalGait::build(setup.gait, belief, standing, gait::jointLimits(belief));
-  const control::WalkReference reference = makeWalkReference(nominal);
+  prepared->reference = makeWalkReference(nominal);
+  prepared->start = nominal.configurations().col(0);
+  return prepared;
+}
+
+WalkResult runWalk(const WalkSetup& setup) {
+  return runWalk(*prepareWalk(setup), setup);
+}
+
+WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
+  if (!prepared.matches(setup)) {
+    throw std::invalid_argument("walk: the prepared patient does not match the walk's set-up");
+  }
+  // Configuration: every object built (and every error thrown) before the first tick.
+  model::MujocoRobotModel belief(copyModel(*prepared.belief));
+  const control::WalkReference& reference = prepared.reference;
   // Both start at rest in the gait's first configuration (its CoM over the ankles), the plant's
   // pelvis height adjusted to its own legs.
-  const Eigen::VectorXd start = nominal.configurations().col(0);
-  Simulator simulator(setup.plant_model, setup.simulator);
+  const Eigen::VectorXd& start = prepared.start;
+  Simulator simulator(setup.plant_model, copyModel(*prepared.plant), setup.simulator);
   simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
   control::WalkControllerConfig config = setup.controller;
   config.period = setup.simulator.control_period;
@@ -179,6 +294,8 @@ WalkResult runWalk(const WalkSetup& setup) {
   double patient_clock = 0.0;  // [s]
   Eigen::Matrix<double, 12, 1> patient_torque = Eigen::Matrix<double, 12, 1>::Zero();
   guide::PathPoint patient_point;
+  WalkFigures figures(ticks.capacity());
+  std::vector<double> push_started(setup.step_pushes.size(), -1.0);
   while (simulator.time() < limit) {
     const control::SensorReadings& sensors = simulator.sensors();
     const double in_step = sensors.time - step_start;
@@ -218,6 +335,10 @@ WalkResult runWalk(const WalkSetup& setup) {
       }
     }
     simulator.setPatientTorques(patient_torque);
+    figures.add(log);
+    simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - step_start,
+                                         setup.gait.timing.single_support, sensors.time,
+                                         push_started));
     if (log.phase == control::PhaseKind::single_support) {
       result.max_reference_cop_outside =
           std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
@@ -245,6 +366,10 @@ WalkResult runWalk(const WalkSetup& setup) {
       if (finished_at < 0.0) finished_at = simulator.time();
       if (simulator.time() - finished_at >= setup.settle_time) break;
     }
+  }
+  figures.writeTo(result);
+  for (const double started : push_started) {
+    if (started >= 0.0 && result.push_time < 0.0) result.push_time = started;
   }
   result.simulated_time = simulator.time();
   result.wall_time =

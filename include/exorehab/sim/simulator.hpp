@@ -134,6 +134,11 @@ class Simulator {
   /// belief). Throws std::invalid_argument / std::runtime_error at configuration time.
   Simulator(const model::ModelParameters& plant, const SimulatorConfig& config);
 
+  /// The same on `compiled`, the model already compiled from generateMjcf(plant) (so that the
+  /// walks of one patient compile it once).
+  Simulator(const model::ModelParameters& plant, model::MjModelPtr compiled,
+            const SimulatorConfig& config);
+
   /// Puts the robot at configuration q (19) with velocity v (18) and time 0; the nominal
   /// pelvis height for fall detection is taken from q.
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);

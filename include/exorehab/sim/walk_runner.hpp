@@ -2,6 +2,7 @@
 // MuJoCo plant (possibly a different patient), the controller at 1 kHz, the pace source.
 #pragma once
 
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -43,6 +44,15 @@ std::vector<double> parsePositiveList(const std::string& text, const std::string
 /// a header line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
 PaceProfile parsePace(const std::string& text);
 
+/// A push timed by the walk rather than the clock: a constant horizontal force on the pelvis,
+/// starting `phase` x the nominal single-support duration after the take-off of step `step`.
+struct StepPush {
+  int step = 0;           ///< single support it hits, from 0 [-]
+  double phase = 0.5;     ///< fraction of the nominal single support after take-off [-]
+  double duration = 0.1;  ///< [s]
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< world frame [N]
+};
+
 /// Everything one walk needs.
 struct WalkSetup {
   model::ModelParameters controller_model;  ///< what the controller believes
@@ -51,11 +61,34 @@ struct WalkSetup {
   control::WalkControllerConfig controller;
   SimulatorConfig simulator;
   PaceProfile pace;
-  double settle_time = 1.0;        ///< standing after the last phase [s]
-  double still_velocity = 0.05;    ///< CoM speed below which the robot stands still [m/s]
-  double time_limit_factor = 3.0;  ///< abort after this x the nominal duration [-]
-  bool keep_log = true;            ///< keep every tick in the result
+  double settle_time = 1.0;           ///< standing after the last phase [s]
+  double still_velocity = 0.05;       ///< CoM speed below which the robot stands still [m/s]
+  double time_limit_factor = 3.0;     ///< abort after this x the nominal duration [-]
+  bool keep_log = true;               ///< keep every tick in the result
+  std::vector<StepPush> step_pushes;  ///< pushes timed by the steps (the simulator's are timed)
 };
+
+/// What a walk needs that depends on the patient only (the controller's model, the plant and
+/// the gait), built once and shared by the walks of that patient: both compiled MuJoCo models,
+/// the nominal gait's reference and its start configuration. Immutable once built; each walk
+/// works on copies of the compiled models.
+struct PreparedWalk {
+  model::ModelParameters controller_model;
+  model::ModelParameters plant_model;
+  gait::GaitParameters gait;
+  std::shared_ptr<const mjModel> belief;  ///< compiled controller model
+  std::shared_ptr<const mjModel> plant;   ///< compiled plant (the same object when equal)
+  control::WalkReference reference;
+  Eigen::VectorXd start;  ///< first configuration of the gait (19) [m, -, rad]
+
+  /// Whether `setup` describes this patient and gait (same models and gait parameters).
+  bool matches(const WalkSetup& setup) const;
+};
+
+/// Builds the patient's part of a walk: generates and compiles the models (the plant only once
+/// when it equals the belief), computes the nominal gait (one IK per sample, the main cost:
+/// about 0.3 s for 10 steps). Throws at configuration time.
+std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup);
 
 /// One row of the tick log.
 struct TickRow {
@@ -81,13 +114,21 @@ struct WalkResult {
   double max_reference_cop_outside = 0.0;        ///< largest distance of u* outside U [m]
   double max_help_force = 0.0;                   ///< [N]
   double tick_min_us = 0.0, tick_mean_us = 0.0, tick_p99_us = 0.0, tick_max_us = 0.0;
-  double simulated_time = 0.0;  ///< [s]
-  double wall_time = 0.0;       ///< [s]
+  double solve_p99_us = 0.0;          ///< planner solves of the walk, 99th percentile [us]
+  double max_cop_tracking_error = 0;  ///< largest |measured CoP - u_d| while walking [m]
+  double overridden_share = 0.0;      ///< share of single-support ticks the planner overrode [-]
+  double push_time = -1.0;            ///< when the first step push started [s], -1 without
+  double simulated_time = 0.0;        ///< [s]
+  double wall_time = 0.0;             ///< [s]
   std::vector<TickRow> rows;
 };
 
 /// Runs the walk. Configuration errors throw before anything runs.
 WalkResult runWalk(const WalkSetup& setup);
+
+/// Runs the walk of `setup` on its prepared patient (`prepared.matches(setup)`, else
+/// std::invalid_argument): the same result as runWalk(setup), without the set-up cost.
+WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup);
 
 /// Distance of p outside the polygon (0 inside) [m].
 double distanceOutside(const Eigen::Vector2d& p, const planning::SupportPolygon& polygon) noexcept;
