@@ -46,12 +46,14 @@ if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
   find_package(yaml-cpp REQUIRED)
   find_package(mujoco REQUIRED)
   file(GLOB EXOREHAB_FULL_SOURCES CONFIGURE_DEPENDS
-    src/model/*.cpp src/gait/*.cpp src/sim/*.cpp src/io/*.cpp)
+    src/model/*.cpp src/gait/*.cpp src/sim/*.cpp src/io/*.cpp src/campaign/*.cpp)
   list(APPEND EXOREHAB_FULL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
   add_library(exorehab_full ${EXOREHAB_FULL_SOURCES})
   add_library(exorehab::full ALIAS exorehab_full)
   target_link_libraries(exorehab_full PUBLIC exorehab_core nlohmann_json::nlohmann_json
     yaml-cpp mujoco::mujoco)
+  # src/ for the private headers shared inside the full library (io/yaml_tree.hpp).
+  target_include_directories(exorehab_full PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(exorehab_full PUBLIC
     EXOREHAB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   exorehab_set_warnings(exorehab_full)

@@ -12,6 +12,7 @@ packages=(
   libmujoco-dev libmujoco-samples libqhull-dev  # mujocoConfig.cmake names libqhull_r headers
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev # libFuzzer target
+  slurm-wlm munge          # tests/scripts/slurm_campaign.sh: a private Slurm cluster (scripts/slurm)
 )
 
 missing=()

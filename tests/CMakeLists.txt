@@ -30,6 +30,7 @@ foreach(script ${EXOREHAB_SCRIPT_TESTS})
   add_test(NAME script_${name} COMMAND bash ${script})
   set_tests_properties(script_${name} PROPERTIES ENVIRONMENT
     "EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};EXOREHAB_BUILD_DIR=${PROJECT_BINARY_DIR}")
+  set_tests_properties(script_${name} PROPERTIES SKIP_RETURN_CODE 77) # what cannot run here
 endforeach()
 
 # The Ipopt baseline's own test needs the baseline library.

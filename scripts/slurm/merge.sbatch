@@ -47,7 +47,12 @@ mkdir -p "$out/logs"
 rc_file="$out/logs/merge-${SLURM_JOB_ID:-$$}.rc"
 tmp="$out/merged.partial-${SLURM_JOB_ID:-$$}"
 # Records the exit code (and drops a partial result) however the script ends.
-trap 'rc=$?; rm -rf "$tmp"; echo "$rc" >"$rc_file"' EXIT
+finish() {
+  local rc=$?
+  rm -rf "$tmp"
+  echo "$rc" >"$rc_file"
+}
+trap finish EXIT
 
 shard_dirs=()
 if [ -n "$shards" ]; then

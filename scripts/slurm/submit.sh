@@ -28,7 +28,7 @@ set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 
 usage() {
-  sed -n 's/^# \{0,1\}//;6,23p' "${BASH_SOURCE[0]}" >&2
+  awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "${BASH_SOURCE[0]}" >&2
   exit 2
 }
 die() {
@@ -105,23 +105,31 @@ fi
 # background to report the id first.
 id_file="$(mktemp)"
 trap 'rm -f "$id_file"' EXIT
+trap 'echo "submit.sh: interrupted; the jobs go on (squeue --me; scancel $array_id ${merge_id:-} stops them)" >&2; exit 130' INT TERM
 sbatch --wait "${merge_args[@]}" >"$id_file" &
 sbatch_pid=$!
 merge_id=""
 while kill -0 "$sbatch_pid" 2>/dev/null && [ -z "$merge_id" ]; do
-  merge_id="$(sed -n '1s/;.*//p' "$id_file")"
+  merge_id="$(sed -n '1{s/;.*//;p;}' "$id_file")"
   [ -n "$merge_id" ] || sleep 0.2
 done
 rc=0
-wait "$sbatch_pid" || rc=$?
-[ -n "$merge_id" ] || merge_id="$(sed -n '1s/;.*//p' "$id_file")"
-[ -n "$merge_id" ] || merge_failed
+waited=false
+if [ -z "$merge_id" ]; then # sbatch ended before the loop saw its output
+  wait "$sbatch_pid" || rc=$?
+  waited=true
+  merge_id="$(sed -n '1{s/;.*//;p;}' "$id_file")"
+  [ -n "$merge_id" ] || merge_failed
+fi
+rc_file="$out/logs/merge-$merge_id.rc"
+# A job id can come back after the controller's state was reset: no stale exit code.
+$waited || rm -f "$rc_file"
 echo "submit.sh: merge job $merge_id: runs when job $array_id has succeeded (log: $out/logs/merge-$merge_id.out)"
 echo "submit.sh: result will be in $out/merged; waiting for job $merge_id to end"
+$waited || wait "$sbatch_pid" || rc=$?
 
 # sbatch --wait reports 0 for a merge cancelled before it started (a shard failed), or whose
 # record slurmctld already purged: the exit code the merge job itself wrote is the authority.
-rc_file="$out/logs/merge-$merge_id.rc"
 if [ -f "$rc_file" ]; then
   job_rc="$(cat "$rc_file")"
   [ "$rc" -ne 0 ] || rc="${job_rc:-1}"

@@ -1,0 +1,115 @@
+#include "exorehab/campaign/campaign_spec.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <numbers>
+#include <numeric>
+#include <stdexcept>
+
+#include "io/yaml_tree.hpp"
+
+namespace exorehab::campaign {
+namespace {
+
+// 2^-53: a 53-bit integer times this is a double uniform in [0, 1).
+constexpr double kUnitFromBits = 1.0 / 9007199254740992.0;
+
+std::uint64_t splitmix64(std::uint64_t& state) noexcept {
+  state += 0x9e3779b97f4a7c15ULL;
+  std::uint64_t z = state;
+  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+  return z ^ (z >> 31);
+}
+
+// FNV-1a of the parameter's name: a stable number per key.
+std::uint64_t nameHash(const std::string& name) noexcept {
+  std::uint64_t h = 0xcbf29ce484222325ULL;
+  for (const char c : name) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 0x100000001b3ULL;
+  }
+  return h;
+}
+
+}  // namespace
+
+CaseRandom::CaseRandom(std::uint64_t seed, std::uint64_t case_index,
+                       const std::string& parameter) noexcept
+    : state_(seed) {
+  std::uint64_t mix = seed;
+  state_ = splitmix64(mix) ^ nameHash(parameter);
+  mix = state_ + case_index;
+  state_ = splitmix64(mix);
+}
+
+std::uint64_t CaseRandom::next() noexcept { return splitmix64(state_); }
+
+double CaseRandom::uniform() noexcept { return static_cast<double>(next() >> 11) * kUnitFromBits; }
+
+const std::vector<CampaignParameter>& campaignParameterTable() {
+  static const std::vector<CampaignParameter> table = {
+      {"patient.mass", "kg", 30, 200, false, {}, "75", "body mass of the patient (controller)"},
+      {"patient.height", "m", 1.2, 2.2, false, {}, "1.75", "height of the patient (controller)"},
+      {"patient.effort", "-", 0.1, 3, false, {}, "1", "own pace ratio, drawn anew for each step"},
+      {"patient.behaviour", "", 0, 0, false, {"insistent", "adaptive"}, "insistent",
+       "insistent: keeps pushing; adaptive: eases while the guide resists"},
+      {"patient.effort_variation", "", 0, 0, false, {"constant", "ramp", "random_walk"},
+       "constant", "how the ratio changes within a step"},
+      {"patient.effort_ramp", "-", -2, 2, false, {}, "0", "ramp: ratio change over a step"},
+      {"patient.effort_walk_std", "1/sqrt(s)", 0, 5, false, {}, "0",
+       "random_walk: intensity of the ratio's walk"},
+      {"patient.reaction_delay", "s", 0, 0.5, false, {}, "0", "patient's reaction delay"},
+      {"patient.torque_limit", "N m", 0, 200, false, {}, "40",
+       "cap of the patient's torque on every swing joint"},
+      {"patient.sideways_torque", "N m", -100, 100, false, {}, "0",
+       "across the path: hip abduction, foot outward"},
+      {"patient.lift_torque", "N m", -100, 100, false, {}, "0",
+       "across the path: hip and knee flexion, foot up"},
+      {"mismatch.probability", "-", 0, 1, false, {}, "0",
+       "share of cases whose plant differs from the controller's belief"},
+      {"mismatch.mass", "-", -0.5, 0.5, false, {}, "0", "plant mass / belief - 1, when mismatched"},
+      {"mismatch.height", "-", -0.2, 0.2, false, {}, "0",
+       "plant height / belief - 1, when mismatched"},
+      {"noise.scale", "-", 0, 20, false, {}, "1",
+       "multiplies every sensor-noise deviation of the simulator YAML"},
+      {"help.probability", "-", 0, 1, false, {}, "0", "share of cases with the practitioner"},
+      {"help.force_cap", "N", 1e-3, 1000, false, {}, "20", "practitioner's force cap"},
+      {"push.probability", "-", 0, 1, false, {}, "0", "share of cases pushed at the pelvis"},
+      {"push.force", "N", 0, 5000, false, {}, "100", "horizontal push force"},
+      {"push.direction", "deg", -360, 360, false, {}, "0", "0 forward, 90 to the left"},
+      {"push.step", "-", 0, 1000, true, {}, "2", "single support pushed, from 0"},
+      {"push.phase", "-", 0, 1, false, {}, "0.5",
+       "push start, fraction of the nominal single support"},
+      {"push.duration", "s", 1e-3, 2, false, {}, "0.1", "push duration"},
+      {"ground.friction", "-", 0.05, 3, false, {}, "1",
+       "sliding friction of the soles and the ground (plant)"},
+  };
+  return table;
+}
+
+double CampaignCase::meanEffort() const noexcept {
+  if (efforts.empty()) return 1.0;
+  return std::accumulate(efforts.begin(), efforts.end(), 0.0) /
+         static_cast<double>(efforts.size());
+}
+
+const char* effortClass(double mean_effort) noexcept {
+  if (mean_effort < kHoldingBackBelow) return "holding_back";
+  if (mean_effort > kPushingAbove) return "pushing";
+  return "near_nominal";
+}
+
+std::vector<int> shardCases(int cases, int shard, int shards) {
+  if (shards < 1 || shard < 0 || shard >= shards) {
+    throw std::invalid_argument("--shard I/N: expected 0 <= I < N, got " + std::to_string(shard) +
+                                "/" + std::to_string(shards));
+  }
+  std::vector<int> indices;
+  for (int i = shard; i < cases; i += shards) indices.push_back(i);
+  return indices;
+}
+
+}  // namespace exorehab::campaign
