@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <sstream>
 #include <stdexcept>
 
 #include "cli_common.hpp"
@@ -80,6 +81,42 @@ sim::SimulatorConfig simulatorConfig(const WalkSetupOptions& options) {
   return config;
 }
 
+// "STEP,PHASE,DURATION_S,FX_N,FY_N": a push on the pelvis timed by the step.
+sim::StepPush parseStepPush(const std::string& text, int steps) {
+  const std::string what = "--step-push STEP,PHASE,DURATION_S,FX_N,FY_N";
+  std::vector<double> v;
+  std::stringstream list(text);
+  std::string item;
+  while (std::getline(list, item, ',')) {
+    std::size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || used != item.size() || !std::isfinite(value)) {
+      throw std::invalid_argument(what + ": '" + item + "' is not a number in '" + text + "'");
+    }
+    v.push_back(value);
+  }
+  if (v.size() != 5) throw std::invalid_argument(what + ": expected 5 numbers, got '" + text + "'");
+  if (v[0] < 0 || std::floor(v[0]) != v[0] || v[0] >= steps) {
+    throw std::invalid_argument(what + ": STEP must be a whole number in 0.." +
+                                std::to_string(steps - 1) + ", got '" + text + "'");
+  }
+  if (!(v[1] >= 0.0 && v[1] <= 1.0)) {
+    throw std::invalid_argument(what + ": PHASE must be in [0, 1], got '" + text + "'");
+  }
+  if (!(v[2] > 0.0)) throw std::invalid_argument(what + ": DURATION_S must be > 0, got '" + text + "'");
+  sim::StepPush push;
+  push.step = static_cast<int>(v[0]);
+  push.phase = v[1];
+  push.duration = v[2];
+  push.force = Eigen::Vector3d(v[3], v[4], 0.0);
+  return push;
+}
+
 }  // namespace
 
 void checkOutputDirectory(const std::string& output) {
@@ -105,6 +142,9 @@ sim::WalkSetup buildWalkSetup(const WalkSetupOptions& options, const std::string
   setup.plant_model = plantModel(options, setup.controller_model);
   setup.gait = gaitParameters(options);
   setup.simulator = simulatorConfig(options);
+  for (const std::string& text : options.step_pushes) {
+    setup.step_pushes.push_back(parseStepPush(text, setup.gait.footsteps.steps));
+  }
   return setup;
 }
 
@@ -140,6 +180,10 @@ void addWalkSetupOptions(CLI::App& sub, WalkSetupOptions& options) {
                      io::defaultSimulatorConfigPath() + ")");
   sub.add_option("--seed", options.seed, "seed of the sensor noise (default: the simulator YAML)");
   sub.add_flag("--noiseless", options.noiseless, "sensors without noise (every deviation 0)");
+  sub.add_option("--step-push", options.step_pushes,
+                 "a push on the pelvis timed by a step: STEP,PHASE,DURATION_S,FX_N,FY_N (starts "
+                 "PHASE x the nominal single support after step STEP's take-off; repeatable)")
+      ->take_all();
 }
 
 }  // namespace exorehab::apps

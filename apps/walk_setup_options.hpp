@@ -26,12 +26,13 @@ struct WalkSetupOptions {
   std::string sim_config;
   std::vector<std::string> overrides;
   std::optional<std::uint64_t> seed;  // absent: the simulator YAML's
+  std::vector<std::string> step_pushes;  // "STEP,PHASE,DURATION_S,FX_N,FY_N" each
   bool noiseless = false;
 };
 
 /// Adds --steps, --mass, --height, --plant-mass, --plant-height, --help-force,
 /// --planning-start, --config, --gait-config, --model-config, --set, --sim-config, --seed and
-/// --noiseless to `sub`, writing into `options`.
+/// --noiseless, --step-push to `sub`, writing into `options`.
 void addWalkSetupOptions(CLI::App& sub, WalkSetupOptions& options);
 
 /// The walk these options describe, for `strategy` ("op" or "tr"): configs/model.yaml (or

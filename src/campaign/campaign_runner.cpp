@@ -14,6 +14,7 @@
 #include "exorehab/io/model_config.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/io/walk_log.hpp"
+#include "io/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace fs = std::filesystem;
@@ -74,22 +75,52 @@ std::string outcomeWords(const CaseRecord& record) {
 }
 
 // The run directory of a walk kept for diagnosis: DIR/runs/case-NNNNNN-<strategy>/.
-void writeWalkRun(const std::string& dir, const CampaignCase& drawn, const sim::WalkSetup& setup,
-                  const sim::WalkResult& result) {
+// The case's efforts as a `walk --pace` text, exact (shortest round-trip numbers).
+std::string patientPace(const CampaignCase& c) {
+  std::string pace = "patient:";
+  for (const double e : c.efforts) {
+    if (pace.back() != ':') pace += ',';
+    pace += io::detail::formatNumber(e);
+  }
+  return pace;
+}
+
+// The `exorehab walk` command that replays the walk alone, from the run directory's files.
+std::string replayCommand(const CampaignSpec& spec, const CampaignCase& c,
+                          const sim::WalkSetup& setup, const fs::path& run) {
+  using io::detail::formatNumber;
+  const std::string pace = patientPace(c);
+  std::string command = "exorehab walk --strategy " +
+                        std::string(control::toString(setup.controller.strategy)) +
+                        " --steps " + std::to_string(spec.steps) + " --pace " + pace +
+                        " --mass " + formatNumber(c.mass) + " --height " + formatNumber(c.height) +
+                        " --plant-mass " + formatNumber(c.plant_mass) + " --plant-height " +
+                        formatNumber(c.plant_height) + " --set exo.sole.friction=" +
+                        formatNumber(c.friction) + " --set simulation.ground_friction=" +
+                        formatNumber(c.friction);
+  for (const sim::StepPush& p : setup.step_pushes) {
+    command += " --step-push " + std::to_string(p.step) + "," + formatNumber(p.phase) + "," +
+               formatNumber(p.duration) + "," + formatNumber(p.force.x()) + "," +
+               formatNumber(p.force.y());
+  }
+  if (!spec.model_config.empty()) command += " --model-config " + spec.model_config;
+  if (!spec.gait_config.empty()) command += " --gait-config " + spec.gait_config;
+  command += " --config " + (run.parent_path().parent_path() / "controller.yaml").string();
+  command += " --sim-config " + (run / "simulator.yaml").string();
+  return command + " -o " + (run / "replay").string();
+}
+
+void writeWalkRun(const std::string& dir, const CampaignSpec& spec, const CampaignCase& drawn,
+                  const sim::WalkSetup& setup, const sim::WalkResult& result) {
   char name[48];
   std::snprintf(name, sizeof name, "case-%06d-%s", drawn.index,
                 control::toString(setup.controller.strategy));
-  const fs::path run = fs::path(dir) / "runs" / name;
+  const fs::path run = fs::absolute(fs::path(dir) / "runs" / name);
   fs::create_directories(run);
   io::WalkRunInfo info;
   info.strategy = control::toString(setup.controller.strategy);
   info.planning_start = io::toString(setup.controller.planning_start);
-  std::string pace = "patient:";
-  for (const double e : drawn.efforts) {
-    if (pace.back() != ':') pace += ',';
-    pace += std::to_string(e);
-  }
-  info.pace = pace;
+  info.pace = patientPace(drawn);
   info.seed = setup.simulator.noise.seed;
   info.help_force_cap = setup.simulator.practitioner.enabled ? drawn.help_force_cap : 0.0;
   info.patient_mass = drawn.mass;
@@ -97,6 +128,8 @@ void writeWalkRun(const std::string& dir, const CampaignCase& drawn, const sim::
   info.plant_mass = drawn.plant_mass;
   info.plant_height = drawn.plant_height;
   writeText(run / "simulator.yaml", io::simulatorConfigToYaml(setup.simulator));
+  writeText(run / "replay.sh", "#!/bin/sh\n# replays this walk alone (exorehab on PATH)\n" +
+                                   replayCommand(spec, drawn, setup, run) + "\n");
   io::writeWalkLogFile(result, (run / "log.csv").string());
   io::writeWalkSummaryFile(io::walkSummaryJson(result, info), (run / "summary.json").string());
 }
@@ -112,30 +145,27 @@ class CaseWorker {
     const CampaignCase drawn = drawCase(spec_, index);
     CaseRecord record;
     record.index = index;
-    reruns_ = 0;
+    logs_written_ = 0;
     for (const control::Strategy strategy : spec_.strategies) {
       record.walks.push_back(runOne(drawn, strategy));
     }
     writeCaseRecord(options_.output, record, drawn);
-    return outcomeWords(record) + " reruns=" + std::to_string(reruns_);
+    return outcomeWords(record) + " logs=" + std::to_string(logs_written_);
   }
 
  private:
   WalkOutcome runOne(const CampaignCase& drawn, control::Strategy strategy) {
     sim::WalkSetup setup = caseWalkSetup(base_, drawn, strategy);
+    // The rows stay in memory (about 7 MB for 10 steps, no measurable cost next to the
+    // physics) and reach the disk only for a failed walk or with --keep-logs.
+    setup.keep_log = true;
     try {
       if (!prepared_ || !prepared_->matches(setup)) prepared_ = sim::prepareWalk(setup);
       const sim::WalkResult result = sim::runWalk(*prepared_, setup);
       WalkOutcome outcome = summarizeWalk(strategy, result);
       if (options_.keep_logs || outcome.outcome != "completed") {
-        setup.keep_log = true;  // walks are deterministic: the same walk again, with its log
-        const sim::WalkResult logged = sim::runWalk(*prepared_, setup);
-        ++reruns_;
-        writeWalkRun(options_.output, drawn, setup, logged);
-        if (io::walkOutcome(logged) != outcome.outcome) {
-          outcome.error = "the logged rerun ended differently (" +
-                          std::string(io::walkOutcome(logged)) + ")";
-        }
+        writeWalkRun(options_.output, spec_, drawn, setup, result);
+        ++logs_written_;
       }
       return outcome;
     } catch (const std::exception& e) {
@@ -151,12 +181,12 @@ class CaseWorker {
   const CampaignBase& base_;
   const CampaignRunOptions& options_;
   std::shared_ptr<const sim::PreparedWalk> prepared_;
-  int reruns_ = 0;  // of the current case
+  int logs_written_ = 0;  // run directories of the current case
 };
 
-int rerunsOf(const std::string& line) {
-  const std::size_t at = line.find("reruns=");
-  return at == std::string::npos ? 0 : std::stoi(line.substr(at + 7));
+int logsOf(const std::string& line) {
+  const std::size_t at = line.find("logs=");
+  return at == std::string::npos ? 0 : std::stoi(line.substr(at + 5));
 }
 
 std::vector<CaseRecord> recordsOf(const std::string& dir, const std::set<int>& wanted,
@@ -291,7 +321,7 @@ CampaignRunResult runCampaign(const CampaignSpec& spec, const CampaignRunOptions
         for (std::size_t s = 0; s < falls.size() && words >> word; ++s) {
           if (word == "fell") ++falls[s];
         }
-        timing.reruns += rerunsOf(line);
+        timing.logs_written += logsOf(line);
       },
       [&](double elapsed) {
         if (options.progress) options.progress(finished, static_cast<int>(pending.size()), falls, elapsed);
@@ -341,7 +371,7 @@ Json mergeCampaigns(const std::vector<std::string>& inputs, const std::string& o
       timing.wall_time = std::max(timing.wall_time, t.at("wall_time_s").get<double>());
       timing.jobs += t.at("jobs").get<int>();
       timing.walks += t.at("walks_run").get<int>();
-      timing.reruns += t.at("walks_rerun_for_logs").get<int>();
+      timing.logs_written += t.at("run_directories_written").get<int>();
       timing.cpu_time += t.at("cpu_time_s").get<double>();
     }
   }

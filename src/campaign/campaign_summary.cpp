@@ -89,7 +89,7 @@ Json timingJson(const CampaignTiming& t) {
   return {{"wall_time_s", t.wall_time},
           {"jobs", t.jobs},
           {"walks_run", t.walks},
-          {"walks_rerun_for_logs", t.reruns},
+          {"run_directories_written", t.logs_written},
           {"cpu_time_s", t.cpu_time},
           {"walks_per_core_minute", core_minutes > 0 ? t.walks / core_minutes : 0.0},
           {"walks_per_cpu_minute", cpu_minutes > 0 ? t.walks / cpu_minutes : 0.0}};

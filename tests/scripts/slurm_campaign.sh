@@ -5,7 +5,8 @@
 # `scripts/slurm/submit.sh --wait` as 3 shards plus the merge job, runs the same spec locally, and
 # requires the two results to be identical (tests/scripts/campaign_compare.py).
 # Whatever happens, the trap cancels the jobs and stops the daemons it started (nothing is left
-# running). Skipped (77) when not root, when slurm/munge is not installed, or when this exorehab
+# running; if this shell is killed with SIGKILL, a detached watchdog does it). Every wait is
+# bounded. Skipped (77) when not root, when slurm/munge is not installed, or when this exorehab
 # has no `campaign` command (after the cluster check).
 # EXOREHAB_SLURM_TEST_KEEP=1 keeps the temporary directory (configuration, logs, results).
 set -euo pipefail
@@ -126,7 +127,7 @@ def watchdog(tmp, shell):
         time.sleep(1)
     if not os.path.isdir(tmp):
         return  # the test cleaned up
-    for sig, grace in ((signal.SIGTERM, 10), (signal.SIGKILL, 5)):
+    for sig, grace in ((signal.SIGTERM, 5), (signal.SIGKILL, 5)):
         pids = ours(tmp, {os.getpid()})
         for pid in pids:
             try:

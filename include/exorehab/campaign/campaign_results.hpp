@@ -68,8 +68,8 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
 struct CampaignTiming {
   double wall_time = 0.0;  ///< [s]
   int jobs = 1;            ///< worker processes
-  int walks = 0;           ///< walks run (reruns for logs excluded)
-  int reruns = 0;          ///< failed walks run again to write their logs
+  int walks = 0;           ///< walks run
+  int logs_written = 0;    ///< run directories written (failed walks, or all with --keep-logs)
   double cpu_time = 0.0;   ///< user + system time of the workers [s]
 };
 
