@@ -11,9 +11,8 @@ strategies: [op, tr]
 patient:
   mass: {choice: [65, 75, 85]}        # [kg]
   height: {choice: [1.65, 1.75, 1.85]}  # [m]
-  # One effort for every step would need a per-case draw; each step draws from the same six
-  # ratios here, so a walk mixes them (the per-class table groups walks by their mean).
-  effort: {choice: [0.4, 0.6, 0.8, 1.0, 1.3, 1.6]}
+  effort: {choice: [0.4, 0.6, 0.8, 1.0, 1.3, 1.6]}  # own pace ratio [-]
+  effort_draw: per_case               # one effort for the whole walk
 mismatch:
   probability: 0.15
   mass: 0.1333                        # 85 kg plant under a 75 kg belief [-]

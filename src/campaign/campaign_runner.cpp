@@ -382,6 +382,16 @@ Json mergeCampaigns(const std::vector<std::string>& inputs, const std::string& o
     fs::create_directories(fs::path(caseRecordPath(output, index)).parent_path());
     writeText(caseRecordPath(output, index), text);
   }
+  // The failed walks' run directories come along (their replay.sh still names the input's
+  // files, which hold the same configurations).
+  for (const std::string& dir : inputs) {
+    const fs::path runs = fs::path(dir) / "runs";
+    if (fs::is_directory(runs)) {
+      fs::create_directories(fs::path(output) / "runs");
+      fs::copy(runs, fs::path(output) / "runs",
+               fs::copy_options::recursive | fs::copy_options::skip_existing);
+    }
+  }
   std::set<int> all;
   for (int i = 0; i < spec.cases; ++i) all.insert(i);
   std::vector<std::string> unreadable;

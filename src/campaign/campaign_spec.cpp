@@ -54,6 +54,8 @@ const std::vector<CampaignParameter>& campaignParameterTable() {
       {"patient.mass", "kg", 30, 200, false, {}, "75", "body mass of the patient (controller)"},
       {"patient.height", "m", 1.2, 2.2, false, {}, "1.75", "height of the patient (controller)"},
       {"patient.effort", "-", 0.1, 3, false, {}, "1", "own pace ratio, drawn anew for each step"},
+      {"patient.effort_draw", "", 0, 0, false, {"per_step", "per_case"}, "per_step",
+       "per_step: a new effort every step; per_case: one effort for the whole walk"},
       {"patient.behaviour", "", 0, 0, false, {"insistent", "adaptive"}, "insistent",
        "insistent: keeps pushing; adaptive: eases while the guide resists"},
       {"patient.effort_variation", "", 0, 0, false, {"constant", "ramp", "random_walk"},

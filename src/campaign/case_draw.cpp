@@ -70,9 +70,10 @@ void drawPatient(const CampaignSpec& spec, int i, CampaignCase& c) {
   c.mass = drawNumber(spec, "patient.mass", i);
   c.height = drawNumber(spec, "patient.height", i);
   c.efforts.clear();
+  const bool per_case = drawWord(spec, "patient.effort_draw", i) == "per_case";
   for (int step = 0; step < spec.steps; ++step) {
     std::string stream = "#";
-    stream += std::to_string(step);
+    stream += std::to_string(per_case ? 0 : step);
     c.efforts.push_back(drawNumber(spec, "patient.effort", i, stream));
   }
   c.behaviour = drawWord(spec, "patient.behaviour", i);
