@@ -140,7 +140,8 @@ void runCampaignCommand(const CampaignOptions& options) {
 }
 
 void runMergeCommand(const CampaignOptions& options) {
-  if (options.merge_output.empty()) throw std::invalid_argument("campaign merge: -o DIR is required");
+  if (options.merge_output.empty())
+    throw std::invalid_argument("campaign merge: -o DIR is required");
   checkOutputDirectory(options.merge_output);
   for (const std::string& dir : options.merge_inputs) {
     if (!std::filesystem::is_directory(dir)) {

@@ -108,7 +108,8 @@ sim::StepPush parseStepPush(const std::string& text, int steps) {
   if (!(v[1] >= 0.0 && v[1] <= 1.0)) {
     throw std::invalid_argument(what + ": PHASE must be in [0, 1], got '" + text + "'");
   }
-  if (!(v[2] > 0.0)) throw std::invalid_argument(what + ": DURATION_S must be > 0, got '" + text + "'");
+  if (!(v[2] > 0.0))
+    throw std::invalid_argument(what + ": DURATION_S must be > 0, got '" + text + "'");
   sim::StepPush push;
   push.step = static_cast<int>(v[0]);
   push.phase = v[1];

@@ -25,7 +25,7 @@ struct WalkSetupOptions {
   std::string model_config;
   std::string sim_config;
   std::vector<std::string> overrides;
-  std::optional<std::uint64_t> seed;  // absent: the simulator YAML's
+  std::optional<std::uint64_t> seed;     // absent: the simulator YAML's
   std::vector<std::string> step_pushes;  // "STEP,PHASE,DURATION_S,FX_N,FY_N" each
   bool noiseless = false;
 };

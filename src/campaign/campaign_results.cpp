@@ -28,7 +28,9 @@ std::string csvNumber(double value) {
   return text;
 }
 
-const char* strategyName(control::Strategy s) noexcept { return control::toString(s); }
+const char* strategyName(control::Strategy s) noexcept {
+  return control::toString(s);
+}
 
 control::Strategy strategyFromName(const std::string& name) {
   if (name == "op") return control::Strategy::online_planning;
@@ -76,20 +78,20 @@ Json caseRecordJson(const CaseRecord& record, const CampaignCase& c) {
                      {"help", c.help}};
   Json walks = Json::array();
   for (const WalkOutcome& w : record.walks) {
-    walks.push_back({{"strategy", strategyName(w.strategy)},
-                     {"outcome", w.outcome},
-                     {"error", w.error},
-                     {"steps_completed", w.steps_completed},
-                     {"steps_planned", w.steps_planned},
-                     {"fall_reason", w.fall_reason},
-                     {"fall_time_s", w.fall_time},
-                     {"single_support_s", {w.single_support_min, w.single_support_mean,
-                                           w.single_support_max}},
-                     {"max_help_force_N", w.max_help_force},
-                     {"max_cop_tracking_error_m", w.max_cop_tracking_error},
-                     {"overridden_share", w.overridden_share},
-                     {"solve_p99_us", w.solve_p99_us},
-                     {"wall_time_s", w.wall_time}});
+    walks.push_back(
+        {{"strategy", strategyName(w.strategy)},
+         {"outcome", w.outcome},
+         {"error", w.error},
+         {"steps_completed", w.steps_completed},
+         {"steps_planned", w.steps_planned},
+         {"fall_reason", w.fall_reason},
+         {"fall_time_s", w.fall_time},
+         {"single_support_s", {w.single_support_min, w.single_support_mean, w.single_support_max}},
+         {"max_help_force_N", w.max_help_force},
+         {"max_cop_tracking_error_m", w.max_cop_tracking_error},
+         {"overridden_share", w.overridden_share},
+         {"solve_p99_us", w.solve_p99_us},
+         {"wall_time_s", w.wall_time}});
   }
   j["walks"] = walks;
   return j;
@@ -202,12 +204,12 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
       std::replace(error.begin(), error.end(), ',', ';');
       std::replace(error.begin(), error.end(), '\n', ' ');
       out << record.index << ',' << strategyName(w.strategy) << ',' << drawn.str() << ','
-          << w.outcome << ',' << w.steps_completed << ',' << w.steps_planned << ','
-          << w.fall_reason << ',' << csvNumber(w.fall_time) << ','
-          << csvNumber(w.single_support_min) << ',' << csvNumber(w.single_support_mean) << ','
-          << csvNumber(w.single_support_max) << ',' << csvNumber(w.max_help_force) << ','
-          << csvNumber(w.max_cop_tracking_error) << ',' << csvNumber(w.overridden_share) << ','
-          << error << ',' << csvNumber(w.solve_p99_us) << ',' << csvNumber(w.wall_time) << '\n';
+          << w.outcome << ',' << w.steps_completed << ',' << w.steps_planned << ',' << w.fall_reason
+          << ',' << csvNumber(w.fall_time) << ',' << csvNumber(w.single_support_min) << ','
+          << csvNumber(w.single_support_mean) << ',' << csvNumber(w.single_support_max) << ','
+          << csvNumber(w.max_help_force) << ',' << csvNumber(w.max_cop_tracking_error) << ','
+          << csvNumber(w.overridden_share) << ',' << error << ',' << csvNumber(w.solve_p99_us)
+          << ',' << csvNumber(w.wall_time) << '\n';
     }
   }
 }

@@ -90,14 +90,13 @@ std::string replayCommand(const CampaignSpec& spec, const CampaignCase& c,
                           const sim::WalkSetup& setup, const fs::path& run) {
   using io::detail::formatNumber;
   const std::string pace = patientPace(c);
-  std::string command = "exorehab walk --strategy " +
-                        std::string(control::toString(setup.controller.strategy)) +
-                        " --steps " + std::to_string(spec.steps) + " --pace " + pace +
-                        " --mass " + formatNumber(c.mass) + " --height " + formatNumber(c.height) +
-                        " --plant-mass " + formatNumber(c.plant_mass) + " --plant-height " +
-                        formatNumber(c.plant_height) + " --set exo.sole.friction=" +
-                        formatNumber(c.friction) + " --set simulation.ground_friction=" +
-                        formatNumber(c.friction);
+  std::string command =
+      "exorehab walk --strategy " + std::string(control::toString(setup.controller.strategy)) +
+      " --steps " + std::to_string(spec.steps) + " --pace " + pace + " --mass " +
+      formatNumber(c.mass) + " --height " + formatNumber(c.height) + " --plant-mass " +
+      formatNumber(c.plant_mass) + " --plant-height " + formatNumber(c.plant_height) +
+      " --set exo.sole.friction=" + formatNumber(c.friction) +
+      " --set simulation.ground_friction=" + formatNumber(c.friction);
   for (const sim::StepPush& p : setup.step_pushes) {
     command += " --step-push " + std::to_string(p.step) + "," + formatNumber(p.phase) + "," +
                formatNumber(p.duration) + "," + formatNumber(p.force.x()) + "," +
@@ -222,7 +221,8 @@ CampaignBase loadCampaignBase(const CampaignSpec& spec) {
   }
   gait::setGaitParameter(base.gait, "footsteps.steps", spec.steps);
   gait::validate(base.gait);
-  const std::string controller = orDefault(spec.controller_config, io::defaultControllerConfigPath());
+  const std::string controller =
+      orDefault(spec.controller_config, io::defaultControllerConfigPath());
   if (!spec.controller_config.empty() || fs::exists(controller)) {
     base.controller = io::loadControllerConfig(controller);
   }
@@ -254,9 +254,9 @@ sim::WalkSetup caseWalkSetup(const CampaignBase& base, const CampaignCase& c,
 
   setup.simulator = base.simulator;
   sim::SensorNoise& noise = setup.simulator.noise;
-  for (double* sigma : {&noise.joint_position, &noise.joint_velocity, &noise.imu_orientation,
-                        &noise.imu_angular_velocity, &noise.imu_linear_acceleration, &noise.force,
-                        &noise.torque}) {
+  for (double* sigma :
+       {&noise.joint_position, &noise.joint_velocity, &noise.imu_orientation,
+        &noise.imu_angular_velocity, &noise.imu_linear_acceleration, &noise.force, &noise.torque}) {
     *sigma *= c.noise_scale;
   }
   noise.seed = c.noise_seed;
@@ -266,9 +266,10 @@ sim::WalkSetup caseWalkSetup(const CampaignBase& base, const CampaignCase& c,
   patient.torque_limit.fill(c.torque_limit);
   patient.behaviour = c.behaviour == "adaptive" ? sim::PatientBehaviour::adaptive
                                                 : sim::PatientBehaviour::insistent;
-  patient.effort_variation = c.effort_variation == "ramp"          ? sim::EffortVariation::ramp
-                             : c.effort_variation == "random_walk" ? sim::EffortVariation::random_walk
-                                                                   : sim::EffortVariation::constant;
+  patient.effort_variation = c.effort_variation == "ramp" ? sim::EffortVariation::ramp
+                             : c.effort_variation == "random_walk"
+                                 ? sim::EffortVariation::random_walk
+                                 : sim::EffortVariation::constant;
   patient.effort_ramp = c.effort_ramp;
   patient.effort_walk_std = c.effort_walk_std;
   patient.reaction_delay = c.reaction_delay;
@@ -300,7 +301,8 @@ CampaignRunResult runCampaign(const CampaignSpec& spec, const CampaignRunOptions
   result.cases_in_shard = static_cast<int>(shard.size());
   const std::set<int> wanted(shard.begin(), shard.end());
   std::set<int> done;
-  for (const CaseRecord& r : recordsOf(options.output, wanted, result.failures)) done.insert(r.index);
+  for (const CaseRecord& r : recordsOf(options.output, wanted, result.failures))
+    done.insert(r.index);
   std::vector<int> pending;
   for (const int i : shard) {
     if (!done.count(i)) pending.push_back(i);
@@ -324,7 +326,8 @@ CampaignRunResult runCampaign(const CampaignSpec& spec, const CampaignRunOptions
         timing.logs_written += logsOf(line);
       },
       [&](double elapsed) {
-        if (options.progress) options.progress(finished, static_cast<int>(pending.size()), falls, elapsed);
+        if (options.progress)
+          options.progress(finished, static_cast<int>(pending.size()), falls, elapsed);
       });
   result.cases_run = finished;
   result.interrupted = run.interrupted;

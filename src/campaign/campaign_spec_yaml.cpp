@@ -15,7 +15,9 @@ constexpr const char* kUniform = "uniform";
 constexpr const char* kChoice = "choice";
 constexpr const char* kFixed = "fixed";
 
-std::string quoted(const std::string& key) { return "campaign spec: '" + key + "'"; }
+std::string quoted(const std::string& key) {
+  return "campaign spec: '" + key + "'";
+}
 
 const CampaignParameter* findParameter(const std::string& key) {
   for (const CampaignParameter& p : campaignParameterTable()) {
@@ -29,8 +31,7 @@ double numberValue(const CampaignParameter& p, const YAML::Node& node, const std
   const double value = io::detail::parseFiniteNumber(node.Scalar(), quoted(key));
   io::detail::checkInRange(quoted(key), value, p.lower, p.upper, false, p.unit);
   if (p.integer && std::floor(value) != value) {
-    throw std::invalid_argument(quoted(key) + ": expected a whole number, got " +
-                                node.Scalar());
+    throw std::invalid_argument(quoted(key) + ": expected a whole number, got " + node.Scalar());
   }
   return value;
 }
@@ -79,8 +80,8 @@ Distribution parseDistributionMap(const CampaignParameter& p, const YAML::Node& 
     addValue(p, body[0], where, d);
     addValue(p, body[1], where, d);
     if (d.numbers[0] > d.numbers[1]) {
-      throw std::invalid_argument(quoted(where) + ": low " + body[0].Scalar() +
-                                  " is above high " + body[1].Scalar());
+      throw std::invalid_argument(quoted(where) + ": low " + body[0].Scalar() + " is above high " +
+                                  body[1].Scalar());
     }
   } else if (kind == kChoice) {
     if (!body.IsSequence() || body.size() == 0) {
@@ -128,8 +129,7 @@ std::vector<control::Strategy> parseStrategies(const YAML::Node& node) {
     if (word == "tr") {
       s = control::Strategy::time_rescaling;
     } else if (word != "op") {
-      throw std::invalid_argument(quoted("strategies") + ": expected op or tr, got '" + word +
-                                  "'");
+      throw std::invalid_argument(quoted("strategies") + ": expected op or tr, got '" + word + "'");
     }
     if (std::find(strategies.begin(), strategies.end(), s) != strategies.end()) {
       throw std::invalid_argument(quoted("strategies") + ": '" + word + "' appears twice");

@@ -37,10 +37,14 @@ struct Tally {
   int walks = 0, completed = 0, fell = 0, incomplete = 0, errors = 0;
   void add(const WalkOutcome& w) {
     ++walks;
-    if (w.outcome == "completed") ++completed;
-    else if (w.outcome == "fell") ++fell;
-    else if (w.outcome == "incomplete") ++incomplete;
-    else ++errors;
+    if (w.outcome == "completed")
+      ++completed;
+    else if (w.outcome == "fell")
+      ++fell;
+    else if (w.outcome == "incomplete")
+      ++incomplete;
+    else
+      ++errors;
   }
   Json json() const {
     const auto ci = wilsonInterval(completed, walks);
@@ -120,8 +124,8 @@ Json campaignSummaryJson(const CampaignSpec& spec, const std::vector<CaseRecord>
           {"cases_expected", cases_expected},
           {"cases_done", static_cast<int>(records.size())},
           {"complete", static_cast<int>(records.size()) == cases_expected},
-          {"effort_classes", {{"holding_back_below", kHoldingBackBelow},
-                              {"pushing_above", kPushingAbove}}},
+          {"effort_classes",
+           {{"holding_back_below", kHoldingBackBelow}, {"pushing_above", kPushingAbove}}},
           {"strategies", strategies},
           {"timing", timingJson(timing)}};
 }
@@ -141,7 +145,8 @@ std::string campaignSummaryTable(const Json& summary) {
     out += line;
   }
   out += "\n";
-  const auto row = [&](const std::string& label, const std::function<const Json&(const Json&)>& at) {
+  const auto row = [&](const std::string& label,
+                       const std::function<const Json&(const Json&)>& at) {
     std::snprintf(line, sizeof line, "%-24s", label.c_str());
     out += line;
     for (const auto& [name, s] : strategies.items()) out += " | " + percent(at(s));

@@ -55,15 +55,16 @@ double drawNumber(const CampaignSpec& spec, const std::string& key, int index,
 std::string drawWord(const CampaignSpec& spec, const std::string& key, int index) {
   const Distribution& d = distribution(spec, key);
   CaseRandom random(spec.seed, static_cast<std::uint64_t>(index), key);
-  if (d.kind == Distribution::Kind::choice) return d.words.at(pick(random.uniform(), d.words.size()));
+  if (d.kind == Distribution::Kind::choice)
+    return d.words.at(pick(random.uniform(), d.words.size()));
   return d.words.at(0);
 }
 
 // True with the drawn probability of `key` (its own stream for the coin).
 bool drawChance(const CampaignSpec& spec, const std::string& key, int index) {
   const double probability = drawNumber(spec, key, index);
-  return CaseRandom(spec.seed, static_cast<std::uint64_t>(index), std::string(key).append("#coin")).uniform() <
-         probability;
+  return CaseRandom(spec.seed, static_cast<std::uint64_t>(index), std::string(key).append("#coin"))
+             .uniform() < probability;
 }
 
 void drawPatient(const CampaignSpec& spec, int i, CampaignCase& c) {
@@ -94,8 +95,8 @@ void drawPatient(const CampaignSpec& spec, int i, CampaignCase& c) {
 }
 
 void drawSurroundings(const CampaignSpec& spec, int i, CampaignCase& c) {
-  c.noise_seed = CaseRandom(spec.seed, static_cast<std::uint64_t>(i), "noise.seed").next() >>
-                 kNoiseSeedShift;
+  c.noise_seed =
+      CaseRandom(spec.seed, static_cast<std::uint64_t>(i), "noise.seed").next() >> kNoiseSeedShift;
   c.noise_scale = drawNumber(spec, "noise.scale", i);
   c.help = drawChance(spec, "help.probability", i);
   c.help_force_cap = drawNumber(spec, "help.force_cap", i);

@@ -21,7 +21,9 @@ namespace {
 
 volatile sig_atomic_t g_stop_signal = 0;
 
-void onStopSignal(int signal) { g_stop_signal = signal; }
+void onStopSignal(int signal) {
+  g_stop_signal = signal;
+}
 
 // The lines a worker writes are shorter than PIPE_BUF, so writes from several workers into one
 // pipe never interleave.
@@ -85,7 +87,8 @@ double childrenCpuTime() {
 }
 
 struct SignalGuard {
-  struct sigaction old_int {}, old_term {};
+  struct sigaction old_int {
+  }, old_term{};
   SignalGuard() {
     g_stop_signal = 0;
     struct sigaction action {};
@@ -186,7 +189,8 @@ PoolRun runInWorkers(const std::vector<int>& tasks, int jobs,
     }
   }
   for (const auto& [task, unused] : started) {
-    if (!run.interrupted) run.failures.push_back("task " + std::to_string(task) + " never finished");
+    if (!run.interrupted)
+      run.failures.push_back("task " + std::to_string(task) + " never finished");
   }
   ::munmap(shared, sizeof(std::atomic<int>));
   run.cpu_time = childrenCpuTime() - cpu_before;

@@ -41,7 +41,8 @@ bool squareExceedsPath(double magnitude, double duration, double single_support)
 }
 
 StabilityCell runStabilityCell(const WalkSetup& walk, control::Strategy strategy, double magnitude,
-                               double duration, double help_force_cap) {
+                               double duration, double help_force_cap,
+                               const PreparedWalk* prepared) {
   checkPositive(magnitude, "magnitude");
   checkPositive(duration, "duration");
   checkPositive(help_force_cap, "help force cap");
@@ -60,7 +61,12 @@ StabilityCell runStabilityCell(const WalkSetup& walk, control::Strategy strategy
   setup.pace.duration = duration;
   setup.keep_log = false;
   setup.simulator.practitioner.enabled = false;
-  const WalkResult alone = runWalk(setup);
+  std::shared_ptr<const PreparedWalk> own;
+  if (!prepared) {
+    own = prepareWalk(setup);
+    prepared = own.get();
+  }
+  const WalkResult alone = runWalk(*prepared, setup);
   cell.steps_completed_alone = alone.steps_completed;
   const WalkResult* deciding = &alone;
   WalkResult helped;
@@ -69,7 +75,7 @@ StabilityCell runStabilityCell(const WalkSetup& walk, control::Strategy strategy
   } else {
     setup.simulator.practitioner.enabled = true;
     setup.simulator.practitioner.force_cap = help_force_cap;
-    helped = runWalk(setup);
+    helped = runWalk(*prepared, setup);
     deciding = &helped;
     cell.outcome = helped.completed ? CellOutcome::stable_with_help : CellOutcome::fall;
     cell.max_help_force = helped.max_help_force;
@@ -90,11 +96,12 @@ std::vector<StabilityCell> runStabilityMap(
   checkPositive(setup.help_force_cap, "help force cap");
   std::vector<StabilityCell> cells;
   cells.reserve(setup.strategies.size() * setup.magnitudes.size() * setup.durations.size());
+  const std::shared_ptr<const PreparedWalk> prepared = prepareWalk(setup.walk);
   for (const control::Strategy strategy : setup.strategies) {
     for (const double magnitude : setup.magnitudes) {
       for (const double duration : setup.durations) {
-        cells.push_back(
-            runStabilityCell(setup.walk, strategy, magnitude, duration, setup.help_force_cap));
+        cells.push_back(runStabilityCell(setup.walk, strategy, magnitude, duration,
+                                         setup.help_force_cap, prepared.get()));
         if (progress) progress(cells.back());
       }
     }

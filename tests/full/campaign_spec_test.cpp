@@ -31,8 +31,7 @@ TEST(CampaignSpec, RefusesBadInputNamingTheKey) {
   EXPECT_NE(errorOf("patient: {mass: {uniform: [60]}}\n").find("[low, high]"), std::string::npos);
   EXPECT_NE(errorOf("patient: {mass: 500}\n").find("'patient.mass'"), std::string::npos);
   EXPECT_NE(errorOf("patient: {mass: heavy}\n").find("'patient.mass'"), std::string::npos);
-  EXPECT_NE(errorOf("patient: {behaviour: lazy}\n").find("insistent, adaptive"),
-            std::string::npos);
+  EXPECT_NE(errorOf("patient: {behaviour: lazy}\n").find("insistent, adaptive"), std::string::npos);
   EXPECT_NE(errorOf("patient: {behaviour: {uniform: [1, 2]}}\n").find("cannot be uniform"),
             std::string::npos);
   EXPECT_NE(errorOf("patient: {mass: {choice: []}}\n").find("non-empty"), std::string::npos);
@@ -45,8 +44,7 @@ TEST(CampaignSpec, RefusesBadInputNamingTheKey) {
   EXPECT_NE(errorOf("steps: 3\npush: {step: 3}\n").find("'push.step'"), std::string::npos);
   EXPECT_NE(errorOf("push: {step: 1.5}\n").find("whole number"), std::string::npos);
   EXPECT_NE(errorOf("[1, 2]\n").find("expected a YAML map"), std::string::npos);
-  EXPECT_NE(errorOf("patient:\n  mass:\n").find("'patient.mass' has no value"),
-            std::string::npos);
+  EXPECT_NE(errorOf("patient:\n  mass:\n").find("'patient.mass' has no value"), std::string::npos);
   EXPECT_EQ(errorOf("cases: 3\npatient: {mass: {uniform: [60, 90]}}\n"), "");
 }
 
@@ -89,7 +87,8 @@ TEST(CampaignSpec, DrawsFollowTheirDistributions) {
   const CampaignSpec spec = parseCampaignSpec(
       "cases: 4000\nsteps: 2\npatient: {mass: {uniform: [60, 90]},\n"
       "  behaviour: {choice: [insistent, adaptive]}}\n"
-      "mismatch: {probability: 0.25, mass: 0.1}\npush: {probability: 0.5, step: {uniform: [0, 1]}}\n");
+      "mismatch: {probability: 0.25, mass: 0.1}\npush: {probability: 0.5, step: {uniform: [0, "
+      "1]}}\n");
   double sum = 0, low = 1e9, high = -1e9;
   std::map<std::string, int> behaviours;
   int mismatched = 0, pushed = 0, step_one = 0;

@@ -56,4 +56,26 @@ refuse "a negative duration" --durations 600,-300
 refuse "an empty list" --magnitudes ""
 refuse "an unknown strategy" --strategy sometimes
 refuse "a zero help cap" --help-force 0
+refuse "a bad shard" --shard 2/2
+
+# The map is a campaign over its grid: shards merged give the map of one run; a rerun on the
+# same directory resumes (nothing left to do); another grid in that directory is refused.
+grid=(--strategy both --magnitudes 0.6,1.0,2.0 --durations 300,600 --steps 2)
+"$bin" map "${grid[@]}" -o "$work/whole" --jobs 2 >/dev/null 2>&1 || { echo "whole map failed"; exit 1; }
+for i in 0 1 2; do
+  "$bin" map "${grid[@]}" -o "$work/part$i" --shard "$i/3" --jobs 1 >"$work/part$i.txt" 2>&1 \
+    || { echo "shard $i/3 failed"; cat "$work/part$i.txt"; exit 1; }
+done
+grep -q "? not run here" "$work/part0.txt" || { echo "a shard's grid does not mark others' cells"; exit 1; }
+"$bin" map merge "$work/part0" "$work/part1" "$work/part2" -o "$work/merged" >/dev/null \
+  || { echo "map merge failed"; exit 1; }
+cmp "$work/whole/map.csv" "$work/merged/map.csv" || { echo "shards + merge differ from one map"; exit 1; }
+"$bin" map "${grid[@]}" -o "$work/whole" --jobs 2 >"$work/again.txt" 2>&1
+grep -q "resumed: 12 of 12 cells were already done" "$work/again.txt" \
+  || { echo "no resume:"; cat "$work/again.txt"; exit 1; }
+if "$bin" map --strategy op --magnitudes 0.8 --durations 300 --steps 2 -o "$work/whole" \
+     >"$work/other.txt" 2>&1; then
+  echo "a map of another grid was accepted into an existing map directory"; exit 1
+fi
+grep -q "holds another map" "$work/other.txt" || { cat "$work/other.txt"; exit 1; }
 echo "map_cli: ok"

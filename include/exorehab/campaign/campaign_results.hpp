@@ -23,13 +23,13 @@ struct WalkOutcome {
   std::string error;              ///< what went wrong, for outcome "error"
   int steps_completed = 0, steps_planned = 0;
   std::string fall_reason = "none";
-  double fall_time = 0.0;                                       ///< [s]
+  double fall_time = 0.0;                                                          ///< [s]
   double single_support_min = 0, single_support_mean = 0, single_support_max = 0;  ///< [s]
-  double max_help_force = 0.0;                                  ///< [N]
-  double max_cop_tracking_error = 0.0;                          ///< |CoP - u_d| [m]
-  double overridden_share = 0.0;                                ///< [-]
-  double solve_p99_us = 0.0;                                    ///< timing [us]
-  double wall_time = 0.0;                                       ///< timing [s]
+  double max_help_force = 0.0;                                                     ///< [N]
+  double max_cop_tracking_error = 0.0;  ///< |CoP - u_d| [m]
+  double overridden_share = 0.0;        ///< [-]
+  double solve_p99_us = 0.0;            ///< timing [us]
+  double wall_time = 0.0;               ///< timing [s]
 };
 
 /// The outcome of a walk result.

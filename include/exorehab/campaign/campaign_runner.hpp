@@ -33,15 +33,14 @@ sim::WalkSetup caseWalkSetup(const CampaignBase& base, const CampaignCase& drawn
 
 /// Options of one campaign run.
 struct CampaignRunOptions {
-  std::string output;   ///< DIR
-  int jobs = 1;         ///< worker processes
-  int shard = 0;        ///< this run's slice ...
-  int shards = 1;       ///< ... of this many
+  std::string output;      ///< DIR
+  int jobs = 1;            ///< worker processes
+  int shard = 0;           ///< this run's slice ...
+  int shards = 1;          ///< ... of this many
   bool keep_logs = false;  ///< a run directory for every walk, not only the failed ones
   /// Progress, called in the parent: cases done so far in this run, cases of this run, falls
   /// per strategy so far (spec order), elapsed [s].
-  std::function<void(int done, int total, const std::vector<int>& falls, double elapsed)>
-      progress;
+  std::function<void(int done, int total, const std::vector<int>& falls, double elapsed)> progress;
 };
 
 /// What a run did.

@@ -17,8 +17,8 @@ namespace exorehab::campaign {
 struct Distribution {
   enum class Kind { fixed, uniform, choice };
   Kind kind = Kind::fixed;
-  std::vector<double> numbers;      ///< fixed: {value}; uniform: {low, high}; choice: the values
-  std::vector<std::string> words;   ///< the same for a word-valued parameter (fixed or choice)
+  std::vector<double> numbers;     ///< fixed: {value}; uniform: {low, high}; choice: the values
+  std::vector<std::string> words;  ///< the same for a word-valued parameter (fixed or choice)
   bool isWord() const noexcept { return !words.empty(); }
 };
 
@@ -42,11 +42,11 @@ class CaseRandom {
 /// and their kinds are those of campaignParameterTable().
 struct CampaignSpec {
   std::string name = "campaign";
-  int cases = 1;                ///< number of cases [-]
-  std::uint64_t seed = 1;       ///< of every draw
+  int cases = 1;           ///< number of cases [-]
+  std::uint64_t seed = 1;  ///< of every draw
   std::vector<control::Strategy> strategies{control::Strategy::online_planning,
                                             control::Strategy::time_rescaling};
-  int steps = 10;               ///< steps of every walk [-]
+  int steps = 10;                 ///< steps of every walk [-]
   std::string controller_config;  ///< YAML paths; empty: the project's configs/*.yaml
   std::string simulator_config;
   std::string model_config;
@@ -56,10 +56,10 @@ struct CampaignSpec {
 
 /// One drawable key of the spec.
 struct CampaignParameter {
-  const char* key;          ///< dotted key, e.g. "patient.mass"
-  const char* unit;         ///< e.g. "kg", "-" ; "" for words
-  double lower, upper;      ///< admissible range of every value (numbers)
-  bool integer;             ///< whole numbers only
+  const char* key;                 ///< dotted key, e.g. "patient.mass"
+  const char* unit;                ///< e.g. "kg", "-" ; "" for words
+  double lower, upper;             ///< admissible range of every value (numbers)
+  bool integer;                    ///< whole numbers only
   std::vector<std::string> words;  ///< allowed words (word-valued keys), else empty
   const char* default_text;        ///< the default distribution, as YAML text
   const char* meaning;             ///< one line for the README and the spec's dump
@@ -78,8 +78,8 @@ struct CampaignCase {
   std::string behaviour = "insistent";            ///< insistent | adaptive
   std::string effort_variation = "constant";      ///< constant | ramp | random_walk
   double effort_ramp = 0.0, effort_walk_std = 0.0;
-  double reaction_delay = 0.0;                    ///< [s]
-  double torque_limit = 40.0;                     ///< every swing joint [N m]
+  double reaction_delay = 0.0;                      ///< [s]
+  double torque_limit = 40.0;                       ///< every swing joint [N m]
   double sideways_torque = 0.0, lift_torque = 0.0;  ///< [N m]
   std::uint64_t noise_seed = 1;
   double noise_scale = 1.0;  ///< multiplies every sensor-noise deviation [-]

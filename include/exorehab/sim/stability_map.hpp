@@ -47,9 +47,11 @@ bool squareExceedsPath(double magnitude, double duration, double single_support)
 
 /// One cell: infeasible without a walk when squareExceedsPath(); otherwise a walk without
 /// help, and when it fails, the same walk with the practitioner's help. Throws
-/// std::invalid_argument on a non-positive magnitude, duration or cap.
+/// std::invalid_argument on a non-positive magnitude, duration or cap. `prepared`, when given,
+/// is the walk's prepared patient (prepareWalk(walk)), shared by the cells of a map.
 StabilityCell runStabilityCell(const WalkSetup& walk, control::Strategy strategy, double magnitude,
-                               double duration, double help_force_cap);
+                               double duration, double help_force_cap,
+                               const PreparedWalk* prepared = nullptr);
 
 /// Every cell, strategies outermost, then magnitudes, then durations; `progress` (if set) is
 /// called after each cell. Throws std::invalid_argument on an empty or invalid grid, before
