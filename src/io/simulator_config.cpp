@@ -1,10 +1,12 @@
 #include "exorehab/io/simulator_config.hpp"
 
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "yaml_tree.hpp"
@@ -27,8 +29,24 @@ std::string quoted(std::string_view key) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
+/// Bound of every patient torque [N m]: far above any human joint's strength (a strong adult's
+/// knee extensors reach about 250 N m), a guard against a unit slip.
+constexpr double kTorqueCap = 1000.0;
+
+/// The swing-leg joints in the order of SimulatedPatientGains::torque_limit.
+constexpr const char* kLegJointNames[6] = {"hip_flexion", "hip_abduction", "hip_rotation",
+                                           "knee",        "ankle_flexion", "ankle_inversion"};
+constexpr const char* kTorqueLimitKey = "patient.torque_limit";
+
+constexpr std::array kPractitionerModes{sim::PractitionerMode::tipping,
+                                        sim::PractitionerMode::nominal_path};
+constexpr std::array kBehaviours{sim::PatientBehaviour::insistent, sim::PatientBehaviour::adaptive};
+constexpr std::array kEffortVariations{sim::EffortVariation::constant, sim::EffortVariation::ramp,
+                                       sim::EffortVariation::random_walk};
+
 std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
   sim::SensorNoise& n = c.noise;
+  sim::SimulatedPatientGains& p = c.patient;
   return {
       {"control_period", &c.control_period, 0.0, 0.1, true, "s"},
       {"noise.joint_position", &n.joint_position, 0.0, 1.0, false, "rad"},
@@ -41,14 +59,24 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
       {"practitioner.stiffness", &c.practitioner.stiffness, 0.0, 1e5, false, "N/m"},
       {"practitioner.damping", &c.practitioner.damping, 0.0, 1e4, false, "N s/m"},
       {"practitioner.force_cap", &c.practitioner.force_cap, 0.0, 1000.0, true, "N"},
-      {"patient.stiffness", &c.patient.stiffness, 0.0, 1e5, false, "N m/rad"},
-      {"patient.damping", &c.patient.damping, 0.0, 1e4, false, "N m s/rad"},
-      {"patient.torque_limit.hip_flexion", &c.patient.torque_limit[0], 0.0, 1000.0, false, "N m"},
-      {"patient.torque_limit.hip_abduction", &c.patient.torque_limit[1], 0.0, 1000.0, false, "N m"},
-      {"patient.torque_limit.hip_rotation", &c.patient.torque_limit[2], 0.0, 1000.0, false, "N m"},
-      {"patient.torque_limit.knee", &c.patient.torque_limit[3], 0.0, 1000.0, false, "N m"},
-      {"patient.torque_limit.ankle_flexion", &c.patient.torque_limit[4], 0.0, 1000.0, false, "N m"},
-      {"patient.torque_limit.ankle_inversion", &c.patient.torque_limit[5], 0.0, 1000.0, false, "N m"},
+      {"practitioner.tilt_threshold_deg", &c.practitioner.tilt_threshold_deg, 0.0, 90.0, false,
+       "deg"},
+      {"practitioner.dcm_margin", &c.practitioner.dcm_margin, 0.0, 1.0, false, "m"},
+      {"patient.stiffness", &p.stiffness, 0.0, 1e5, false, "N m/rad"},
+      {"patient.damping", &p.damping, 0.0, 1e4, false, "N m s/rad"},
+      {"patient.torque_limit.hip_flexion", &p.torque_limit[0], 0.0, kTorqueCap, false, "N m"},
+      {"patient.torque_limit.hip_abduction", &p.torque_limit[1], 0.0, kTorqueCap, false, "N m"},
+      {"patient.torque_limit.hip_rotation", &p.torque_limit[2], 0.0, kTorqueCap, false, "N m"},
+      {"patient.torque_limit.knee", &p.torque_limit[3], 0.0, kTorqueCap, false, "N m"},
+      {"patient.torque_limit.ankle_flexion", &p.torque_limit[4], 0.0, kTorqueCap, false, "N m"},
+      {"patient.torque_limit.ankle_inversion", &p.torque_limit[5], 0.0, kTorqueCap, false, "N m"},
+      {"patient.reaction_delay", &p.reaction_delay, 0.0, 1.0, false, "s"},
+      {"patient.effort_ramp", &p.effort_ramp, -2.0, 2.0, false, "-"},
+      {"patient.effort_walk_std", &p.effort_walk_std, 0.0, 10.0, false, "1/sqrt(s)"},
+      {"patient.sideways_torque", &p.sideways_torque, -kTorqueCap, kTorqueCap, false, "N m"},
+      {"patient.lift_torque", &p.lift_torque, -kTorqueCap, kTorqueCap, false, "N m"},
+      {"patient.adaptive_gain", &p.adaptive_gain, 0.0, 1000.0, false, "1/rad"},
+      {"patient.adaptive_time", &p.adaptive_time, 0.0, 10.0, false, "s"},
       {"fall.pelvis_height_ratio", &c.fall.pelvis_height_ratio, 0.0, 1.0, true, "-"},
       {"fall.pelvis_tilt_deg", &c.fall.pelvis_tilt_deg, 0.0, 90.0, true, "deg"},
   };
@@ -62,6 +90,72 @@ double number(std::string_view key, const YAML::Node& node) {
 void checkRange(std::string_view key, double value, double lower, double upper, bool exclusive,
                 std::string_view unit) {
   detail::checkInRange(quoted(key), value, lower, upper, exclusive, unit);
+}
+
+/// The enumerator of `allowed` whose name (sim::toString) is the word at `node`. Throws
+/// std::invalid_argument naming the key and the allowed words.
+template <typename Enum, std::size_t N>
+Enum word(std::string_view key, const YAML::Node& node, const std::array<Enum, N>& allowed) {
+  const std::string text = node.IsScalar() ? detail::trimmed(node.Scalar()) : "";
+  std::string expected;
+  for (std::size_t i = 0; i < N; ++i) {
+    if (text == sim::toString(allowed[i])) return allowed[i];
+    expected += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(sim::toString(allowed[i]));
+  }
+  throw std::invalid_argument(quoted(key) + ": expected " + expected + ", got '" + text + "'");
+}
+
+/// The message for `key`, under patient.torque_limit, that names no leg joint.
+std::string unknownJointMessage(const std::string& key) {
+  std::string joints;
+  for (const char* name : kLegJointNames) joints += std::string(joints.empty() ? "" : ", ") + name;
+  return "simulator configuration: unknown joint in '" + key + "': expected a number or a map of " +
+         joints;
+}
+
+/// Words of the enumerations and other keys that are not plain numbers; false if `key` is none.
+bool parseSpecialKey(const std::string& key, const YAML::Node& node, sim::SimulatorConfig& c) {
+  if (key == "practitioner.mode") {
+    c.practitioner.mode = word(key, node, kPractitionerModes);
+  } else if (key == "patient.behaviour") {
+    c.patient.behaviour = word(key, node, kBehaviours);
+  } else if (key == "patient.effort_variation") {
+    c.patient.effort_variation = word(key, node, kEffortVariations);
+  } else if (key == kTorqueLimitKey) {  // a scalar: the same cap on every joint
+    const double cap = number(key, node);
+    checkRange(key, cap, 0.0, kTorqueCap, false, "N m");
+    c.patient.torque_limit.fill(cap);
+  } else {
+    return false;
+  }
+  return true;
+}
+
+/// Writes `leaves` (dotted keys, values) as nested YAML maps, two spaces per level; keys that
+/// share a prefix must be adjacent.
+std::string nestedYaml(const std::vector<std::pair<std::string, std::string>>& leaves) {
+  std::string out;
+  std::vector<std::string> open;  // the maps the previous leaf was in
+  for (const auto& [key, value] : leaves) {
+    std::vector<std::string> parts;
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = key.find('.', start);
+      parts.push_back(key.substr(start, dot - start));
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    std::size_t shared = 0;
+    while (shared < open.size() && shared + 1 < parts.size() && open[shared] == parts[shared]) {
+      ++shared;
+    }
+    open.resize(shared);
+    for (std::size_t level = shared; level + 1 < parts.size(); ++level) {
+      out += std::string(2 * level, ' ') + parts[level] + ":\n";
+      open.push_back(parts[level]);
+    }
+    out += std::string(2 * (parts.size() - 1), ' ') + parts.back() + ": " + value + "\n";
+  }
+  return out;
 }
 
 sim::Push parsePush(const YAML::Node& node, std::size_t index) {
@@ -138,18 +232,22 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
           return;
         }
         if (key == "practitioner.enabled") {
-          const std::string word = node.IsScalar() ? detail::trimmed(node.Scalar()) : "";
-          if (word != "true" && word != "false") {
+          const std::string flag = node.IsScalar() ? detail::trimmed(node.Scalar()) : "";
+          if (flag != "true" && flag != "false") {
             throw std::invalid_argument(quoted(key) + ": expected true or false");
           }
-          config.practitioner.enabled = word == "true";
+          config.practitioner.enabled = flag == "true";
           return;
         }
+        if (parseSpecialKey(key, node, config)) return;
         for (const NumberEntry& e : table) {
           if (key == e.key) {
             *e.value = number(key, node);
             return;
           }
+        }
+        if (key.rfind(std::string(kTorqueLimitKey) + ".", 0) == 0) {
+          throw std::invalid_argument(unknownJointMessage(key));
         }
         throw std::invalid_argument("simulator configuration: unknown key '" + key + "'");
       });
@@ -168,26 +266,27 @@ sim::SimulatorConfig loadSimulatorConfig(const std::string& path) {
 
 std::string simulatorConfigToYaml(const sim::SimulatorConfig& config) {
   sim::SimulatorConfig copy = config;
-  std::string out;
+  std::vector<std::pair<std::string, std::string>> leaves;
   std::string section;
   for (const NumberEntry& e : numberTable(copy)) {
     const std::string key = e.key;
-    const auto dot = key.find('.');
-    std::string name = key;
-    if (dot != std::string::npos) {
-      const std::string prefix = key.substr(0, dot);
-      if (prefix != section) {
-        out += prefix + ":\n";
-        if (prefix == "noise") out += "  seed: " + std::to_string(copy.noise.seed) + "\n";
-        if (prefix == "practitioner") {
-          out += std::string("  enabled: ") + (copy.practitioner.enabled ? "true" : "false") + "\n";
-        }
+    const std::string prefix = key.substr(0, key.find('.'));
+    if (prefix != section) {  // the section's words first
+      if (prefix == "noise") leaves.emplace_back("noise.seed", std::to_string(copy.noise.seed));
+      if (prefix == "practitioner") {
+        leaves.emplace_back("practitioner.enabled", copy.practitioner.enabled ? "true" : "false");
+        leaves.emplace_back("practitioner.mode", sim::toString(copy.practitioner.mode));
+      }
+      if (prefix == "patient") {
+        leaves.emplace_back("patient.behaviour", sim::toString(copy.patient.behaviour));
+        leaves.emplace_back("patient.effort_variation",
+                            sim::toString(copy.patient.effort_variation));
       }
       section = prefix;
-      name = "  " + key.substr(dot + 1);
     }
-    out += name + ": " + detail::formatNumber(*e.value) + "\n";
+    leaves.emplace_back(key, detail::formatNumber(*e.value));
   }
+  std::string out = nestedYaml(leaves);
   out += "pushes:";
   if (copy.pushes.empty()) out += " []";
   out += "\n";

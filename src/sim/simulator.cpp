@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,65 @@ const char* toString(FallReason reason) noexcept {
       return "body_on_ground";
   }
   return "none";
+}
+
+const char* toString(PractitionerMode mode) noexcept {
+  switch (mode) {
+    case PractitionerMode::tipping:
+      return "tipping";
+    case PractitionerMode::nominal_path:
+      return "nominal_path";
+  }
+  return "tipping";
+}
+
+const char* toString(PatientBehaviour behaviour) noexcept {
+  switch (behaviour) {
+    case PatientBehaviour::insistent:
+      return "insistent";
+    case PatientBehaviour::adaptive:
+      return "adaptive";
+  }
+  return "insistent";
+}
+
+const char* toString(EffortVariation variation) noexcept {
+  switch (variation) {
+    case EffortVariation::constant:
+      return "constant";
+    case EffortVariation::ramp:
+      return "ramp";
+    case EffortVariation::random_walk:
+      return "random_walk";
+  }
+  return "constant";
+}
+
+bool tippingHelpForce(const PractitionerHelp& help, const TippingState& state,
+                      Eigen::Vector3d& force) noexcept {
+  force.setZero();
+  const double cos_threshold = std::cos(help.tilt_threshold_deg * std::numbers::pi / 180.0);
+  bool tipping = state.pelvis_cos_tilt < cos_threshold;
+  const double height = state.com.z();  // above the ground plane z = 0 [m]
+  if (!(height > 0.0) || !(state.gravity > 0.0)) {
+    tipping = true;
+  } else {
+    const double omega = std::sqrt(state.gravity / height);  // [rad/s]
+    const Eigen::Vector2d dcm = state.com.head<2>() + state.com_velocity.head<2>() / omega;
+    const GroundRectangle& u = state.support;
+    const double dx = std::max({u.x_min - dcm.x(), 0.0, dcm.x() - u.x_max});
+    const double dy = std::max({u.y_min - dcm.y(), 0.0, dcm.y() - u.y_max});
+    tipping = tipping || std::hypot(dx, dy) > help.dcm_margin;
+  }
+  if (!tipping) return false;
+  const Eigen::Vector2d centre(0.5 * (state.support.x_min + state.support.x_max),
+                               0.5 * (state.support.y_min + state.support.y_max));
+  Eigen::Vector2d pull = help.stiffness * (centre - state.pelvis_position.head<2>()) -
+                         help.damping * state.pelvis_velocity.head<2>();
+  const double norm = pull.norm();
+  if (norm > help.force_cap) pull *= help.force_cap / norm;
+  force.head<2>() = pull;
+  return true;
 }
 
 namespace {
@@ -54,6 +114,17 @@ Simulator::Simulator(const model::ModelParameters& plant, const SimulatorConfig&
   if (!(config.practitioner.force_cap >= 0.0)) {
     throw std::invalid_argument("simulator: practitioner force_cap must be >= 0 [N]");
   }
+  if (!(config.practitioner.tilt_threshold_deg >= 0.0 &&
+        config.practitioner.tilt_threshold_deg <= 90.0)) {
+    throw std::invalid_argument("simulator: practitioner tilt_threshold_deg must be in [0, 90]");
+  }
+  if (!(config.practitioner.dcm_margin >= 0.0) || !std::isfinite(config.practitioner.dcm_margin)) {
+    throw std::invalid_argument("simulator: practitioner dcm_margin must be finite and >= 0 [m]");
+  }
+  const model::SoleParameters& sole = plant.exo.sole;
+  sole_back_ = sole.back;
+  sole_front_ = sole.length - sole.back;
+  sole_half_width_ = 0.5 * sole.width;
   const mjModel* m = model_.get();
   pelvis_body_ = requireId(m, mjOBJ_BODY, "pelvis");
   floor_geom_ = requireId(m, mjOBJ_GEOM, "floor");
@@ -96,6 +167,8 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   push_force_.setZero();
   practitioner_position_ = Eigen::Map<const Eigen::Vector3d>(data_->xpos + 3 * pelvis_body_);
   practitioner_velocity_.setZero();
+  truth_.practitioner_force.setZero();
+  truth_.practitioner_acting = false;
   readSensors();
   updateTruth();
   fall_ = checkFall();
@@ -148,18 +221,8 @@ void Simulator::step() noexcept {
     }
     // External forces on the pelvis: practitioner (horizontal, saturated) and pushes.
     Eigen::Vector3d force = Eigen::Vector3d::Zero();
-    truth_.practitioner_force.setZero();
-    if (config_.practitioner.enabled) {
-      const Eigen::Map<const Eigen::Vector3d> position(d->xpos + 3 * pelvis_body_);
-      const Eigen::Map<const Eigen::Vector3d> velocity(d->qvel);  // free joint: world linear
-      Eigen::Vector3d help = config_.practitioner.stiffness * (practitioner_position_ - position) +
-                             config_.practitioner.damping * (practitioner_velocity_ - velocity);
-      help.z() = 0.0;
-      const double norm = help.norm();
-      if (norm > config_.practitioner.force_cap) help *= config_.practitioner.force_cap / norm;
-      force += help;
-      truth_.practitioner_force = help;
-    }
+    truth_.practitioner_force = practitionerForce(truth_.practitioner_acting);
+    force += truth_.practitioner_force;
     for (const Push& push : config_.pushes) {
       if (d->time >= push.start_time && d->time < push.start_time + push.duration) {
         force += push.force;
@@ -175,6 +238,60 @@ void Simulator::step() noexcept {
   readSensors();
   updateTruth();
   fall_ = checkFall();
+}
+
+Eigen::Vector3d Simulator::practitionerForce(bool& acting) const noexcept {
+  acting = false;
+  const PractitionerHelp& help = config_.practitioner;
+  if (!help.enabled) return Eigen::Vector3d::Zero();
+  const mjData* d = data_.get();
+  const Eigen::Map<const Eigen::Vector3d> position(d->xpos + 3 * pelvis_body_);
+  const Eigen::Map<const Eigen::Vector3d> velocity(d->qvel);  // free joint: world linear
+  if (help.mode == PractitionerMode::nominal_path) {
+    Eigen::Vector3d force = help.stiffness * (practitioner_position_ - position) +
+                            help.damping * (practitioner_velocity_ - velocity);
+    force.z() = 0.0;
+    const double norm = force.norm();
+    if (norm > help.force_cap) force *= help.force_cap / norm;
+    acting = true;
+    return force;
+  }
+  TippingState state;
+  state.pelvis_cos_tilt = d->xmat[9 * pelvis_body_ + 8];  // pelvis z axis . world z
+  state.com = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * pelvis_body_);
+  state.com_velocity = comVelocity();
+  state.gravity = std::abs(model_->opt.gravity[2]);
+  state.support = supportRectangle(soleContacts());
+  state.pelvis_position = position;
+  state.pelvis_velocity = velocity;
+  Eigen::Vector3d force;
+  acting = tippingHelpForce(help, state, force);
+  return force;
+}
+
+GroundRectangle Simulator::supportRectangle(const std::array<bool, 2>& contact) const noexcept {
+  const mjData* d = data_.get();
+  const bool any = contact[0] || contact[1];
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  GroundRectangle r{kInf, -kInf, kInf, -kInf};
+  const double along[2] = {-sole_back_, sole_front_};
+  const double across[2] = {-sole_half_width_, sole_half_width_};
+  for (int s = 0; s < 2; ++s) {
+    if (any && !contact[static_cast<std::size_t>(s)]) continue;
+    const double* origin = d->site_xpos + 3 * sole_site_[s];
+    const double* rotation = d->site_xmat + 9 * sole_site_[s];  // row-major, sole to world
+    for (const double x : along) {
+      for (const double y : across) {
+        const double wx = origin[0] + rotation[0] * x + rotation[1] * y;
+        const double wy = origin[1] + rotation[3] * x + rotation[4] * y;
+        r.x_min = std::min(r.x_min, wx);
+        r.x_max = std::max(r.x_max, wx);
+        r.y_min = std::min(r.y_min, wy);
+        r.y_max = std::max(r.y_max, wy);
+      }
+    }
+  }
+  return r;
 }
 
 double Simulator::gaussian(double sigma) noexcept {
@@ -224,7 +341,17 @@ void Simulator::updateTruth() noexcept {
   truth_.q = Eigen::Map<const Eigen::VectorXd>(d->qpos, m->nq);
   truth_.v = Eigen::Map<const Eigen::VectorXd>(d->qvel, m->nv);
   truth_.com = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * pelvis_body_);
-  // CoM velocity: subtree linear momentum / mass (cvel-based, from mj_subtreeVel's inputs).
+  truth_.com_velocity = comVelocity();
+  for (int s = 0; s < 2; ++s) {
+    truth_.sole_position[s] = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * sole_site_[s]);
+  }
+  truth_.sole_contact = soleContacts();
+}
+
+Eigen::Vector3d Simulator::comVelocity() const noexcept {
+  // Subtree linear momentum / mass (cvel-based, from mj_subtreeVel's inputs).
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
   double mass = 0.0;
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
   for (int b = 1; b < m->nbody; ++b) {
@@ -238,20 +365,22 @@ void Simulator::updateTruth() noexcept {
     momentum += m->body_mass[b] * velocity;
     mass += m->body_mass[b];
   }
-  truth_.com_velocity = mass > 0.0 ? Eigen::Vector3d(momentum / mass) : Eigen::Vector3d::Zero();
-  for (int s = 0; s < 2; ++s) {
-    truth_.sole_position[s] = Eigen::Map<const Eigen::Vector3d>(d->site_xpos + 3 * sole_site_[s]);
-    truth_.sole_contact[s] = false;
-  }
+  return mass > 0.0 ? Eigen::Vector3d(momentum / mass) : Eigen::Vector3d::Zero();
+}
+
+std::array<bool, 2> Simulator::soleContacts() const noexcept {
+  const mjData* d = data_.get();
+  std::array<bool, 2> touching{false, false};
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& contact = d->contact[c];
     for (int s = 0; s < 2; ++s) {
       if ((contact.geom1 == sole_geom_[s] && contact.geom2 == floor_geom_) ||
           (contact.geom2 == sole_geom_[s] && contact.geom1 == floor_geom_)) {
-        truth_.sole_contact[s] = true;
+        touching[static_cast<std::size_t>(s)] = true;
       }
     }
   }
+  return touching;
 }
 
 FallReason Simulator::checkFall() const noexcept {

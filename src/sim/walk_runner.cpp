@@ -223,10 +223,12 @@ WalkResult runWalk(const WalkSetup& setup) {
           std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
     }
     simulator.setExoskeletonTorques(torque);
-    // The practitioner guides the pelvis along its nominal path (at the nominal clock).
-    double weight = 0.0;
-    const int k = reference.sampleIndex(std::min(sensors.time, reference.duration()), weight);
-    simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
+    if (setup.simulator.practitioner.mode == PractitionerMode::nominal_path) {
+      // The practitioner guides the pelvis along its nominal path (at the nominal clock).
+      double weight = 0.0;
+      const int k = reference.sampleIndex(std::min(sensors.time, reference.duration()), weight);
+      simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
+    }
     simulator.step();
     const double help = simulator.truth().practitioner_force.head<2>().norm();
     result.max_help_force = std::max(result.max_help_force, help);

@@ -3,10 +3,13 @@
 // YAML acts on the plant as physics says (momentum change of the whole body = F dt).
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/model/standing_posture.hpp"
@@ -38,9 +41,21 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
   EXPECT_EQ(a.practitioner.stiffness, b.practitioner.stiffness);
   EXPECT_EQ(a.practitioner.damping, b.practitioner.damping);
   EXPECT_EQ(a.practitioner.force_cap, b.practitioner.force_cap);
+  EXPECT_EQ(a.practitioner.mode, b.practitioner.mode);
+  EXPECT_EQ(a.practitioner.tilt_threshold_deg, b.practitioner.tilt_threshold_deg);
+  EXPECT_EQ(a.practitioner.dcm_margin, b.practitioner.dcm_margin);
   EXPECT_EQ(a.patient.stiffness, b.patient.stiffness);
   EXPECT_EQ(a.patient.damping, b.patient.damping);
   EXPECT_EQ(a.patient.torque_limit, b.patient.torque_limit);
+  EXPECT_EQ(a.patient.behaviour, b.patient.behaviour);
+  EXPECT_EQ(a.patient.reaction_delay, b.patient.reaction_delay);
+  EXPECT_EQ(a.patient.effort_variation, b.patient.effort_variation);
+  EXPECT_EQ(a.patient.effort_ramp, b.patient.effort_ramp);
+  EXPECT_EQ(a.patient.effort_walk_std, b.patient.effort_walk_std);
+  EXPECT_EQ(a.patient.sideways_torque, b.patient.sideways_torque);
+  EXPECT_EQ(a.patient.lift_torque, b.patient.lift_torque);
+  EXPECT_EQ(a.patient.adaptive_gain, b.patient.adaptive_gain);
+  EXPECT_EQ(a.patient.adaptive_time, b.patient.adaptive_time);
   EXPECT_EQ(a.fall.pelvis_height_ratio, b.fall.pelvis_height_ratio);
   EXPECT_EQ(a.fall.pelvis_tilt_deg, b.fall.pelvis_tilt_deg);
   ASSERT_EQ(a.pushes.size(), b.pushes.size());
@@ -51,15 +66,43 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
   }
 }
 
+// The fields expectSame() compares, in the structs' order: a field added to a struct changes its
+// size, and this test then fails until the field is added here, to expectSame(), to the YAML
+// reader and writer and to configs/simulator.yaml.
+struct SensorNoiseFields {
+  double joint_position, joint_velocity, imu_orientation, imu_angular_velocity,
+      imu_linear_acceleration, force, torque;
+  std::uint64_t seed;
+};
+struct PractitionerFields {
+  bool enabled;
+  exorehab::sim::PractitionerMode mode;
+  double stiffness, damping, force_cap, tilt_threshold_deg, dcm_margin;
+};
+struct PatientFields {
+  double stiffness, damping;
+  std::array<double, 6> torque_limit;
+  exorehab::sim::PatientBehaviour behaviour;
+  double reaction_delay;
+  exorehab::sim::EffortVariation effort_variation;
+  double effort_ramp, effort_walk_std, sideways_torque, lift_torque, adaptive_gain, adaptive_time;
+};
+struct FallFields {
+  double pelvis_height_ratio, pelvis_tilt_deg;
+};
+
 TEST(SimulatorConfig, ShippedYamlEqualsStructDefaults) {
   const std::string text = readFile(exorehab::io::defaultSimulatorConfigPath());
   ASSERT_FALSE(text.empty());
   expectSame(parseSimulatorConfig(text), SimulatorConfig{});
-  // Every field is in the table: a field added to the structs must be added to the YAML too.
-  EXPECT_EQ(sizeof(exorehab::sim::SensorNoise), 8 * sizeof(double));
-  EXPECT_EQ(sizeof(exorehab::sim::FallCriteria), 2 * sizeof(double));
-  EXPECT_EQ(sizeof(exorehab::sim::PractitionerHelp), 4 * sizeof(double));
-  EXPECT_EQ(sizeof(exorehab::sim::SimulatedPatientGains), 3 * sizeof(double));
+  EXPECT_EQ(sizeof(exorehab::sim::SensorNoise), sizeof(SensorNoiseFields));
+  EXPECT_EQ(sizeof(exorehab::sim::FallCriteria), sizeof(FallFields));
+  EXPECT_EQ(sizeof(exorehab::sim::PractitionerHelp), sizeof(PractitionerFields));
+  EXPECT_EQ(sizeof(exorehab::sim::SimulatedPatientGains), sizeof(PatientFields));
+  EXPECT_EQ(sizeof(SimulatorConfig), sizeof(double) + sizeof(SensorNoiseFields) +
+                                         sizeof(PractitionerFields) + sizeof(PatientFields) +
+                                         sizeof(std::vector<exorehab::sim::Push>) +
+                                         sizeof(FallFields));
 }
 
 TEST(SimulatorConfig, YamlWriterRoundTripsWithPushes) {
@@ -80,6 +123,47 @@ TEST(SimulatorConfig, YamlWriterRoundTripsWithPushes) {
              SimulatorConfig{});
 }
 
+// Every patient and practitioner field away from its default, with values that need all 17
+// digits, comes back exactly.
+TEST(SimulatorConfig, YamlWriterRoundTripsThePatientAndPractitioner) {
+  SimulatorConfig c;
+  c.practitioner.mode = exorehab::sim::PractitionerMode::nominal_path;
+  c.practitioner.tilt_threshold_deg = 7.0 / 3.0;
+  c.practitioner.dcm_margin = 0.1 / 3.0;
+  c.patient.torque_limit = {1.0 / 3.0, 2.0, 3.5, 4.0, 5.0 / 7.0, 6.0};
+  c.patient.behaviour = exorehab::sim::PatientBehaviour::adaptive;
+  c.patient.reaction_delay = 0.15;
+  c.patient.effort_variation = exorehab::sim::EffortVariation::random_walk;
+  c.patient.effort_ramp = -0.4 / 3.0;
+  c.patient.effort_walk_std = 0.3;
+  c.patient.sideways_torque = -2.0 / 3.0;
+  c.patient.lift_torque = 1.25;
+  c.patient.adaptive_gain = 2.0 / 3.0;
+  c.patient.adaptive_time = 0.05;
+  const std::string text = exorehab::io::simulatorConfigToYaml(c);
+  expectSame(parseSimulatorConfig(text), c);
+  EXPECT_NE(text.find("mode: nominal_path"), std::string::npos) << text;
+  EXPECT_NE(text.find("effort_variation: random_walk"), std::string::npos) << text;
+  EXPECT_NE(text.find("  torque_limit:\n    hip_flexion: "), std::string::npos) << text;
+  c.patient.effort_variation = exorehab::sim::EffortVariation::ramp;
+  expectSame(parseSimulatorConfig(exorehab::io::simulatorConfigToYaml(c)), c);
+}
+
+TEST(SimulatorConfig, TorqueLimitIsOneNumberOrAMapPerJoint) {
+  const SimulatorConfig all = parseSimulatorConfig("patient: {torque_limit: 25}");
+  for (const double cap : all.patient.torque_limit) EXPECT_EQ(cap, 25.0);
+  const SimulatorConfig some =
+      parseSimulatorConfig("patient: {torque_limit: {knee: 12, ankle_inversion: 3}}");
+  const std::array<double, 6> expected{40.0, 40.0, 40.0, 12.0, 40.0, 3.0};
+  EXPECT_EQ(some.patient.torque_limit, expected) << "absent joints keep the default";
+  const SimulatorConfig words = parseSimulatorConfig(
+      "patient: {behaviour: adaptive, effort_variation: ramp}\n"
+      "practitioner: {mode: nominal_path}\n");
+  EXPECT_EQ(words.patient.behaviour, exorehab::sim::PatientBehaviour::adaptive);
+  EXPECT_EQ(words.patient.effort_variation, exorehab::sim::EffortVariation::ramp);
+  EXPECT_EQ(words.practitioner.mode, exorehab::sim::PractitionerMode::nominal_path);
+}
+
 TEST(SimulatorConfig, RejectsBadKeysAndValuesNamingTheKey) {
   const std::pair<const char*, const char*> cases[] = {
       {"noise: {forse: 1}", "noise.forse"},
@@ -97,6 +181,24 @@ TEST(SimulatorConfig, RejectsBadKeysAndValuesNamingTheKey) {
       {"pushes: [{start_time: 1, duration: 0.1, force: [1, 0]}]", "pushes[0].force"},
       {"pushes: [{start: 1, force: [1, 0, 0]}]", "pushes[0].start"},
       {"noise:", "noise"},
+      {"patient: {torque_limit: -1}", "patient.torque_limit"},
+      {"patient: {torque_limit: {knee: 2000}}", "patient.torque_limit.knee"},
+      {"patient: {torque_limit: {ankle: 10}}", "patient.torque_limit.ankle"},
+      {"patient: {torque_limit: [1, 2]}", "patient.torque_limit"},
+      {"patient: {behaviour: stubborn}", "insistent or adaptive"},
+      {"patient: {behaviour: stubborn}", "patient.behaviour"},
+      {"patient: {effort_variation: sine}", "constant, ramp or random_walk"},
+      {"patient: {reaction_delay: -0.1}", "patient.reaction_delay"},
+      {"patient: {reaction_delay: 2}", "patient.reaction_delay"},
+      {"patient: {effort_ramp: 3}", "patient.effort_ramp"},
+      {"patient: {effort_walk_std: -1}", "patient.effort_walk_std"},
+      {"patient: {sideways_torque: 1e4}", "patient.sideways_torque"},
+      {"patient: {lift_torque: abc}", "patient.lift_torque"},
+      {"patient: {adaptive_gain: -1}", "patient.adaptive_gain"},
+      {"patient: {adaptive_time: 11}", "patient.adaptive_time"},
+      {"practitioner: {mode: always}", "tipping or nominal_path"},
+      {"practitioner: {tilt_threshold_deg: 91}", "practitioner.tilt_threshold_deg"},
+      {"practitioner: {dcm_margin: -0.01}", "practitioner.dcm_margin"},
       {"[1, 2]", "expected a YAML map"},
       {"noise: {force: [1", "malformed YAML"},
   };

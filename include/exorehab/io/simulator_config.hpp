@@ -16,17 +16,23 @@ namespace exorehab::io {
 std::string defaultSimulatorConfigPath();
 
 /// Built-in defaults overridden by the YAML text, then validated: noise standard deviations
-/// >= 0; control period in (0, 0.1] s; practitioner stiffness, damping >= 0 and cap > 0; fall
-/// ratio in (0, 1), tilt in (0, 90] degrees; pushes with start_time >= 0, duration > 0 and a
-/// finite force. Throws std::invalid_argument naming the key (unknown key, wrong kind, range).
+/// >= 0; control period in (0, 0.1] s; practitioner stiffness, damping >= 0, cap > 0, tilt
+/// threshold in [0, 90] degrees, DCM margin in [0, 1] m, `mode` tipping or nominal_path; patient
+/// gains >= 0, `torque_limit` one number (every joint) or a map of the six joint names, each in
+/// [0, 1000] N m, `behaviour` insistent or adaptive, `effort_variation` constant, ramp or
+/// random_walk, reaction delay in [0, 1] s, ramp in [-2, 2], walk intensity in [0, 10]
+/// 1/sqrt(s), sideways and lift torques in [-1000, 1000] N m, adaptive gain in [0, 1000] 1/rad
+/// and time in [0, 10] s; fall ratio in (0, 1), tilt in (0, 90] degrees; pushes with
+/// start_time >= 0, duration > 0 and a finite force. Throws std::invalid_argument naming the key
+/// (unknown key, wrong kind, range; a word outside its set names the allowed words).
 sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text);
 
 /// parseSimulatorConfig() of the file at `path`; messages start with the path.
 sim::SimulatorConfig loadSimulatorConfig(const std::string& path);
 
-/// YAML text of `config` (every key, numbers in shortest round-trip form):
-/// parseSimulatorConfig(simulatorConfigToYaml(c)) gives back c exactly (the practitioner's
-/// `enabled` flag included).
+/// YAML text of `config` (every key, numbers in shortest round-trip form, enumerations as their
+/// words, torque_limit as a map per joint): parseSimulatorConfig(simulatorConfigToYaml(c)) gives
+/// back c exactly (the practitioner's `enabled` flag included).
 std::string simulatorConfigToYaml(const sim::SimulatorConfig& config);
 
 }  // namespace exorehab::io

@@ -32,14 +32,19 @@ struct SensorNoise {
 /// How the practitioner's hand on the pelvis handle acts.
 enum class PractitionerMode {
   tipping,       ///< only while the robot starts to tip, toward upright over its own support
-  nominal_path,  ///< always, toward the nominal pelvis at the nominal clock (the first model)
+  nominal_path,  ///< always, toward the target the caller sets (the walk: the nominal pelvis)
 };
 
-/// The practitioner's light help at the pelvis handle: a horizontal spring-damper, saturated.
-/// Off unless enabled. In `tipping` mode (the default) the practitioner walks behind the robot
-/// and acts only while the pelvis tilts more than `tilt_threshold_deg` or the DCM (from the
-/// truth) lies more than `dcm_margin` outside the soles in contact, pulling the pelvis toward
-/// the point above the centre of those soles.
+/// The practitioner's light help at the pelvis handle: a horizontal spring-damper, saturated at
+/// `force_cap`. Off unless enabled.
+/// - `tipping` (the default): the practitioner walks behind the robot and acts only while it
+///   starts to tip, judged on the truth: the pelvis z axis tilts more than `tilt_threshold_deg`
+///   from the vertical, or the DCM, CoM + CoM' / omega with omega = sqrt(g / CoM height), lies
+///   more than `dcm_margin` outside the rectangle covering the soles in contact (both soles when
+///   none touches). The spring then pulls the pelvis toward the point above that rectangle's
+///   centre and the damper pulls the pelvis velocity toward zero.
+/// - `nominal_path`: always acting, spring toward the target of Simulator::setPractitionerTarget
+///   and damper toward its velocity.
 struct PractitionerHelp {
   bool enabled = false;
   PractitionerMode mode = PractitionerMode::tipping;
@@ -47,14 +52,47 @@ struct PractitionerHelp {
   double damping = 80.0;            ///< [N s/m]
   double force_cap = 20.0;          ///< saturation of the horizontal force [N]
   double tilt_threshold_deg = 5.0;  ///< tipping: acts above this pelvis tilt [deg]
-  double dcm_margin = 0.03;         ///< tipping: or with the DCM this far outside the support [m]
+  /// tipping: or with the DCM this far outside the support [m]. A walk's DCM leaves its support
+  /// sole toward the next foot late in every single support (about 7 cm at most in a nominal
+  /// walk): with 0.10 the practitioner leaves nominal OP walks alone (TR: a few ticks).
+  double dcm_margin = 0.10;
 };
+
+/// Lower-case name of a practitioner mode ("tipping", "nominal_path").
+const char* toString(PractitionerMode mode) noexcept;
+
+/// An axis-aligned rectangle of the ground plane, world frame [m].
+struct GroundRectangle {
+  double x_min = 0.0, x_max = 0.0, y_min = 0.0, y_max = 0.0;
+};
+
+/// What the tipping practitioner looks at, from the truth at one instant.
+struct TippingState {
+  double pelvis_cos_tilt = 1.0;  ///< cosine of the pelvis z axis' angle to the vertical [-]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();              ///< whole-body CoM [m]
+  Eigen::Vector3d com_velocity = Eigen::Vector3d::Zero();     ///< [m/s]
+  double gravity = 9.81;                                      ///< |g| [m/s^2]
+  GroundRectangle support;                                    ///< covering the soles in contact
+  Eigen::Vector3d pelvis_position = Eigen::Vector3d::Zero();  ///< [m]
+  Eigen::Vector3d pelvis_velocity = Eigen::Vector3d::Zero();  ///< [m/s]
+};
+
+/// The tipping practitioner's force (PractitionerHelp, `tipping`): zero unless the pelvis tilt
+/// exceeds help.tilt_threshold_deg or the DCM lies more than help.dcm_margin outside
+/// state.support; then K (c - p) - D p', horizontal (c: the support's centre, p: the pelvis),
+/// saturated at help.force_cap [N]. Returns whether the practitioner acts. A CoM at or below the
+/// ground counts as tipping. Cost: a few dozen flops, one cosine.
+bool tippingHelpForce(const PractitionerHelp& help, const TippingState& state,
+                      Eigen::Vector3d& force) noexcept;
 
 /// How the simulated patient's effort answers the exoskeleton.
 enum class PatientBehaviour {
   insistent,  ///< keeps driving toward their own point of the path, whatever the guide does
   adaptive,   ///< eases their own pace while the guide resists (the leg lags their point)
 };
+
+/// Lower-case name of a patient behaviour ("insistent", "adaptive").
+const char* toString(PatientBehaviour behaviour) noexcept;
 
 /// How the patient's own pace ratio changes within one single support, around the step's ratio.
 enum class EffortVariation {
@@ -63,10 +101,15 @@ enum class EffortVariation {
   random_walk,  ///< R plus a seeded random walk of intensity effort_walk_std
 };
 
-/// The simulated patient's leg (walks whose pace is `patient:...`): a saturated PD on the swing
-/// leg's joints toward the patient's own point of the nominal swing path, which the patient
-/// moves along at their own pace; eq. (2) then reads that intent from the leg. The torques act
-/// on the plant only; the controller never reads them.
+/// Lower-case name of an effort variation ("constant", "ramp", "random_walk").
+const char* toString(EffortVariation variation) noexcept;
+
+/// The simulated patient's leg (walks whose pace is `patient:...`; sim::SimulatedPatient gives
+/// the law): a saturated PD on the swing leg's joints toward the patient's own point of the
+/// nominal swing path, which the patient moves along at their own pace; eq. (2) then reads that
+/// intent from the leg. The torques act on the plant only; the controller never reads them. The
+/// random walk of the effort is seeded from the sensor-noise seed (SensorNoise::seed), so that a
+/// walk is deterministic for `--seed`.
 struct SimulatedPatientGains {
   double stiffness = 400.0;  ///< per swing-leg joint [N m/rad]
   double damping = 20.0;     ///< [N m s/rad]
@@ -74,14 +117,17 @@ struct SimulatedPatientGains {
   /// hip_rotation, knee, ankle_flexion, ankle_inversion [N m].
   std::array<double, 6> torque_limit{40.0, 40.0, 40.0, 40.0, 40.0, 40.0};
   PatientBehaviour behaviour = PatientBehaviour::insistent;
-  double reaction_delay = 0.0;  ///< the patient acts on the leg state this long ago [s]
+  /// The patient acts on the leg state this long ago, rounded to control periods [s].
+  double reaction_delay = 0.0;
   EffortVariation effort_variation = EffortVariation::constant;
   double effort_ramp = 0.0;      ///< ramp: change of the ratio over the step [-]
   double effort_walk_std = 0.0;  ///< random_walk: intensity of the ratio's walk [1/sqrt(s)]
-  double sideways_torque = 0.0;  ///< across the path: hip abduction, foot outward [N m]
-  double lift_torque = 0.0;      ///< across the path: hip and knee flexion, foot up [N m]
-  double adaptive_gain = 4.0;    ///< adaptive: pace eased by 1 / (1 + gain x lag) [1/rad]
-  double adaptive_time = 0.1;    ///< adaptive: time constant of the easing [s]
+  /// Across the path, added before the saturation: on hip abduction, foot outward [N m].
+  double sideways_torque = 0.0;
+  double lift_torque = 0.0;  ///< across the path: hip and knee flexion, foot up [N m]
+  /// adaptive: pace eased toward 1 / (1 + gain x lag), lag the leg's tangential lag [1/rad].
+  double adaptive_gain = 4.0;
+  double adaptive_time = 0.1;  ///< adaptive: time constant of the easing's low-pass [s]
 };
 
 /// A push: a constant horizontal force on the pelvis over a short time (an impulse).
@@ -123,6 +169,7 @@ struct TruthState {
   std::array<Eigen::Vector3d, 2> sole_position{};                ///< sole frames [m]
   std::array<bool, 2> sole_contact{};                            ///< sole touching the floor
   Eigen::Vector3d practitioner_force = Eigen::Vector3d::Zero();  ///< applied this tick [N]
+  bool practitioner_acting = false;  ///< the practitioner's hand pushed in this tick's last substep
 };
 
 /// MuJoCo plant stepped with mj_step1 / mj_step2 so that efforts set between the two act on
@@ -131,7 +178,8 @@ struct TruthState {
 class Simulator {
  public:
   /// Compiles the plant from `plant` (the real patient, which may differ from the controller's
-  /// belief). Throws std::invalid_argument / std::runtime_error at configuration time.
+  /// belief; its sole dimensions also give the tipping practitioner's support rectangle).
+  /// Throws std::invalid_argument / std::runtime_error at configuration time.
   Simulator(const model::ModelParameters& plant, const SimulatorConfig& config);
 
   /// Puts the robot at configuration q (19) with velocity v (18) and time 0; the nominal
@@ -146,7 +194,8 @@ class Simulator {
   void setExoskeletonTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept;
   /// Patient muscle torques tau_u for the next step [N m], added on the joints.
   void setPatientTorques(const Eigen::Matrix<double, 12, 1>& torque) noexcept;
-  /// Where the practitioner guides the pelvis (world, horizontal used) [m, m/s].
+  /// Where the practitioner guides the pelvis in `nominal_path` mode (world, horizontal used)
+  /// [m, m/s]; unused in `tipping` mode.
   void setPractitionerTarget(const Eigen::Vector3d& position,
                              const Eigen::Vector3d& velocity) noexcept;
   /// Extra horizontal force on the pelvis for the next step (a push the caller times, e.g. at a
@@ -170,6 +219,14 @@ class Simulator {
  private:
   void readSensors() noexcept;
   void updateTruth() noexcept;
+  /// Whole-body CoM velocity from the current velocity stage [m/s].
+  Eigen::Vector3d comVelocity() const noexcept;
+  /// Which soles touch the floor now.
+  std::array<bool, 2> soleContacts() const noexcept;
+  /// The practitioner's force on the pelvis now (PractitionerHelp) [N]; sets `acting`.
+  Eigen::Vector3d practitionerForce(bool& acting) const noexcept;
+  /// The rectangle covering the soles in contact (both when none is) [m].
+  GroundRectangle supportRectangle(const std::array<bool, 2>& contact) const noexcept;
   FallReason checkFall() const noexcept;
   double gaussian(double sigma) noexcept;
 
@@ -181,6 +238,9 @@ class Simulator {
   int floor_geom_ = -1;
   std::array<int, 2> sole_geom_{-1, -1};
   std::array<int, 2> sole_site_{-1, -1};
+  double sole_back_ = 0.0;        ///< sole extent behind its site, sole frame x [m]
+  double sole_front_ = 0.0;       ///< ahead of its site [m]
+  double sole_half_width_ = 0.0;  ///< on either side [m]
   std::array<int, 12> joint_pos_sensor_{};
   std::array<int, 12> joint_vel_sensor_{};
   int imu_quat_sensor_ = -1, imu_gyro_sensor_ = -1, imu_accel_sensor_ = -1;
