@@ -12,6 +12,7 @@
 #include "exorehab/gait/nominal_gait.hpp"
 #include "exorehab/model/mujoco_robot_model.hpp"
 #include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/simulated_patient.hpp"
 #include "exorehab/sim/walk_reference_builder.hpp"
 
 namespace exorehab::sim {
@@ -173,12 +174,11 @@ WalkResult runWalk(const WalkSetup& setup) {
   double step_start = 0.0;
   int last_step = -1;
   double finished_at = -1.0;
-  // The simulated patient (pace `patient:...`): their own clock along the nominal swing path of
-  // the current step, at their own ratio; a saturated PD toward that point of the path.
+  // The simulated patient (pace `patient:...`) on the swing leg; its random walk is seeded from
+  // the sensor-noise seed.
   const bool patient = setup.pace.kind == PaceProfile::Kind::patient;
-  double patient_clock = 0.0;  // [s]
-  Eigen::Matrix<double, 12, 1> patient_torque = Eigen::Matrix<double, 12, 1>::Zero();
-  guide::PathPoint patient_point;
+  SimulatedPatient simulated_patient(setup.simulator.patient, setup.simulator.control_period,
+                                     setup.simulator.noise.seed);
   while (simulator.time() < limit) {
     const control::SensorReadings& sensors = simulator.sensors();
     const double in_step = sensors.time - step_start;
@@ -191,33 +191,19 @@ WalkResult runWalk(const WalkSetup& setup) {
     const control::TickLog& log = controller.log();
     if (log.step != last_step && log.step >= 0) {
       step_start = sensors.time;
-      patient_clock = 0.0;
-    }
-    last_step = log.step;
-    patient_torque.setZero();
-    if (patient && log.phase == control::PhaseKind::single_support && log.step >= 0) {
-      const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
-      const std::vector<double>& ratios = setup.pace.step_ratios;
-      const double ratio = ratios[static_cast<std::size_t>(log.step) % ratios.size()];
-      patient_clock += ratio * config.period;
-      const double tau = std::min(patient_clock, step.swing_path.duration());
-      step.swing_path.evaluate(step.swing_path.arcLength(tau), patient_point);
-      const double speed = patient_clock < step.swing_path.duration()
-                               ? ratio * step.swing_path.speed(tau)
-                               : 0.0;  // [rad/s] along the path
-      const SimulatedPatientGains& g = setup.simulator.patient;
-      const int offset = 6 * static_cast<int>(control::opposite(step.support));
-      const TruthState& truth = simulator.truth();
-      for (int i = 0; i < 6; ++i) {
-        const double q = truth.q[7 + offset + i];
-        const double v = truth.v[6 + offset + i];
-        const double t = g.stiffness * (patient_point.position[i] - q) +
-                         g.damping * (patient_point.tangent[i] * speed - v);
-        const double cap = g.torque_limit[static_cast<std::size_t>(i)];
-        patient_torque[offset + i] = std::clamp(t, -cap, cap);
+      if (patient) {
+        const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
+        const std::vector<double>& ratios = setup.pace.step_ratios;
+        simulated_patient.startStep(step.swing_path, control::opposite(step.support),
+                                    ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
       }
     }
-    simulator.setPatientTorques(patient_torque);
+    last_step = log.step;
+    const bool driving =
+        patient && log.phase == control::PhaseKind::single_support && log.step >= 0;
+    const TruthState& leg = simulator.truth();
+    simulated_patient.tick(leg.q.segment<12>(7), leg.v.segment<12>(6), driving);
+    simulator.setPatientTorques(simulated_patient.torques());
     if (log.phase == control::PhaseKind::single_support) {
       result.max_reference_cop_outside =
           std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
@@ -235,7 +221,7 @@ WalkResult runWalk(const WalkSetup& setup) {
     if (setup.keep_log) {
       const TruthState& truth = simulator.truth();
       result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help,
-                             patient_torque.cwiseAbs().maxCoeff(), truth.sole_position,
+                             simulated_patient.largestTorque(), truth.sole_position,
                              truth.sole_contact, truth.com});
     }
     if (simulator.fallReason() != FallReason::none) {
