@@ -122,7 +122,9 @@ void setupMap(CLI::App& sub) {
   sub.get_option("--help-force")
       ->description(
           "saturation of the practitioner's help in the second walk of a cell that failed "
-          "alone [N] (default: the simulator YAML's practitioner.force_cap, 20)");
+          "alone [N] (default: the simulator YAML's practitioner.force_cap, 20); the help "
+          "follows the YAML's practitioner.mode (tipping by default: only while the robot "
+          "starts to tip)");
   sub.add_option("-o,--output", options->output, "directory for map.csv (created if needed)")
       ->required();
   sub.callback([options] { runMapCommand(*options); });

@@ -139,8 +139,10 @@ void setupWalk(CLI::App& sub) {
                  "patient's pace: nominal, estimate (eq. 2 on the swing leg), "
                  "square:MAGNITUDE,DURATION_MS (ratio MAGNITUDE over the first DURATION_MS of "
                  "each single support), patient:R1,R2,... (a simulated patient on the swing leg, "
-                 "own pace R_(k mod n) in step k, read by eq. 2) or a CSV file of "
-                 "'time_s,ratio' rows after a header")
+                 "own pace R_(k mod n) in step k, read by eq. 2; the simulator YAML's patient "
+                 "keys set their gains, per-joint torque_limit, behaviour insistent|adaptive, "
+                 "reaction_delay, effort_variation constant|ramp|random_walk, sideways_torque "
+                 "and lift_torque) or a CSV file of 'time_s,ratio' rows after a header")
       ->capture_default_str();
   addWalkSetupOptions(sub, options->setup);
   sub.add_option("-o,--output", options->output, "run directory to write (created if needed)")

@@ -121,7 +121,11 @@ void addWalkSetupOptions(CLI::App& sub, WalkSetupOptions& options) {
                  "height of the simulated patient only [m] (the controller keeps --height)");
   sub.add_option("--help-force", options.help_force,
                  "practitioner's light help at the pelvis, saturated at N [N]; 0 = off "
-                 "(default: the simulator YAML, off)");
+                 "(default: the simulator YAML, off). In the YAML's default tipping mode the "
+                 "practitioner acts only while the pelvis tilts past practitioner."
+                 "tilt_threshold_deg or the DCM leaves the soles in contact by more than "
+                 "practitioner.dcm_margin, pulling the pelvis over the soles' centre; "
+                 "nominal_path mode pulls it along the nominal pelvis path at all times");
   sub.add_option("--planning-start", options.planning_start,
                  "LIP state OP plans from: estimated or previous (default: the controller YAML)")
       ->check(CLI::IsMember({"estimated", "previous"}));
