@@ -162,6 +162,7 @@ simulation:
   ground_friction: 1.0        # sliding friction of the floor [-] (MuJoCo uses the max of the pair)
   njmax: 1000                 # MuJoCo <size njmax>: constraint rows [-]
   nconmax: 200                # MuJoCo <size nconmax>: contacts [-]
+  nstack: 200000              # MuJoCo <size nstack>: solver scratch [doubles] (a fall uses ~1.5 k)
 
 standing:
   knee_flexion_deg: 5.0       # knee flexion of the standing posture [deg]

@@ -144,7 +144,7 @@ NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotM
     rates.com << com.velocity, 0.0;
     rates.left_sole = feet.left.velocity;
     rates.right_sole = feet.right.velocity;
-    ik.velocity(q, rates, v);
+    ik.velocityAtSolution(rates, v);  // the Jacobian of solve()'s last update, at this q
     gait.configurations_.col(k) = q;
     gait.velocities_.col(k) = v;
     IkStatistics& stats = gait.ik_statistics_;

@@ -35,7 +35,6 @@ WholeBodyIk::WholeBodyIk(control::RobotModel& model, const IkParameters& paramet
   pelvis_ = requireFrame(model, "pelvis");
   left_sole_ = requireFrame(model, "left_sole");
   right_sole_ = requireFrame(model, "right_sole");
-  zero_velocity_ = Eigen::VectorXd::Zero(kTaskSize);
   step_ = Eigen::VectorXd::Zero(kTaskSize);
   error_ = Eigen::VectorXd::Zero(kTaskSize);
   jacobian_ = Eigen::MatrixXd::Zero(kTaskSize, kTaskSize);
@@ -69,7 +68,7 @@ void WholeBodyIk::computeTask(const IkTargets& targets) noexcept {
 IkResult WholeBodyIk::solve(const IkTargets& targets, Eigen::Ref<Eigen::VectorXd> q) noexcept {
   IkResult result;
   for (int iteration = 0;; ++iteration) {
-    model_.update(q, zero_velocity_);
+    model_.updateKinematics(q);  // positions only: the IK needs no velocity stage
     computeTask(targets);
     result.error = error_.cwiseAbs().maxCoeff();
     result.iterations = iteration;
@@ -90,8 +89,13 @@ IkResult WholeBodyIk::solve(const IkTargets& targets, Eigen::Ref<Eigen::VectorXd
 void WholeBodyIk::velocity(const Eigen::Ref<const Eigen::VectorXd>& q,
                            const IkTargetVelocities& rates,
                            Eigen::Ref<Eigen::VectorXd> v) noexcept {
-  model_.update(q, zero_velocity_);
+  model_.updateKinematics(q);  // positions only: the IK needs no velocity stage
   computeJacobian();
+  velocityAtSolution(rates, v);
+}
+
+void WholeBodyIk::velocityAtSolution(const IkTargetVelocities& rates,
+                                     Eigen::Ref<Eigen::VectorXd> v) noexcept {
   error_.setZero();
   error_.segment<3>(0) = rates.com;
   error_.segment<3>(3) = rates.left_sole;
@@ -103,7 +107,7 @@ void WholeBodyIk::velocity(const Eigen::Ref<const Eigen::VectorXd>& q,
 
 double WholeBodyIk::taskError(const IkTargets& targets,
                               const Eigen::Ref<const Eigen::VectorXd>& q) noexcept {
-  model_.update(q, zero_velocity_);
+  model_.updateKinematics(q);  // positions only: the IK needs no velocity stage
   computeTask(targets);
   return error_.cwiseAbs().maxCoeff();
 }

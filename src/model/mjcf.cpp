@@ -90,7 +90,7 @@ class MjcfWriter {
     line(1, "<option timestep=\"" + num(s.timestep) + "\" gravity=\"0 0 " + num(-s.gravity) +
                 "\" integrator=\"Euler\" solver=\"Newton\" iterations=\"50\"/>");
     line(1, "<size njmax=\"" + std::to_string(s.njmax) + "\" nconmax=\"" +
-                std::to_string(s.nconmax) + "\"/>");
+                std::to_string(s.nconmax) + "\" nstack=\"" + std::to_string(s.nstack) + "\"/>");
     line(1, "<visual><global offwidth=\"1280\" offheight=\"720\"/></visual>");
     line(1, "<asset>");
     line(2,

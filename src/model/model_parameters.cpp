@@ -119,6 +119,7 @@ std::vector<ParameterEntry> parameterTable(ModelParameters& p) {
   t.push_back({"simulation.ground_friction", &s.ground_friction, 0.05, 3.0, "-"});
   t.push_back({"simulation.njmax", &s.njmax, 10.0, 100000.0, "-"});
   t.push_back({"simulation.nconmax", &s.nconmax, 1.0, 10000.0, "-"});
+  t.push_back({"simulation.nstack", &s.nstack, 1000.0, 1e8, "-"});
 
   t.push_back({"standing.knee_flexion_deg", &p.standing.knee_flexion_deg, -10.0, 60.0, "deg"});
   t.push_back({"standing.hip_ahead_of_ankle", &p.standing.hip_ahead_of_ankle, -0.2, 0.2, "m"});

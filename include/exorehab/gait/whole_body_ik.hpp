@@ -59,6 +59,11 @@ class WholeBodyIk {
   void velocity(const Eigen::Ref<const Eigen::VectorXd>& q, const IkTargetVelocities& rates,
                 Eigen::Ref<Eigen::VectorXd> v) noexcept;
 
+  /// velocity() at the configuration the last solve() returned, on the Jacobian that solve()
+  /// computed there (the same numbers without a second model update): one 18 x 18 solve.
+  /// Call it right after solve(), before anything else updates the model.
+  void velocityAtSolution(const IkTargetVelocities& rates, Eigen::Ref<Eigen::VectorXd> v) noexcept;
+
   /// Largest task error component [m, rad] and its task vector at q (one model update).
   double taskError(const IkTargets& targets, const Eigen::Ref<const Eigen::VectorXd>& q) noexcept;
 
@@ -71,7 +76,6 @@ class WholeBodyIk {
   int pelvis_ = -1;
   int left_sole_ = -1;
   int right_sole_ = -1;
-  Eigen::VectorXd zero_velocity_;
   Eigen::VectorXd step_;
   Eigen::VectorXd error_;
   Eigen::MatrixXd jacobian_;

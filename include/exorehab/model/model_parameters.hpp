@@ -113,6 +113,10 @@ struct SimulationParameters {
   double ground_friction = 1.0;  ///< sliding friction of the ground plane [-]
   int njmax = 1000;              ///< MuJoCo <size njmax>: max constraint rows [-]
   int nconmax = 200;             ///< MuJoCo <size nconmax>: max contacts [-]
+  /// MuJoCo <size nstack>: the solver's scratch stack [doubles]. MuJoCo's default for njmax 1000
+  /// is 5.2 M (41 MB, cleared at every mjData's creation: 7 % of a walk's time); a fallen robot
+  /// uses about 1.5 k, so 200 k leaves a margin of over 100.
+  int nstack = 200000;
 };
 
 /// The standing posture: level pelvis, feet flat on the ground under the hips.
