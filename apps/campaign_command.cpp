@@ -29,6 +29,7 @@ struct CampaignOptions {
   int jobs = 0;  // 0: every core
   std::string shard = "0/1";
   bool keep_logs = false;
+  int logged_cases = 10;
   std::vector<std::string> merge_inputs;
   std::string merge_output;
 };
@@ -113,6 +114,8 @@ void runCampaignCommand(const CampaignOptions& options) {
   run.jobs = options.jobs == 0 ? campaign::availableCores() : options.jobs;
   std::tie(run.shard, run.shards) = parseShard(options.shard);
   run.keep_logs = options.keep_logs;
+  if (options.logged_cases < 0) throw std::invalid_argument("--logged-cases: expected N >= 0");
+  run.logged_cases = options.logged_cases;
   Progress progress(spec);
   run.progress = [&progress](int done, int total, const std::vector<int>& falls, double t) {
     progress(done, total, falls, t);
@@ -168,6 +171,10 @@ void setupCampaign(CLI::App& sub) {
   sub.add_flag("--keep-logs", options->keep_logs,
                "write a run directory (log.csv, summary.json) for every walk, not only the "
                "failed ones");
+  sub.add_option("--logged-cases", options->logged_cases,
+                 "failed walks keep their tick log (log.csv) in at most N cases, spread over the "
+                 "spec (every other failed walk gets its replay.sh)")
+      ->capture_default_str();
   CLI::App* merge = sub.add_subcommand("merge", "join campaign directories (shards) into one");
   merge->add_option("inputs", options->merge_inputs, "campaign directories of one spec")
       ->required();

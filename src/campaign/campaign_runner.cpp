@@ -129,7 +129,7 @@ void writeWalkRun(const std::string& dir, const CampaignSpec& spec, const Campai
   writeText(run / "simulator.yaml", io::simulatorConfigToYaml(setup.simulator));
   writeText(run / "replay.sh", "#!/bin/sh\n# replays this walk alone (exorehab on PATH)\n" +
                                    replayCommand(spec, drawn, setup, run) + "\n");
-  io::writeWalkLogFile(result, (run / "log.csv").string());
+  if (setup.keep_log) io::writeWalkLogFile(result, (run / "log.csv").string());
   io::writeWalkSummaryFile(io::walkSummaryJson(result, info), (run / "summary.json").string());
 }
 
@@ -155,16 +155,17 @@ class CaseWorker {
  private:
   WalkOutcome runOne(const CampaignCase& drawn, control::Strategy strategy) {
     sim::WalkSetup setup = caseWalkSetup(base_, drawn, strategy);
-    // The rows stay in memory (about 7 MB for 10 steps, no measurable cost next to the
-    // physics) and reach the disk only for a failed walk or with --keep-logs.
-    setup.keep_log = true;
+    // A tick log (3-5 MB for 10 steps) only for the logged cases; the rows stay in memory (no
+    // measurable cost next to the physics) and reach the disk only if the walk fails.
+    const bool logged = options_.keep_logs || isLoggedCase(drawn.index);
+    setup.keep_log = logged;
     try {
       if (!prepared_ || !prepared_->matches(setup)) prepared_ = sim::prepareWalk(setup);
       const sim::WalkResult result = sim::runWalk(*prepared_, setup);
       WalkOutcome outcome = summarizeWalk(strategy, result);
       if (options_.keep_logs || outcome.outcome != "completed") {
         writeWalkRun(options_.output, spec_, drawn, setup, result);
-        ++logs_written_;
+        logs_written_ += logged ? 1 : 0;
       }
       return outcome;
     } catch (const std::exception& e) {
@@ -174,6 +175,15 @@ class CaseWorker {
       failed.error = e.what();
       return failed;
     }
+  }
+
+  // Whether case `index` keeps its failed walks' tick logs: every stride-th case, the stride
+  // chosen so that at most options_.logged_cases cases do.
+  bool isLoggedCase(int index) const noexcept {
+    if (options_.logged_cases <= 0) return false;
+    const int stride =
+        std::max(1, (spec_.cases + options_.logged_cases - 1) / options_.logged_cases);
+    return index % stride == 0;
   }
 
   const CampaignSpec& spec_;

@@ -103,8 +103,17 @@ grep -q $'\r\[#' "$work/tty.txt" || { cat -A "$work/tty.txt" | head; fail "no pr
 grep -q "falls: op" "$work/tty.txt" || fail "the progress bar does not count falls"
 
 # A failed walk's run directory replays bit for bit (timing columns apart).
-run=$(ls -d "$work"/ref/runs/case-* 2>/dev/null | head -1)
-if [ -n "$run" ]; then
+for dir in "$work"/ref/runs/case-*; do
+  [ -e "$dir" ] || continue
+  test -s "$dir/summary.json" -a -s "$dir/replay.sh" -a -s "$dir/simulator.yaml" \
+    || fail "$dir lacks its summary, replay.sh or simulator.yaml"
+  index=$(basename "$dir" | cut -d- -f2)
+  # --logged-cases 10 of 20 cases: every second case keeps its failed walks' tick logs.
+  if (( 10#$index % 2 == 0 )); then test -s "$dir/log.csv" || fail "$dir has no log.csv"
+  else test ! -e "$dir/log.csv" || fail "$dir should have no log.csv"; fi
+done
+run=$(dirname "$(ls "$work"/ref/runs/case-*/log.csv 2>/dev/null | head -1)" 2>/dev/null || true)
+if [ -n "$run" ] && [ "$run" != . ]; then
   PATH="$(dirname "$bin"):$PATH" sh "$run/replay.sh" >/dev/null || fail "replay.sh failed"
   cut -d, -f1-33,36- "$run/log.csv" >"$work/a.csv"
   cut -d, -f1-33,36- "$run/replay/log.csv" >"$work/b.csv"

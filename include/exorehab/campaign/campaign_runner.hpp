@@ -37,7 +37,11 @@ struct CampaignRunOptions {
   int jobs = 1;            ///< worker processes
   int shard = 0;           ///< this run's slice ...
   int shards = 1;          ///< ... of this many
-  bool keep_logs = false;  ///< a run directory for every walk, not only the failed ones
+  bool keep_logs = false;  ///< a run directory with its tick log for every walk
+  /// Failed walks always get a run directory (summary.json, simulator.yaml, replay.sh); their
+  /// tick log (log.csv, 3-5 MB) is written for at most this many cases, evenly spread over the
+  /// spec's indices (so that a campaign never writes gigabytes); replay.sh rebuilds any other.
+  int logged_cases = 10;
   /// Progress, called in the parent: cases done so far in this run, cases of this run, falls
   /// per strategy so far (spec order), elapsed [s].
   std::function<void(int done, int total, const std::vector<int>& falls, double elapsed)> progress;
