@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "exorehab/gait/gait_parameters.hpp"
@@ -21,5 +22,9 @@ model::ModelParameters loadModelParameters(const std::string& path, std::optiona
 /// Gait parameters from the YAML file `path` (configs/gait.yaml when empty and present), not
 /// validated yet (the caller applies its own options first).
 gait::GaitParameters loadGaitParametersOrDefault(const std::string& path);
+
+/// "I/N" with 0 <= I < N (the --shard option of campaign and map). Throws
+/// std::invalid_argument "--shard: expected I/N ...".
+std::pair<int, int> parseShard(const std::string& text);
 
 }  // namespace exorehab::apps

@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <sstream>
 #include <stdexcept>
 
 #include "cli_common.hpp"
@@ -84,22 +83,7 @@ sim::SimulatorConfig simulatorConfig(const WalkSetupOptions& options) {
 // "STEP,PHASE,DURATION_S,FX_N,FY_N": a push on the pelvis timed by the step.
 sim::StepPush parseStepPush(const std::string& text, int steps) {
   const std::string what = "--step-push STEP,PHASE,DURATION_S,FX_N,FY_N";
-  std::vector<double> v;
-  std::stringstream list(text);
-  std::string item;
-  while (std::getline(list, item, ',')) {
-    std::size_t used = 0;
-    double value = 0.0;
-    try {
-      value = std::stod(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size() || !std::isfinite(value)) {
-      throw std::invalid_argument(what + ": '" + item + "' is not a number in '" + text + "'");
-    }
-    v.push_back(value);
-  }
+  const std::vector<double> v = sim::parseNumberList(text, what);
   if (v.size() != 5) throw std::invalid_argument(what + ": expected 5 numbers, got '" + text + "'");
   if (v[0] < 0 || std::floor(v[0]) != v[0] || v[0] >= steps) {
     throw std::invalid_argument(what + ": STEP must be a whole number in 0.." +

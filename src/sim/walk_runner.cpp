@@ -41,7 +41,8 @@ double PaceProfile::ratioAt(double time_in_step) const noexcept {
   return 1.0;
 }
 
-std::vector<double> parsePositiveList(const std::string& text, const std::string& what) {
+std::vector<double> parseNumberList(const std::string& text, const std::string& what,
+                                    bool positive) {
   std::vector<double> values;
   std::stringstream list(text);
   std::string item;
@@ -53,13 +54,18 @@ std::vector<double> parsePositiveList(const std::string& text, const std::string
     } catch (const std::exception&) {
       used = 0;
     }
-    if (used == 0 || used != item.size() || !(value > 0.0) || !std::isfinite(value)) {
-      throw std::invalid_argument(what + ": '" + item + "' is not a positive number");
+    if (used == 0 || used != item.size() || !std::isfinite(value) || (positive && !(value > 0.0))) {
+      throw std::invalid_argument(what + ": '" + item + "' is not a " +
+                                  (positive ? "positive number" : "number"));
     }
     values.push_back(value);
   }
   if (values.empty()) throw std::invalid_argument(what + ": expected a comma-separated list");
   return values;
+}
+
+std::vector<double> parsePositiveList(const std::string& text, const std::string& what) {
+  return parseNumberList(text, what, true);
 }
 
 PaceProfile parsePace(const std::string& text) {

@@ -39,6 +39,10 @@ struct PaceProfile {
 /// comma-separated list" when there is none.
 std::vector<double> parsePositiveList(const std::string& text, const std::string& what);
 
+/// The same for any finite numbers ("<what>: '<item>' is not a number"), or positive ones.
+std::vector<double> parseNumberList(const std::string& text, const std::string& what,
+                                    bool positive = false);
+
 /// Parses "nominal", "estimate", "square:MAGNITUDE,DURATION_MS", "patient:R1,R2,..." (a
 /// simulated patient whose own pace in step k is R_(k mod n) x nominal) or a CSV file path with
 /// a header line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
