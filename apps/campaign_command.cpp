@@ -156,7 +156,7 @@ void setupCampaign(CLI::App& sub) {
                "failed ones");
   sub.add_option("--logged-cases", options->logged_cases,
                  "failed walks keep their tick log (log.csv) in at most N cases, spread over the "
-                 "spec (every other failed walk gets its replay.sh)")
+                 "spec (the other failed walks get their summary.json and replay.sh only)")
       ->capture_default_str();
   CLI::App* merge = sub.add_subcommand("merge", "join campaign directories (shards) into one");
   merge->add_option("inputs", options->merge_inputs, "campaign directories of one spec")
