@@ -1,9 +1,10 @@
-// `exorehab bench`: the experiment tables of SYSTEM.md section 7 that are timings.
+// `exorehab bench`: the experiment tables that are timings (docs/design.md, "Purpose").
 //   bench plan — E3, the online planner's computation time per tick on the query stream of a
 //                real walk, side by side with a generic optimiser (Ipopt) on the same queries.
 //   bench tick — the whole controller tick (estimation, planner, guide, admittance, stack of
-//                tasks, PD) over a simulated 10-step walk at the nominal pace (issue 4).
-//   bench sim  — simulation speed of that walk: simulated time / wall time (issue 4).
+//                tasks, PD) over a simulated 10-step walk at the nominal pace
+//                (docs/design.md, "One tick").
+//   bench sim  — simulation speed of that walk: simulated time / wall time.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -32,7 +33,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// Goals of issue 2 for the benchmark (reported, never enforced).
+/// Goals of the planner's solve time per tick (reported, never enforced).
 constexpr double kGoalMeanUs = 2.0;
 constexpr double kGoalMaxUs = 20.0;
 constexpr double kGoalSpeedup = 1e4;
@@ -373,7 +374,7 @@ void setupBenchPlan(CLI::App& plan, BenchPlanOptions& options) {
 // ---------------------------------------------------------------------------
 // bench tick / bench sim: one simulated walk with the project's default configuration files.
 
-/// Goals of issue 4 (reported, never enforced).
+/// Goals of the controller tick and of the simulation speed (reported, never enforced).
 constexpr double kGoalTickMeanUs = 50.0;
 constexpr double kGoalTickMaxUs = 200.0;
 constexpr double kGoalRealtimeFactor = 20.0;

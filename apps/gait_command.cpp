@@ -1,4 +1,4 @@
-// `exorehab gait`: the nominal gait (SYSTEM.md section 3) on the patient-exoskeleton model,
+// `exorehab gait`: the nominal gait (docs/design.md, "Gait") on the patient-exoskeleton model,
 // written as CSV, with a summary on stdout. Parameters: configs/gait.yaml (or --config), then
 // the options below, then each --set key=value in order; the model from configs/model.yaml
 // (or --model-config) with --mass/--height.

@@ -1,6 +1,6 @@
-// `exorehab map`: experiment E2, the stability map (SYSTEM.md section 7). For each strategy and
-// each (magnitude, duration) of the square-wave pace, a 10-step walk without help, then with the
-// practitioner's light help if it failed. Writes RUN_DIR/map.csv (one row per cell, under a
+// `exorehab map`: experiment E2, the stability map (docs/design.md, "Purpose"). For each strategy
+// and each (magnitude, duration) of the square-wave pace, a 10-step walk without help, then with
+// the practitioner's light help if it failed. Writes RUN_DIR/map.csv (one row per cell, under a
 // temporary name, renamed) and prints the grid. python/plot_map.py draws it.
 #include <algorithm>
 #include <cmath>

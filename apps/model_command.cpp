@@ -1,5 +1,5 @@
-// `exorehab model`: generates the patient-exoskeleton MJCF (SYSTEM.md section 2) and prints a
-// summary of it. Parameters: configs/model.yaml (or --config), then --mass/--height, then each
+// `exorehab model`: generates the patient-exoskeleton MJCF (docs/design.md, "The plant") and prints
+// a summary of it. Parameters: configs/model.yaml (or --config), then --mass/--height, then each
 // --set key=value in order.
 #include <filesystem>
 #include <iostream>

@@ -1,4 +1,5 @@
-// `exorehab walk`: one closed-loop walk in simulation (issue 4), written to RUN_DIR as
+// `exorehab walk`: one closed-loop walk in simulation (docs/design.md, "One tick"), written
+// to RUN_DIR as
 //   controller.yaml  the controller configuration the run used (every key),
 //   log.csv          one row per control tick (columns: include/exorehab/io/walk_log.hpp),
 //   summary.json     the outcome and the figures of the run, written last,

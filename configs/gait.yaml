@@ -1,4 +1,4 @@
-# Nominal gait of exorehab (SYSTEM.md section 3): a straight walk that starts and ends standing
+# Nominal gait of exorehab (docs/design.md, "Gait"): a straight walk that starts and ends standing
 # at rest with the feet side by side. Read by `exorehab gait --config FILE`; every key is
 # optional (the defaults below are the built-in ones) and can be overridden on the command line.
 # Frames: world x forward, y left, z up; a sole frame has its origin on the ground under the

@@ -1,4 +1,4 @@
-# Patient-exoskeleton model (SYSTEM.md section 2): Atalante-class exoskeleton + patient.
+# Patient-exoskeleton model (docs/design.md, "The plant"): Atalante-class exoskeleton + patient.
 # Read by `exorehab model` (and by anything building the model); each key can be overridden on
 # the command line with `--set section.key=value` (e.g. --set joints.knee.upper_deg=100).
 # A file given with --config may list only the keys it changes.

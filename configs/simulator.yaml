@@ -1,4 +1,5 @@
-# Simulated plant of exorehab (issue 4), read by `exorehab walk --sim-config FILE`.
+# Simulated plant of exorehab (docs/design.md, "The plant"), read by
+# `exorehab walk --sim-config FILE`.
 # One key per field of sim::SimulatorConfig (include/exorehab/sim/simulator.hpp); every key is
 # optional and the values below are the built-in defaults (a test checks they agree). Unknown
 # keys and out-of-range values are refused, naming the key.

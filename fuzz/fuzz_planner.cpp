@@ -1,5 +1,6 @@
-// libFuzzer target over the raw inputs of the online planner (issue 2): no crash, no NaN, the
-// status always one of the four, and every plan it grants or overrides is a real plan.
+// libFuzzer target over the raw inputs of the online planner (docs/design.md, "Online planning"):
+// no crash, no NaN, the status always one of the four, and every plan it grants or overrides is a
+// real plan.
 //
 // Input layout (missing bytes read as zero):
 //   bytes 0-1     mask: bit i set -> field i is the raw IEEE double of its 8 bytes;
@@ -43,8 +44,9 @@ constexpr std::size_t kFieldsOffset = 2;
 constexpr std::size_t kTickOffset = kFieldsOffset + 8 * kFieldCount;  // 130
 constexpr std::size_t kInputSize = kTickOffset + 1 + 8;
 
-/// Realistic range of each field in fraction mode (SYSTEM.md scales: omega 2.5-4.5 rad/s,
-/// soles up to 0.4 m, CoM within half a metre, target times up to a few seconds).
+/// Realistic range of each field in fraction mode, around a walking exoskeleton's scales
+/// (docs/design.md, "The plant" and "Gait"): omega 2.5-4.5 rad/s, soles up to 0.4 m, CoM within
+/// half a metre, target times up to a few seconds.
 struct Range {
   double lower;
   double upper;

@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Plot experiment E6 of SYSTEM.md: a walk whose simulated patient varies their effort per step.
+"""Plot experiment E6: a walk whose simulated patient varies their effort per step.
+
+The experiments are listed in docs/design.md, "Purpose".
 
 Usage:  /usr/bin/python3 python/plot_e6.py RUN_DIR [-o e6.png] [--title T] [--nominal S]
 

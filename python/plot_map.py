@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Plot the stability map written by `exorehab map` (experiment E2 of SYSTEM.md).
+"""Plot the stability map written by `exorehab map` (experiment E2).
+
+The experiments are listed in docs/design.md, "Purpose".
 
 Usage:  /usr/bin/python3 python/plot_map.py MAP_DIR -o figure.png [--title T]
 

@@ -1,5 +1,7 @@
 #!/usr/bin/python3
-"""Plot one or more walks written by `exorehab walk` (experiments E1, E4, E5 of SYSTEM.md).
+"""Plot one or more walks written by `exorehab walk` (experiments E1, E4, E5).
+
+The experiments are listed in docs/design.md, "Purpose".
 
 Usage:  /usr/bin/python3 python/plot_walk.py RUN_DIR [RUN_DIR ...] -o figure.png
                                             [--step K] [--title T]

@@ -1,5 +1,5 @@
-// The comparison baseline of `exorehab bench plan`: Problem 1 (SYSTEM.md section 6) as a
-// direct transcription solved by a generic NLP solver (Ipopt). Not on the real-time path.
+// The comparison baseline of `exorehab bench plan`: Problem 1 (docs/design.md, "Online planning")
+// as a direct transcription solved by a generic NLP solver (Ipopt). Not on the real-time path.
 #pragma once
 
 #include <memory>

@@ -1,4 +1,4 @@
-// Arc-length reparametrisation of the swing-leg path (SYSTEM.md section 4).
+// Arc-length reparametrisation of the swing-leg path (docs/design.md, "Virtual guide").
 #include "exorehab/guide/arc_length_path.hpp"
 
 #include <algorithm>

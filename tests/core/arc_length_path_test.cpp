@@ -1,4 +1,4 @@
-// Arc-length path of SYSTEM.md section 4, on an analytic swing trajectory written here.
+// Arc-length path (docs/design.md, "Virtual guide"), on an analytic swing trajectory written here.
 #include "exorehab/guide/arc_length_path.hpp"
 
 #include <gtest/gtest.h>

@@ -1,4 +1,5 @@
-// Each control block against its equation of SYSTEM.md on constructed cases.
+// Each control block against its equation (docs/design.md, "Virtual guide" to "Joint PD") on
+// constructed cases.
 #include <gtest/gtest.h>
 
 #include <Eigen/QR>

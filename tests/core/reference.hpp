@@ -7,8 +7,9 @@
 // verdict carries an inner (sure) and an outer (possible) residual, and the tests compare only
 // where both agree.
 //
-// Notation (SYSTEM.md section 5): c'' = w^2 (c - u), xi = c + c'/w, zeta = c - c'/w, so that
-// xi' = w (xi - u) and zeta' = -w (zeta - u). Integrating both over [0, T]:
+// Notation (docs/design.md, "LIP and DCM"): c'' = w^2 (c - u), xi = c + c'/w,
+// zeta = c - c'/w, so that xi' = w (xi - u) and zeta' = -w (zeta - u). Integrating both over
+// [0, T]:
 //   xi(T)   = e^{wT} xi0 - w int_0^T e^{w(T-t)} u dt  =>  w int e^{-wt} u dt      = xi0 - E xi_f
 //   zeta(T) = E zeta0 + w int_0^T e^{-w(T-t)} u dt    =>  w int e^{-w(T-t)} u dt  = zeta_f - E
 //   zeta0
@@ -706,7 +707,8 @@ Components componentsAt(const U& u, const AxisProblem& p, double T, double t,
 }
 
 // ---------------------------------------------------------------------------------------------
-// Random problems of realistic scale (SYSTEM.md section 2: soles 0.1-0.4 m, omega 2.5-4.5).
+// Random problems of realistic scale (docs/design.md, "The plant"): soles 0.1-0.4 m, omega
+// 2.5-4.5 rad/s.
 
 struct Sole {
   double u_min = 0.0;
@@ -930,7 +932,7 @@ std::string compareFeasibleTimes(const planning::TimeIntervals& solver, const F&
 // Checks of a sampled plan. The plan is seen only through sample(t) -> {com, velocity, cop,
 // dcm} (an AxisSample), so the checks use nothing of its internals.
 
-/// Accuracy the plans promise at their ends [m] (issue 2: "terminal error below 1e-9 m").
+/// Accuracy the plans promise at their ends [m]: a terminal error below 1e-9 m.
 inline constexpr double kPlanEndTolerance = 1e-9;
 
 struct PlanCheckOptions {

@@ -1,5 +1,5 @@
 // The generated MJCF: compiles in MuJoCo 2.2.2, has the masses, symmetry, frames, sensors and
-// contacts of SYSTEM.md section 2, and stands for 5 s under a joint PD.
+// contacts of docs/design.md, "The plant", and stands for 5 s under a joint PD.
 #include <gtest/gtest.h>
 
 #include <unistd.h>

@@ -1,5 +1,5 @@
-// Experiment E2's cells: the infeasibility rule of SYSTEM.md (sigma* would pass L_max), the
-// classification by walks without and with help, and bad grids refused before any walk.
+// Experiment E2's cells (docs/design.md, "Purpose"): the infeasibility rule (sigma* would pass
+// L_max), the classification by walks without and with help, and bad grids refused before any walk.
 #include <gtest/gtest.h>
 
 #include <stdexcept>

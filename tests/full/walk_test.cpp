@@ -69,8 +69,8 @@ TEST(Walk, FastPaceWithOnlinePlanningIsOverriddenAndCompletes) {
   }
 }
 
-// OP's double support planned once at the phase start (SYSTEM.md section 6), selectable: it
-// finds a plan in most transfers and walks at the nominal pace.
+// OP's double support planned once at the phase start (docs/design.md, "Double support"),
+// selectable: it finds a plan in most transfers and walks at the nominal pace.
 TEST(Walk, PlannedDoubleSupportFindsPlansAndWalks) {
   sim::WalkSetup setup;
   setup.controller.strategy = control::Strategy::online_planning;

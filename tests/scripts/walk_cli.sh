@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# `exorehab walk`: a short walk writes RUN_DIR/log.csv (header with the issue's columns, one
+# `exorehab walk`: a short walk writes RUN_DIR/log.csv (header with the documented columns, one
 # well-formed row per tick) and RUN_DIR/summary.json (parses, has the documented keys), with no
 # temporary file left; a bad flag, pace or YAML is refused with a message and writes nothing.
 # Whether the walk completes is not asserted here (the controller's own tests do that).

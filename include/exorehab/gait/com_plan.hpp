@@ -1,5 +1,5 @@
-// The nominal CoM trajectory: an exact solution of the LIP (SYSTEM.md eq. 3) under a
-// continuous, piecewise-linear CoP, starting and ending at rest.
+// The nominal CoM trajectory (docs/design.md, "Gait"): an exact solution of the LIP, eq. (3), under
+// a continuous, piecewise-linear CoP, starting and ending at rest.
 #pragma once
 
 #include <Eigen/Core>

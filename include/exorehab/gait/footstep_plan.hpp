@@ -1,4 +1,4 @@
-// Footsteps and phase timeline of a straight walk (SYSTEM.md section 3): standing with the feet
+// Footsteps and phase timeline of a straight walk (docs/design.md, "Gait"): standing with the feet
 // side by side, N steps of single support followed by double support, standing again.
 // Configuration-time code: allocates.
 #pragma once

@@ -1,4 +1,4 @@
-// Parameters of the nominal gait (SYSTEM.md section 3): footsteps, timing, CoM/CoP plan, swing
+// Parameters of the nominal gait (docs/design.md, "Gait"): footsteps, timing, CoM/CoP plan, swing
 // foot, inverse kinematics. Plain data with a dotted key per field ("timing.single_support",
 // ...), through which configs/gait.yaml and the command line set it. Configuration time only:
 // these functions allocate and throw.
@@ -33,7 +33,7 @@ struct TimingParameters {
   double sample_rate = 1000.0;    ///< rate of the joint trajectory samples [Hz]
 };
 
-/// The CoM of the LIP (SYSTEM.md eq. 3) and the CoP profile driving it.
+/// The CoM of the LIP (eq. (3), docs/design.md, "LIP and DCM") and the CoP profile driving it.
 struct ComParameters {
   /// CoM height c_z below the model's CoM height in its standing posture [m]: bends the knees
   /// enough for the legs to reach the footprints of a step.
@@ -73,7 +73,7 @@ struct GaitParameters {
   SwingParameters swing;
   IkParameters ik;
   /// The sole as support polygon U in the sole frame (origin under the ankle axis, x forward)
-  /// [m]; must match the model's sole (SYSTEM.md section 2).
+  /// [m]; must match the model's sole (docs/design.md, "The plant").
   planning::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
 };
 

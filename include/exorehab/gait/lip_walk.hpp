@@ -1,11 +1,12 @@
 // A nominal straight LIP walk and the planner's query stream along it, at a patient's pace.
 //
-// The walk is the steady state of the Linear Inverted Pendulum (SYSTEM.md eq. 3) under a
-// periodic, piecewise-linear CoP: in single support the CoP rolls from heel to toe along the
-// support sole; in double support it moves linearly onto the next sole. Its single-support
-// phases give the start state x_0 and the end-of-step state x_f of Problem 1 (section 6).
-// The query stream replays these phases at 1 kHz as the controller would: every tick asks the
-// online planner for the patient's target time and advances the state along the answer.
+// The walk is the steady state of the Linear Inverted Pendulum (eq. (3), docs/design.md, "LIP and
+// DCM") under a periodic, piecewise-linear CoP: in single support the CoP rolls from heel to toe
+// along the support sole; in double support it moves linearly onto the next sole. Its
+// single-support phases give the start state x_0 and the end-of-step state x_f of Problem 1
+// (docs/design.md, "Online planning"). The query stream replays these phases at 1 kHz as the
+// controller would: every tick asks the online planner for the patient's target time and advances
+// the state along the answer.
 // Configuration-time code: it allocates, and throws std::invalid_argument / std::runtime_error.
 #pragma once
 

@@ -1,8 +1,8 @@
-// The nominal gait of SYSTEM.md section 3: footsteps, a LIP-consistent CoM plan, swing-foot
+// The nominal gait (docs/design.md, "Gait"): footsteps, a LIP-consistent CoM plan, swing-foot
 // trajectories and a level pelvis, turned into the joint trajectory T(t) in R^12 by whole-body
 // inverse kinematics on the model; and, per single-support phase, what the online planner
-// (PlanRequest) and the virtual guide (section 4) consume. Configuration-time code: allocates
-// and throws; the queries marked O(1) are cheap enough for a controller's tick.
+// (PlanRequest) and the virtual guide (docs/design.md, "Virtual guide") consume. Configuration-time
+// code: allocates and throws; the queries marked O(1) are cheap enough for a controller's tick.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// The swing foot's motion and the feet placements over the walk (SYSTEM.md section 3).
+// The swing foot's motion and the feet placements over the walk (docs/design.md, "Gait").
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Whole-body inverse kinematics of the nominal gait (SYSTEM.md section 3) on the RobotModel
+// Whole-body inverse kinematics of the nominal gait (docs/design.md, "Gait") on the RobotModel
 // interface: CoM position, both sole placements and the pelvis orientation -> configuration q.
 #pragma once
 

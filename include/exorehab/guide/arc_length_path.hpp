@@ -1,6 +1,7 @@
-// The swing leg's nominal path reparametrised by its arc length in joint space (SYSTEM.md
-// section 4): the set-point P(sigma) and unit tangent T(sigma) the virtual guide of eqs. (1)-(2)
-// tracks, and the maps s and s^-1 between the nominal time and the progress variable sigma.
+// The swing leg's nominal path reparametrised by its arc length in joint space (docs/design.md,
+// "Virtual guide"): the set-point P(sigma) and unit tangent T(sigma) the virtual guide of
+// eqs. (1)-(2) tracks, and the maps s and s^-1 between the nominal time and the progress variable
+// sigma.
 #pragma once
 
 #include <Eigen/Core>
@@ -23,7 +24,7 @@ struct PathPoint {
   Vector6d tangent = Vector6d::Zero();   ///< T(sigma) = dP/dsigma, unit norm [-]
 };
 
-/// The path P = T_sw o s^-1 of SYSTEM.md section 4, with
+/// The path P = T_sw o s^-1 (docs/design.md, "Virtual guide"), with
 ///   s(tau) = int_0^tau ||T_sw'(t)|| dt in [0, L_max],  T(sigma) = dP/dsigma.
 ///
 /// T_sw is represented by a C^1 piecewise-cubic Hermite interpolant of the samples (C^2 when

@@ -1,5 +1,5 @@
-// The swing leg's virtual guide (SYSTEM.md section 4, eqs. (1)-(2)): a PD that contracts the
-// leg onto its nominal path while leaving the progress along it to the patient.
+// The swing leg's virtual guide (docs/design.md, "Virtual guide", eqs. (1)-(2)): a PD that
+// contracts the leg onto its nominal path while leaving the progress along it to the patient.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,5 @@
-// JSON lines of `exorehab plan`: one planning problem in, one answer out (issue 2).
+// JSON lines of `exorehab plan`: one planning problem in, one answer out (the planner:
+// docs/design.md, "Online planning").
 //
 // In (support-sole frame; optional keys in brackets):
 //   {"omega": 3.4, "x0": [cx, cy, vx, vy], "xf": [cx, cy, vx, vy],

@@ -1,4 +1,4 @@
-// Outputs of `exorehab walk` (issue 4): the tick log RUN_DIR/log.csv and the run's summary
+// Outputs of `exorehab walk`: the tick log RUN_DIR/log.csv and the run's summary
 // RUN_DIR/summary.json, each written atomically (a temporary name in the same directory, then a
 // rename), so that an interrupted run never leaves a half file under the final name.
 //

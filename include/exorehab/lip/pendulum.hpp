@@ -1,4 +1,4 @@
-// Linear Inverted Pendulum of SYSTEM.md section 5, per horizontal axis, in closed form.
+// Linear Inverted Pendulum (docs/design.md, "LIP and DCM"), per horizontal axis, in closed form.
 #pragma once
 
 namespace exorehab::lip {
@@ -47,7 +47,7 @@ constexpr AxisState stateFromComponents(double xi, double zeta, double omega) no
 AxisState propagateConstantCop(AxisState start, double cop, double omega, double duration) noexcept;
 
 /// A CoP profile u(t) = clip(a e^{-omega t} + b e^{omega t}, u_min, u_max) on [0, duration]:
-/// the shape of every minimum-energy control of Problem 1 (SYSTEM.md section 6).
+/// the shape of every minimum-energy control of Problem 1 (docs/design.md, "Online planning").
 struct SaturatedExponentialCop {
   double a = 0.0;      ///< coefficient of e^{-omega t} [m]
   double b = 0.0;      ///< coefficient of e^{+omega t} [m]

@@ -1,7 +1,7 @@
-// Parameters of the patient-exoskeleton model of SYSTEM.md section 2: patient, anthropometric
-// table, exoskeleton segments, joints, soles, simulation options. Plain data; every field has a
-// dotted key ("patient.mass", "joints.knee.upper_deg", ...) through which the YAML file and the
-// command line set it. Configuration time only: these functions may allocate and throw.
+// Parameters of the patient-exoskeleton model (docs/design.md, "The plant"): patient,
+// anthropometric table, exoskeleton segments, joints, soles, simulation options. Plain data; every
+// field has a dotted key ("patient.mass", "joints.knee.upper_deg", ...) through which the YAML file
+// and the command line set it. Configuration time only: these functions may allocate and throw.
 #pragma once
 
 #include <string>

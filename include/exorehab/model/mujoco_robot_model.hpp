@@ -1,6 +1,6 @@
-// RobotModel of SYSTEM.md section 2 computed by MuJoCo, on its own mjModel/mjData: the
-// controller's belief about the robot, independent of any simulator instance (the simulated
-// plant may be built from other parameters, e.g. a heavier patient).
+// RobotModel of the plant (docs/design.md, "The plant") computed by MuJoCo, on its own
+// mjModel/mjData: the controller's belief about the robot, independent of any simulator instance
+// (the simulated plant may be built from other parameters, e.g. a heavier patient).
 #pragma once
 
 #include <Eigen/Core>

@@ -5,8 +5,8 @@
 
 namespace exorehab::planning {
 
-/// Data of Problem 1 (SYSTEM.md section 6) restricted to one axis: drive eq. (3) from `start`
-/// to `goal` with u(t) in [u_min, u_max]. Coordinates in the support-sole frame.
+/// Data of Problem 1 (docs/design.md, "Online planning") restricted to one axis: drive eq. (3) from
+/// `start` to `goal` with u(t) in [u_min, u_max]. Coordinates in the support-sole frame.
 struct AxisProblem {
   double omega = 0.0;    ///< LIP natural frequency [rad/s]
   lip::AxisState start;  ///< x_0 = (c, c') [m, m/s]

@@ -1,4 +1,5 @@
-// Feasible durations of one axis (the set TT of SYSTEM.md section 6), without a time grid.
+// Feasible durations of one axis (the set TT of docs/design.md, "Online planning"), without a time
+// grid.
 #pragma once
 
 #include "exorehab/planning/axis_problem.hpp"

@@ -66,7 +66,8 @@ struct AxisSample {
   double dcm = 0.0;       ///< xi*(t) [m]
 };
 
-/// argmin_{u in Omega(x0, xf, T)} int_0^T u^2 dt for one axis (SYSTEM.md section 6).
+/// argmin_{u in Omega(x0, xf, T)} int_0^T u^2 dt for one axis (docs/design.md, "Online
+/// planning").
 /// Pontryagin: u(t) = clip(l1 e^{-omega t} + l2 e^{omega t}, u_min, u_max); (l1, l2) solve the
 /// two moment equations, found by Newton's method on the concave dual with backtracking, from
 /// the unconstrained solution or from `warm` (the previous tick's plan) when given.

@@ -1,4 +1,4 @@
-// The online balance planner (OP) of SYSTEM.md section 6: Problem 1, solved every tick.
+// The online balance planner (OP, docs/design.md, "Online planning"): Problem 1, solved every tick.
 #pragma once
 
 #include <array>
@@ -97,7 +97,7 @@ struct PlanSample {
   AxisSample y;
 };
 
-/// Problem 1 of SYSTEM.md section 6:
+/// Problem 1 (docs/design.md, "Online planning"):
 ///   T_opt = argmin_{T in TT(x0, xf)} |T - T_t|,  u_opt = argmin_{u in Omega(x0, xf, T_opt)} int
 ///   u^2,
 /// with TT = TT_x ∩ TT_y found in closed form per axis and u_opt per axis by Newton.

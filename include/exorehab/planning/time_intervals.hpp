@@ -12,8 +12,9 @@ struct TimeInterval {
 };
 
 /// A union of disjoint closed intervals sorted by increasing time, with fixed capacity so it
-/// lives on the real-time path without allocation. SYSTEM.md: TT per axis is a union of at
-/// most two intervals; the capacity leaves room for the intersection of two such sets.
+/// lives on the real-time path without allocation. TT per axis is a union of at most two
+/// intervals (docs/design.md, "Online planning"); the capacity leaves room for the intersection
+/// of two such sets.
 struct TimeIntervals {
   static constexpr int kCapacity = 8;
   std::array<TimeInterval, kCapacity> interval{};

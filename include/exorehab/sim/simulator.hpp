@@ -1,5 +1,6 @@
 // The simulated plant: the full-body MuJoCo patient-exoskeleton with real contacts and sensors
-// (SYSTEM.md section 2). The controller sees only SensorReadings; truth() is for logs and tests.
+// (docs/design.md, "The plant"). The controller sees only SensorReadings; truth() is for logs and
+// tests.
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Experiment E2 (SYSTEM.md section 7): the stability map. The patient is replaced by a
+// Experiment E2 (docs/design.md, "Purpose"): the stability map. The patient is replaced by a
 // pre-recorded pace, a square wave in every step (ratio `magnitude` to the nominal speed over
 // the first `duration` of each single support), on a grid of magnitudes x durations, for each
 // strategy; every cell is a 10-step straight walk, classified as stable, stable only with the
