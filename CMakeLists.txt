@@ -39,20 +39,22 @@ target_compile_features(exorehab_core PUBLIC cxx_std_20)
 exorehab_set_warnings(exorehab_core)
 
 # ---------------------------------------------------------------------------
-# Everything outside the real-time core: model (MuJoCo), gait, sim, io.
+# Everything outside the real-time core: common (the atomic file writer and the YAML table engine,
+# which include no other module), model (MuJoCo), gait, sim, io, campaign.
 if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(yaml-cpp REQUIRED)
   find_package(mujoco REQUIRED)
   file(GLOB EXOREHAB_FULL_SOURCES CONFIGURE_DEPENDS
-    src/model/*.cpp src/gait/*.cpp src/sim/*.cpp src/io/*.cpp src/campaign/*.cpp)
+    src/common/*.cpp src/model/*.cpp src/gait/*.cpp src/sim/*.cpp src/io/*.cpp src/campaign/*.cpp)
   list(APPEND EXOREHAB_FULL_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/cmake/empty.cpp)
   add_library(exorehab_full ${EXOREHAB_FULL_SOURCES})
   add_library(exorehab::full ALIAS exorehab_full)
   target_link_libraries(exorehab_full PUBLIC exorehab_core nlohmann_json::nlohmann_json
     yaml-cpp mujoco::mujoco)
-  # src/ for the private headers shared inside the full library (io/yaml_tree.hpp).
+  # src/ for the private headers shared inside the full library (io/yaml_tree.hpp, the former
+  # name of exorehab/common/yaml_tree.hpp).
   target_include_directories(exorehab_full PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_compile_definitions(exorehab_full PUBLIC
     EXOREHAB_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")

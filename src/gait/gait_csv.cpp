@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <ostream>
 
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 
 namespace exorehab::gait {
 
@@ -39,7 +39,7 @@ void writeGaitCsv(const NominalGait& gait, std::ostream& out) {
 }
 
 void writeGaitCsvFile(const NominalGait& gait, const std::string& path) {
-  io::writeFileAtomically(path, [&gait](std::ostream& out) { writeGaitCsv(gait, out); });
+  common::writeFileAtomically(path, [&gait](std::ostream& out) { writeGaitCsv(gait, out); });
 }
 
 }  // namespace exorehab::gait

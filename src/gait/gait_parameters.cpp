@@ -1,13 +1,12 @@
 // Parameters of the nominal gait: table, validation, YAML.
 #include "exorehab/gait/gait_parameters.hpp"
 
-#include <yaml-cpp/yaml.h>
-
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::gait {
 namespace {
@@ -47,38 +46,24 @@ void checkInside(std::string_view key, double value, double lower, double upper,
   }
 }
 
-void parseNode(GaitParameters& parameters, const YAML::Node& node, const std::string& prefix) {
-  if (!node.IsMap()) {
-    reject(prefix.empty() ? "(document)" : prefix, "expected a mapping of keys to values");
+constexpr std::string_view kConfiguration = "gait configuration";
+
+/// One leaf of the YAML document: the first swing side, or a number for the table.
+void parseLeaf(GaitParameters& parameters, const std::string& key, const YAML::Node& value) {
+  if (!value.IsScalar()) reject(key, "expected a single value");
+  if (key == kFirstSwingKey) {
+    const std::string side = common::trimmed(value.Scalar());
+    if (side == "left") {
+      parameters.footsteps.first_swing = SupportSide::left;
+    } else if (side == "right") {
+      parameters.footsteps.first_swing = SupportSide::right;
+    } else {
+      reject(key, "expected 'left' or 'right', got '" + side + "'");
+    }
+    return;
   }
-  for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
-    const std::string key = prefix.empty() ? name : prefix + "." + name;
-    const YAML::Node& value = item.second;
-    if (value.IsMap()) {
-      parseNode(parameters, value, key);
-      continue;
-    }
-    if (!value.IsScalar()) reject(key, "expected a single value");
-    if (key == kFirstSwingKey) {
-      const std::string side = value.as<std::string>();
-      if (side == "left") {
-        parameters.footsteps.first_swing = SupportSide::left;
-      } else if (side == "right") {
-        parameters.footsteps.first_swing = SupportSide::right;
-      } else {
-        reject(key, "expected 'left' or 'right', got '" + side + "'");
-      }
-      continue;
-    }
-    double number_value = 0.0;
-    try {
-      number_value = value.as<double>();
-    } catch (const YAML::Exception&) {
-      reject(key, "expected a number, got '" + value.as<std::string>() + "'");
-    }
-    setGaitParameter(parameters, key, number_value);
-  }
+  const std::string what = "gait parameter '" + key + "'";
+  setGaitParameter(parameters, key, common::parseFiniteNumber(value.Scalar(), what));
 }
 
 }  // namespace
@@ -159,24 +144,24 @@ void validate(const GaitParameters& parameters) {
 
 GaitParameters parseGaitParameters(std::string_view yaml_text) {
   GaitParameters parameters;
-  YAML::Node root;
-  try {
-    root = YAML::Load(std::string(yaml_text));
-  } catch (const YAML::Exception& e) {
-    throw std::invalid_argument(std::string("gait configuration: invalid YAML: ") + e.what());
-  }
-  if (!root.IsNull()) parseNode(parameters, root, "");
+  const YAML::Node root = common::parseYaml(yaml_text, kConfiguration);
+  common::forEachLeaf(root, kConfiguration, "gait parameter",
+                      [&parameters](const std::string& key, const YAML::Node& value) {
+                        parseLeaf(parameters, key, value);
+                      });
   validate(parameters);
   return parameters;
 }
 
 GaitParameters loadGaitParameters(const std::string& path) {
-  std::ifstream file(path);
-  if (!file) throw std::runtime_error("gait configuration: cannot read '" + path + "'");
-  std::stringstream text;
-  text << file.rdbuf();
+  std::string text;
   try {
-    return parseGaitParameters(text.str());
+    text = common::readTextFile(path, kConfiguration);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error(e.what());  // an unreadable file is an I/O error, not a bad value
+  }
+  try {
+    return parseGaitParameters(text);
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(path + ": " + e.what());
   }

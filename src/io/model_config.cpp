@@ -1,11 +1,11 @@
 #include "exorehab/io/model_config.hpp"
 
-#include "yaml_tree.hpp"
-
 #include <yaml-cpp/yaml.h>
 
 #include <stdexcept>
 #include <string>
+
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::io {
 
@@ -18,12 +18,12 @@ std::string defaultModelConfigPath() {
 }
 
 double parseParameterValue(std::string_view key, std::string_view text) {
-  return detail::parseFiniteNumber(text, "model parameter '" + std::string(key) + "'");
+  return common::parseFiniteNumber(text, "model parameter '" + std::string(key) + "'");
 }
 
 void applyModelYaml(std::string_view yaml_text, model::ModelParameters& parameters) {
-  const YAML::Node root = detail::parseYaml(yaml_text, "model configuration");
-  detail::forEachLeaf(
+  const YAML::Node root = common::parseYaml(yaml_text, "model configuration");
+  common::forEachLeaf(
       root, "model configuration", "model parameter",
       [&](const std::string& key, const YAML::Node& node) {
         if (!node.IsScalar()) {
@@ -36,7 +36,7 @@ void applyModelYaml(std::string_view yaml_text, model::ModelParameters& paramete
 }
 
 void applyModelYamlFile(const std::string& path, model::ModelParameters& parameters) {
-  const std::string text = detail::readTextFile(path, "model configuration");
+  const std::string text = common::readTextFile(path, "model configuration");
   try {
     applyModelYaml(text, parameters);
   } catch (const std::invalid_argument& e) {
@@ -57,7 +57,7 @@ void applyParameterOverride(std::string_view assignment, model::ModelParameters&
     throw std::invalid_argument("model parameter override '" + std::string(assignment) +
                                 "' must read key=value");
   }
-  const std::string key = detail::trimmed(assignment.substr(0, equal));
+  const std::string key = common::trimmed(assignment.substr(0, equal));
   (void)model::getParameter(parameters, key);  // unknown key: throws, naming it
   model::setParameter(parameters, key, parseParameterValue(key, assignment.substr(equal + 1)));
 }

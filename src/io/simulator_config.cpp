@@ -9,7 +9,7 @@
 #include <utility>
 #include <vector>
 
-#include "yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::io {
 namespace {
@@ -84,19 +84,19 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
 
 double number(std::string_view key, const YAML::Node& node) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + " must be a number");
-  return detail::parseFiniteNumber(node.Scalar(), quoted(key));
+  return common::parseFiniteNumber(node.Scalar(), quoted(key));
 }
 
 void checkRange(std::string_view key, double value, double lower, double upper, bool exclusive,
                 std::string_view unit) {
-  detail::checkInRange(quoted(key), value, lower, upper, exclusive, unit);
+  common::checkInRange(quoted(key), value, lower, upper, exclusive, unit);
 }
 
 /// The enumerator of `allowed` whose name (sim::toString) is the word at `node`. Throws
 /// std::invalid_argument naming the key and the allowed words.
 template <typename Enum, std::size_t N>
 Enum word(std::string_view key, const YAML::Node& node, const std::array<Enum, N>& allowed) {
-  const std::string text = node.IsScalar() ? detail::trimmed(node.Scalar()) : "";
+  const std::string text = node.IsScalar() ? common::trimmed(node.Scalar()) : "";
   std::string expected;
   for (std::size_t i = 0; i < N; ++i) {
     if (text == sim::toString(allowed[i])) return allowed[i];
@@ -208,10 +208,10 @@ std::string defaultSimulatorConfigPath() {
 }
 
 sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
-  const YAML::Node root = detail::parseYaml(yaml_text, "simulator configuration");
+  const YAML::Node root = common::parseYaml(yaml_text, "simulator configuration");
   sim::SimulatorConfig config;
   std::vector<NumberEntry> table = numberTable(config);
-  detail::forEachLeaf(
+  common::forEachLeaf(
       root, "simulator configuration", "simulator parameter",
       [&](const std::string& key, const YAML::Node& node) {
         if (key == "pushes") {
@@ -232,7 +232,7 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
           return;
         }
         if (key == "practitioner.enabled") {
-          const std::string flag = node.IsScalar() ? detail::trimmed(node.Scalar()) : "";
+          const std::string flag = node.IsScalar() ? common::trimmed(node.Scalar()) : "";
           if (flag != "true" && flag != "false") {
             throw std::invalid_argument(quoted(key) + ": expected true or false");
           }
@@ -256,7 +256,7 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
 }
 
 sim::SimulatorConfig loadSimulatorConfig(const std::string& path) {
-  const std::string text = detail::readTextFile(path, "simulator configuration");
+  const std::string text = common::readTextFile(path, "simulator configuration");
   try {
     return parseSimulatorConfig(text);
   } catch (const std::invalid_argument& e) {
@@ -284,17 +284,17 @@ std::string simulatorConfigToYaml(const sim::SimulatorConfig& config) {
       }
       section = prefix;
     }
-    leaves.emplace_back(key, detail::formatNumber(*e.value));
+    leaves.emplace_back(key, common::formatNumber(*e.value));
   }
   std::string out = nestedYaml(leaves);
   out += "pushes:";
   if (copy.pushes.empty()) out += " []";
   out += "\n";
   for (const sim::Push& p : copy.pushes) {
-    out += "  - {start_time: " + detail::formatNumber(p.start_time) +
-           ", duration: " + detail::formatNumber(p.duration) + ", force: [" +
-           detail::formatNumber(p.force.x()) + ", " + detail::formatNumber(p.force.y()) + ", " +
-           detail::formatNumber(p.force.z()) + "]}\n";
+    out += "  - {start_time: " + common::formatNumber(p.start_time) +
+           ", duration: " + common::formatNumber(p.duration) + ", force: [" +
+           common::formatNumber(p.force.x()) + ", " + common::formatNumber(p.force.y()) + ", " +
+           common::formatNumber(p.force.z()) + "]}\n";
   }
   return out;
 }

@@ -7,7 +7,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
@@ -329,7 +329,7 @@ std::string generateMjcf(const ModelParameters& parameters) {
 
 void writeMjcfFile(const ModelParameters& parameters, const std::string& path) {
   const std::string text = generateMjcf(parameters);
-  io::writeFileAtomically(path, [&text](std::ostream& out) { out << text; });
+  common::writeFileAtomically(path, [&text](std::ostream& out) { out << text; });
 }
 
 void MjModelDeleter::operator()(mjModel* model) const noexcept {

@@ -1,18 +1,11 @@
-// Files written so that an interrupted run never leaves one that looks complete.
+// The atomic file writer under its former name, io::writeFileAtomically; it lives in the base
+// module common/ (exorehab/common/atomic_file.hpp), which new code includes directly.
 #pragma once
 
-#include <functional>
-#include <iosfwd>
-#include <string>
+#include "exorehab/common/atomic_file.hpp"
 
 namespace exorehab::io {
 
-/// Writes `path` atomically: `write` fills a temporary file next to it (same directory), which
-/// is renamed to `path` only once written and flushed without error. On any failure (cannot
-/// open, `write` throws, stream error, rename fails) the temporary is removed, an existing file
-/// at `path` is left untouched, and std::runtime_error (or what `write` threw) propagates.
-/// Configuration-time I/O.
-void writeFileAtomically(const std::string& path,
-                         const std::function<void(std::ostream& out)>& write);
+using common::writeFileAtomically;
 
 }  // namespace exorehab::io

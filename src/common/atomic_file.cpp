@@ -1,4 +1,4 @@
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 
 #include <unistd.h>
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace exorehab::io {
+namespace exorehab::common {
 
 void writeFileAtomically(const std::string& path,
                          const std::function<void(std::ostream& out)>& write) {
@@ -44,4 +44,4 @@ void writeFileAtomically(const std::string& path,
   }
 }
 
-}  // namespace exorehab::io
+}  // namespace exorehab::common

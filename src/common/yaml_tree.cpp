@@ -1,4 +1,4 @@
-#include "yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 #include <array>
 #include <charconv>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 
-namespace exorehab::io::detail {
+namespace exorehab::common {
 namespace {
 
 void walk(const YAML::Node& node, const std::string& prefix, std::string_view subject,
@@ -92,4 +92,4 @@ void forEachLeaf(const YAML::Node& root, std::string_view configuration, std::st
   }
 }
 
-}  // namespace exorehab::io::detail
+}  // namespace exorehab::common

@@ -1,0 +1,19 @@
+// Files written so that an interrupted run never leaves one that looks complete. Part of the
+// base module common/, which every module may use: it includes no other module.
+#pragma once
+
+#include <functional>
+#include <iosfwd>
+#include <string>
+
+namespace exorehab::common {
+
+/// Writes `path` atomically: `write` fills a temporary file next to it (same directory), which
+/// is renamed to `path` only once written and flushed without error. On any failure (cannot
+/// open, `write` throws, stream error, rename fails) the temporary is removed, an existing file
+/// at `path` is left untouched, and std::runtime_error (or what `write` threw) propagates.
+/// Configuration-time I/O.
+void writeFileAtomically(const std::string& path,
+                         const std::function<void(std::ostream& out)>& write);
+
+}  // namespace exorehab::common
