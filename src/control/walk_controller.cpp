@@ -20,10 +20,14 @@ const char* toString(PhaseKind phase) noexcept {
 
 namespace {
 
+/// Levels of the stack of tasks, highest priority first.
 constexpr int kLevelContacts = 0;
 constexpr int kLevelCom = 1;
 constexpr int kLevelPelvis = 2;
 constexpr int kLevelPosture = 3;
+/// Rows of the levels: L0 contacts (a support foot 6 + the swing leg 6, or two feet), L1 CoM
+/// (3), L2 pelvis roll and pitch (2), L3 posture (12 joints).
+constexpr int kContactRows = 12, kComRows = 3, kPelvisRows = 2, kPostureRows = 12;
 
 /// Rotation error log(R_ref R^T) as a world-frame vector [rad] (axis-angle).
 Eigen::Vector3d rotationError(const Eigen::Matrix3d& reference, const Eigen::Matrix3d& current) {
@@ -50,14 +54,13 @@ Eigen::Vector2d clampToPolygon(const Eigen::Vector2d& p, const planning::Support
 
 }  // namespace
 
-WalkController::WalkController(const WalkControllerConfig& config, RobotModel& model,
-                               const WalkReference& reference, const Eigen::VectorXd& initial_q)
-    : config_(config),
-      model_(model),
-      reference_(reference),
-      estimator_model_(makeEstimatorModel(model, initial_q)),
-      stack_(model.velocitySize(), {12, 3, 2, 12}),
-      planner_(planning::PlannerModel{reference.omega, config.planner_horizon}) {
+namespace {
+
+/// Checks the configuration and the reference, and that both robot models describe the same
+/// robot (sizes and frames). Throws std::invalid_argument. Configuration time.
+void validateController(const WalkControllerConfig& config, const WalkReference& reference,
+                        const RobotModel& estimation_robot, const RobotModel& target_robot,
+                        const EstimatorModel& estimator) {
   if (reference.phases.empty() || reference.joints.cols() < 2) {
     throw std::invalid_argument("walk controller: the reference has no phases or samples");
   }
@@ -73,273 +76,329 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& m
   if (!(config.imu_orientation_filter_time >= 0.0)) {
     throw std::invalid_argument("walk controller: imu_orientation_filter_time must be >= 0");
   }
-  estimator_model_.com_velocity_filter_time = config.com_velocity_filter_time;
-  estimator_model_.imu_orientation_filter_time = config.imu_orientation_filter_time;
-  model_.update(initial_q, Eigen::VectorXd::Zero(model.velocitySize()));
-  estimator_data_ = makeEstimatorData(
-      model_, Side::left, model_.framePlacement(estimator_model_.sole_frame[0]).position);
+  if (target_robot.configurationSize() != estimation_robot.configurationSize() ||
+      target_robot.velocitySize() != estimation_robot.velocitySize() ||
+      target_robot.frameId("left_sole") != estimator.sole_frame[0] ||
+      target_robot.frameId("right_sole") != estimator.sole_frame[1] ||
+      target_robot.frameId("pelvis") != estimator.pelvis_frame) {
+    throw std::invalid_argument(
+        "walk controller: the estimation and target robot models must describe the same robot");
+  }
+}
+
+/// The constant part of the controller; updates `estimation_robot` at q (frame ids, sensor
+/// height). Throws std::invalid_argument (see validateController). Configuration time.
+WalkControllerModel makeControllerModel(const WalkControllerConfig& config,
+                                        RobotModel& estimation_robot,
+                                        const RobotModel& target_robot,
+                                        const WalkReference& reference,
+                                        const Eigen::VectorXd& initial_q) {
+  WalkControllerModel model{config, reference, makeEstimatorModel(estimation_robot, initial_q),
+                            estimation_robot.velocitySize()};
+  validateController(config, reference, estimation_robot, target_robot, model.estimator);
+  model.estimator.com_velocity_filter_time = config.com_velocity_filter_time;
+  model.estimator.imu_orientation_filter_time = config.imu_orientation_filter_time;
+  return model;
+}
+
+/// The data of the controller at rest in `initial_q`, every buffer sized; updates
+/// `target_robot` at (initial_q, 0). `estimation_robot` was updated at initial_q by
+/// makeControllerModel(). Configuration time.
+WalkControllerData makeControllerData(const WalkControllerModel& model,
+                                      const RobotModel& estimation_robot, RobotModel& target_robot,
+                                      const Eigen::VectorXd& initial_q) {
+  const int nv = model.velocity_size;
+  const std::array<int, 2>& soles = model.estimator.sole_frame;
+  WalkControllerData data(
+      nv, planning::PlannerModel{model.reference.omega, model.config.planner_horizon});
+  data.estimator = makeEstimatorData(estimation_robot, Side::left,
+                                     estimation_robot.framePlacement(soles[0]).position);
   // Until the first tick, the estimate is the initial configuration at rest.
-  estimator_data_.state.q = initial_q;
+  data.estimator.state.q = initial_q;
   for (int side = 0; side < 2; ++side) {
-    estimator_data_.state.sole[side] = model_.framePlacement(estimator_model_.sole_frame[side]);
+    data.estimator.state.sole[side] = estimation_robot.framePlacement(soles[side]);
   }
-  q_target_ = initial_q;
-  v_target_ = Eigen::VectorXd::Zero(model.velocitySize());
-  acceleration_ = Eigen::VectorXd::Zero(model.velocitySize());
-  jacobian_ = Eigen::MatrixXd::Zero(6, model.velocitySize());
-  com_jacobian_ = Eigen::MatrixXd::Zero(3, model.velocitySize());
-  generalized_ = Eigen::VectorXd::Zero(model.velocitySize());
-  contact_jacobian_.setZero(12, model.velocitySize());
-  ss_durations_.reserve(reference.steps.size());
-  end_errors_.reserve(reference.steps.size());
-  const Eigen::Vector3d com = model_.centerOfMass();
-  com_ref_ = com.head<2>();
-  cop_ref_ = com.head<2>();
-  dcm_ref_ = com.head<2>();
+  target_robot.update(initial_q, Eigen::VectorXd::Zero(nv));
+  data.q_target = initial_q;
+  data.ss_durations.reserve(model.reference.steps.size());
+  data.end_errors.reserve(model.reference.steps.size());
+  const Eigen::Vector3d com = target_robot.centerOfMass();
+  data.com_ref = com.head<2>();
+  data.cop_ref = com.head<2>();
+  data.dcm_ref = com.head<2>();
   for (int side = 0; side < 2; ++side) {
-    foot_reference_[side] = model_.framePlacement(estimator_model_.sole_frame[side]);
+    data.foot_reference[side] = target_robot.framePlacement(soles[side]);
   }
+  return data;
+}
+
+}  // namespace
+
+WalkControllerData::WalkControllerData(int velocity_size,
+                                       const planning::PlannerModel& planner_model)
+    : stack(velocity_size, {kContactRows, kComRows, kPelvisRows, kPostureRows}),
+      planner(planner_model),
+      v_target(Eigen::VectorXd::Zero(velocity_size)),
+      acceleration(Eigen::VectorXd::Zero(velocity_size)),
+      jacobian(Eigen::MatrixXd::Zero(6, velocity_size)),
+      com_jacobian(Eigen::MatrixXd::Zero(3, velocity_size)),
+      generalized(Eigen::VectorXd::Zero(velocity_size)),
+      contact_jacobian(Eigen::Matrix<double, 12, Eigen::Dynamic>::Zero(12, velocity_size)) {}
+
+WalkController::WalkController(const WalkControllerConfig& config, RobotModel& estimation_robot,
+                               RobotModel& target_robot, const WalkReference& reference,
+                               const Eigen::VectorXd& initial_q)
+    : model_(makeControllerModel(config, estimation_robot, target_robot, reference, initial_q)),
+      data_(makeControllerData(model_, estimation_robot, target_robot, initial_q)),
+      estimation_robot_(estimation_robot),
+      target_robot_(target_robot) {
   startPhase(0, 0.0);
 }
 
 double WalkController::nominalTime(double now) const noexcept {
-  if (finished_) return reference_.duration();
-  const ReferencePhase& phase = reference_.phases[phase_index_];
+  if (data_.finished) return model_.reference.duration();
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   if (phase.kind == PhaseKind::single_support) {
-    return reference_.steps[phase.step].take_off + tau_;
+    return model_.reference.steps[phase.step].take_off + data_.tau;
   }
-  const double elapsed = now - phase_start_;
-  const double scale = phase_duration_ > 0.0 ? (phase.end - phase.start) / phase_duration_ : 1.0;
+  const double elapsed = now - data_.phase_start;
+  const double scale =
+      data_.phase_duration > 0.0 ? (phase.end - phase.start) / data_.phase_duration : 1.0;
   return std::min(phase.start + elapsed * scale, phase.end);
 }
 
 void WalkController::startPhase(int index, double now) noexcept {
-  phase_index_ = index;
-  phase_start_ = now;
-  const ReferencePhase& phase = reference_.phases[index];
-  phase_duration_ = phase.end - phase.start;
+  data_.phase_index = index;
+  data_.phase_start = now;
+  const ReferencePhase& phase = model_.reference.phases[index];
+  data_.phase_duration = phase.end - phase.start;
   // Re-anchor the odometry and the target model on the support foot at take-off (a foot that
   // just landed may still bounce or slide; in double support the previous anchor stays).
   const Side anchor = phase.kind == PhaseKind::single_support || index == 0
                           ? phase.support
-                          : estimator_data_.anchor_side;
-  if (anchor != estimator_data_.anchor_side) reanchor(estimator_data_, anchor);
+                          : data_.estimator.anchor_side;
+  if (anchor != data_.estimator.anchor_side) reanchor(data_.estimator, anchor);
   // Only placements are needed here (fillTasks() runs the full update every tick).
-  model_.updateKinematics(q_target_);
-  const int anchor_frame = estimator_model_.sole_frame[static_cast<int>(anchor)];
+  target_robot_.updateKinematics(data_.q_target);
+  const int anchor_frame = model_.estimator.sole_frame[static_cast<int>(anchor)];
   const Eigen::Vector3d shift =
-      estimator_data_.anchor - model_.framePlacement(anchor_frame).position;
-  q_target_.head<3>() += shift;
-  model_.updateKinematics(q_target_);
+      data_.estimator.anchor - target_robot_.framePlacement(anchor_frame).position;
+  data_.q_target.head<3>() += shift;
+  target_robot_.updateKinematics(data_.q_target);
   for (int side = 0; side < 2; ++side) {
     // Feet on the ground are held where they are (flat, at the estimated position).
-    FramePlacement placement = model_.framePlacement(estimator_model_.sole_frame[side]);
-    if (estimator_data_.state.valid) {
-      placement.position = estimator_data_.state.sole[side].position;
-      placement.position.z() = estimator_data_.anchor.z();
+    FramePlacement placement = target_robot_.framePlacement(model_.estimator.sole_frame[side]);
+    if (data_.estimator.state.valid) {
+      placement.position = data_.estimator.state.sole[side].position;
+      placement.position.z() = data_.estimator.anchor.z();
     }
     const double yaw = std::atan2(placement.rotation(1, 0), placement.rotation(0, 0));
     placement.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-    foot_reference_[side] = placement;
+    data_.foot_reference[side] = placement;
   }
   if (phase.kind == PhaseKind::single_support) {
-    const ReferenceStep& step = reference_.steps[phase.step];
-    sigma_ = 0.0;
-    sigma_ref_ = 0.0;
-    path_done_at_ = -1.0;
-    sigma_rate_ = 0.0;
-    tau_ = 0.0;
-    tau_rate_ = 1.0;  // the nominal clock's rate, as in the double support before
-    tau_acceleration_ = 0.0;
-    patient_clock_ = 0.0;
-    sole_origin_ = estimator_data_.anchor;
-    plan_age_ = 0.0;
-    planner_.reset();
-    phase_duration_ = step.touch_down - step.take_off;
-    step.swing_path.evaluate(sigma_ref_, swing_point_);  // the new path's start, until the tick
+    const ReferenceStep& step = model_.reference.steps[phase.step];
+    data_.sigma = 0.0;
+    data_.sigma_ref = 0.0;
+    data_.path_done_at = -1.0;
+    data_.sigma_rate = 0.0;
+    data_.tau = 0.0;
+    data_.tau_rate = 1.0;  // the nominal clock's rate, as in the double support before
+    data_.tau_acceleration = 0.0;
+    data_.patient_clock = 0.0;
+    data_.sole_origin = data_.estimator.anchor;
+    data_.plan_age = 0.0;
+    data_.planner.reset();
+    data_.phase_duration = step.touch_down - step.take_off;
+    step.swing_path.evaluate(data_.sigma_ref,
+                             data_.swing_point);  // the new path's start, until the tick
   } else {
-    ds_has_plan_ = false;
-    ds_solved_ = false;
+    data_.ds_has_plan = false;
+    data_.ds_solved = false;
     doubleSupportFrame(phase.support);
     referenceDoubleSupport(now);
   }
 }
 
 void WalkController::updatePhase(double now) noexcept {
-  if (finished_) return;
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const double elapsed = now - phase_start_;
+  if (data_.finished) return;
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const double elapsed = now - data_.phase_start;
   bool done = false;
   if (phase.kind == PhaseKind::single_support) {
-    const ReferenceStep& step = reference_.steps[phase.step];
+    const ReferenceStep& step = model_.reference.steps[phase.step];
     const double length = step.swing_path.length();
     const int swing = static_cast<int>(opposite(step.support));
-    const bool path_done = sigma_ref_ >= length * (1.0 - 1e-9);
-    const bool touched = estimator_data_.state.normal_force[swing] > config_.touch_down_force;
+    const bool path_done = data_.sigma_ref >= length * (1.0 - 1e-9);
+    const bool touched = data_.estimator.state.normal_force[swing] > model_.config.touch_down_force;
     const double nominal = step.touch_down - step.take_off;
-    if (path_done && path_done_at_ < 0.0) path_done_at_ = now;
-    done = (path_done && touched) || (path_done && now - path_done_at_ > config_.touch_down_wait) ||
-           elapsed > config_.max_step_extension * nominal;
+    if (path_done && data_.path_done_at < 0.0) data_.path_done_at = now;
+    done = (path_done && touched) ||
+           (path_done && now - data_.path_done_at > model_.config.touch_down_wait) ||
+           elapsed > model_.config.max_step_extension * nominal;
     if (done) {
-      ss_durations_.push_back(elapsed);
-      const Eigen::Vector2d goal(step.goal.x.position + sole_origin_.x(),
-                                 step.goal.y.position + sole_origin_.y());
-      end_errors_.push_back((estimator_data_.state.com.head<2>() - goal).norm());
-      previous_step_mean_rate_ratio_ = elapsed > 0.0 ? nominal / elapsed : 1.0;
-      ++steps_completed_;
+      data_.ss_durations.push_back(elapsed);
+      const Eigen::Vector2d goal(step.goal.x.position + data_.sole_origin.x(),
+                                 step.goal.y.position + data_.sole_origin.y());
+      data_.end_errors.push_back((data_.estimator.state.com.head<2>() - goal).norm());
+      data_.previous_step_mean_rate_ratio = elapsed > 0.0 ? nominal / elapsed : 1.0;
+      ++data_.steps_completed;
     }
   } else {
-    done = elapsed >= phase_duration_;
+    done = elapsed >= data_.phase_duration;
   }
   if (!done) return;
-  if (phase_index_ + 1 >= static_cast<int>(reference_.phases.size())) {
-    finished_ = true;
+  if (data_.phase_index + 1 >= static_cast<int>(model_.reference.phases.size())) {
+    data_.finished = true;
     return;
   }
-  startPhase(phase_index_ + 1, now);
+  startPhase(data_.phase_index + 1, now);
 }
 
 void WalkController::referenceSingleSupport(double now, double v_t, double patient_time) noexcept {
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const ReferenceStep& step = reference_.steps[phase.step];
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferenceStep& step = model_.reference.steps[phase.step];
   const double length = step.swing_path.length();
-  const double dt = config_.period;
-  const double omega = reference_.omega;
-  const double remaining = std::max(length - sigma_ref_, 0.0);
-  log_.target_time = v_t > 0.0 ? remaining / v_t : 0.0;
-  if (config_.strategy == Strategy::time_rescaling) {
-    sigma_rate_ = v_t;
+  const double dt = model_.config.period;
+  const double omega = model_.reference.omega;
+  const double remaining = std::max(length - data_.sigma_ref, 0.0);
+  data_.log.target_time = v_t > 0.0 ? remaining / v_t : 0.0;
+  if (model_.config.strategy == Strategy::time_rescaling) {
+    data_.sigma_rate = v_t;
     // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3). With a
     // pre-recorded pace tau is the patient's own clock (sigma* = s(tau) exactly, no division
     // by s' where the nominal swing is at rest).
-    const double tau_next = std::isfinite(patient_time) ? patient_time
-                            : sigma_ref_ >= length
-                                ? tau_ + dt
-                                : step.swing_path.timeAt(std::min(sigma_ref_ + v_t * dt, length));
-    const double rate = (tau_next - tau_) / dt;
-    const double blend = dt / (config_.tr_filter_time + dt);
-    tau_acceleration_ += blend * ((rate - tau_rate_) / dt - tau_acceleration_);
-    const double tau_acceleration = tau_acceleration_;
-    tau_rate_ = rate;
+    const double tau_next =
+        std::isfinite(patient_time) ? patient_time
+        : data_.sigma_ref >= length
+            ? data_.tau + dt
+            : step.swing_path.timeAt(std::min(data_.sigma_ref + v_t * dt, length));
+    const double rate = (tau_next - data_.tau) / dt;
+    const double blend = dt / (model_.config.tr_filter_time + dt);
+    data_.tau_acceleration += blend * ((rate - data_.tau_rate) / dt - data_.tau_acceleration);
+    const double tau_acceleration = data_.tau_acceleration;
+    data_.tau_rate = rate;
     double weight = 0.0;
-    const int k = reference_.sampleIndex(step.take_off + tau_, weight);
-    const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
+    const int k = model_.reference.sampleIndex(step.take_off + data_.tau, weight);
+    const int k1 = std::min(k + 1, static_cast<int>(model_.reference.com.cols()) - 1);
     const Eigen::Vector2d c =
-        (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
-    const Eigen::Vector2d cd =
-        (1 - weight) * reference_.com_velocity.col(k) + weight * reference_.com_velocity.col(k1);
+        (1 - weight) * model_.reference.com.col(k) + weight * model_.reference.com.col(k1);
+    const Eigen::Vector2d cd = (1 - weight) * model_.reference.com_velocity.col(k) +
+                               weight * model_.reference.com_velocity.col(k1);
     const Eigen::Vector2d u =
-        (1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1);
+        (1 - weight) * model_.reference.cop.col(k) + weight * model_.reference.cop.col(k1);
     const Eigen::Vector2d cdd = omega * omega * (c - u);
     // c*(t) = C(tau(t)): c*' = C' tau', c*'' = C'' tau'^2 + C' tau''.
-    com_ref_ = c - step.support_sole.head<2>() + sole_origin_.head<2>();
-    com_ref_velocity_ = cd * tau_rate_;
+    data_.com_ref = c - step.support_sole.head<2>() + data_.sole_origin.head<2>();
+    data_.com_ref_velocity = cd * data_.tau_rate;
     const Eigen::Vector2d acceleration =
-        cdd * tau_rate_ * tau_rate_ + cd * std::clamp(tau_acceleration, -1e3, 1e3);
-    cop_ref_ = com_ref_ - acceleration / (omega * omega);
-    dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
-    log_.planned_time = log_.target_time;
-    log_.planner_status = planning::PlanStatus::granted;
-    log_.band_min = 0.0;
-    log_.band_max = 0.0;
-    log_.solve_us = 0.0;
-    tau_ = tau_next;
+        cdd * data_.tau_rate * data_.tau_rate + cd * std::clamp(tau_acceleration, -1e3, 1e3);
+    data_.cop_ref = data_.com_ref - acceleration / (omega * omega);
+    data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
+    data_.log.planned_time = data_.log.target_time;
+    data_.log.planner_status = planning::PlanStatus::granted;
+    data_.log.band_min = 0.0;
+    data_.log.band_max = 0.0;
+    data_.log.solve_us = 0.0;
+    data_.tau = tau_next;
   } else {
     planning::PlanRequest request;
-    const EstimatedState& s = estimator_data_.state;
-    if (config_.planning_start == PlanningStart::previous_plan && planner_.data().has_plan) {
-      const planning::PlanSample next = planner_.sample(plan_age_ + dt);
+    const EstimatedState& s = data_.estimator.state;
+    if (model_.config.planning_start == PlanningStart::previous_plan &&
+        data_.planner.data().has_plan) {
+      const planning::PlanSample next = data_.planner.sample(data_.plan_age + dt);
       request.start.x = {next.x.com, next.x.velocity};
       request.start.y = {next.y.com, next.y.velocity};
     } else {
-      request.start.x = {s.com.x() - sole_origin_.x(), s.com_velocity.x()};
-      request.start.y = {s.com.y() - sole_origin_.y(), s.com_velocity.y()};
+      request.start.x = {s.com.x() - data_.sole_origin.x(), s.com_velocity.x()};
+      request.start.y = {s.com.y() - data_.sole_origin.y(), s.com_velocity.y()};
     }
     request.goal = step.goal;
     const planning::SupportPolygon& u = step.polygon;
-    const double m = config_.polygon_margin;
+    const double m = model_.config.polygon_margin;
     request.polygon = {u.x_min + m, u.x_max - m, u.y_min + m, u.y_max - m};
-    request.target_time = std::max(log_.target_time, planning::kMinimumDuration);
+    request.target_time = std::max(data_.log.target_time, planning::kMinimumDuration);
     request.remaining_path = remaining;
     const auto start = std::chrono::steady_clock::now();
-    const planning::PlanResult& result = planner_.solve(request);
+    const planning::PlanResult& result = data_.planner.solve(request);
     const auto end = std::chrono::steady_clock::now();
-    log_.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
-    log_.planner_status = result.status;
-    log_.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
-    log_.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
+    data_.log.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
+    data_.log.planner_status = result.status;
+    data_.log.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
+    data_.log.band_max =
+        result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
     if (result.status == planning::PlanStatus::granted ||
         result.status == planning::PlanStatus::overridden) {
-      plan_age_ = 0.0;
-      log_.planned_time = result.time;
-      sigma_rate_ = result.time > 0.0 ? remaining / result.time : 0.0;
+      data_.plan_age = 0.0;
+      data_.log.planned_time = result.time;
+      data_.sigma_rate = result.time > 0.0 ? remaining / result.time : 0.0;
     } else {
-      plan_age_ += dt;  // keep following the previous plan
-      log_.planned_time = std::max(log_.planned_time - dt, 0.0);
+      data_.plan_age += dt;  // keep following the previous plan
+      data_.log.planned_time = std::max(data_.log.planned_time - dt, 0.0);
     }
-    if (!planner_.data().has_plan) {
+    if (!data_.planner.data().has_plan) {
       // No feasible plan yet in this step: grant the patient's pace and hold the CoM
       // reference on the measured state, so that the admittance does not fight the start.
-      sigma_rate_ = v_t;
-      com_ref_ = s.com.head<2>();
-      com_ref_velocity_ = s.com_velocity.head<2>();
-      dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
-      cop_ref_ = clampToPolygon(dcm_ref_, placed(step.polygon, sole_origin_, m));
+      data_.sigma_rate = v_t;
+      data_.com_ref = s.com.head<2>();
+      data_.com_ref_velocity = s.com_velocity.head<2>();
+      data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
+      data_.cop_ref = clampToPolygon(data_.dcm_ref, placed(step.polygon, data_.sole_origin, m));
     } else {
-      const planning::PlanSample sample = planner_.sample(plan_age_);
-      com_ref_ = Eigen::Vector2d(sample.x.com, sample.y.com) + sole_origin_.head<2>();
-      com_ref_velocity_ = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-      cop_ref_ = Eigen::Vector2d(sample.x.cop, sample.y.cop) + sole_origin_.head<2>();
-      dcm_ref_ = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + sole_origin_.head<2>();
+      const planning::PlanSample sample = data_.planner.sample(data_.plan_age);
+      data_.com_ref = Eigen::Vector2d(sample.x.com, sample.y.com) + data_.sole_origin.head<2>();
+      data_.com_ref_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+      data_.cop_ref = Eigen::Vector2d(sample.x.cop, sample.y.cop) + data_.sole_origin.head<2>();
+      data_.dcm_ref = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + data_.sole_origin.head<2>();
     }
   }
-  if (config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time)) {
-    sigma_ref_ = step.swing_path.arcLength(std::min(tau_, step.swing_path.duration()));
+  if (model_.config.strategy == Strategy::time_rescaling && std::isfinite(patient_time)) {
+    data_.sigma_ref = step.swing_path.arcLength(std::min(data_.tau, step.swing_path.duration()));
   } else {
-    sigma_ref_ = std::min(sigma_ref_ + sigma_rate_ * dt, length);
+    data_.sigma_ref = std::min(data_.sigma_ref + data_.sigma_rate * dt, length);
   }
-  if (config_.strategy == Strategy::online_planning) {
-    tau_ = step.swing_path.timeAt(sigma_ref_);
+  if (model_.config.strategy == Strategy::online_planning) {
+    data_.tau = step.swing_path.timeAt(data_.sigma_ref);
   }
   (void)now;
 }
 
 Eigen::Vector2d WalkController::landingError(int step) const noexcept {
-  const ReferenceStep& nominal = reference_.steps[static_cast<std::size_t>(step)];
-  return (foot_reference_[static_cast<int>(nominal.support)].position - nominal.support_sole)
+  const ReferenceStep& nominal = model_.reference.steps[static_cast<std::size_t>(step)];
+  return (data_.foot_reference[static_cast<int>(nominal.support)].position - nominal.support_sole)
       .head<2>();
 }
 
 Eigen::Vector2d WalkController::finalFeetShift() const noexcept {
   const Eigen::Vector2d nominal_mid =
-      0.5 * (reference_.final_soles[0] + reference_.final_soles[1]).head<2>();
+      0.5 * (model_.reference.final_soles[0] + model_.reference.final_soles[1]).head<2>();
   const Eigen::Vector2d actual_mid =
-      0.5 * (foot_reference_[0].position + foot_reference_[1].position).head<2>();
+      0.5 * (data_.foot_reference[0].position + data_.foot_reference[1].position).head<2>();
   return actual_mid - nominal_mid;
 }
 
 void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
-  const planning::SupportPolygon& sole = reference_.sole_polygon;
+  const planning::SupportPolygon& sole = model_.reference.sole_polygon;
   const Eigen::Vector2d centre_offset(0.5 * (sole.x_min + sole.x_max),
                                       0.5 * (sole.y_min + sole.y_max));
-  const double half_length = 0.5 * (sole.x_max - sole.x_min) - config_.polygon_margin;
-  const double half_width = 0.5 * (sole.y_max - sole.y_min) - config_.polygon_margin;
+  const double half_length = 0.5 * (sole.x_max - sole.x_min) - model_.config.polygon_margin;
+  const double half_width = 0.5 * (sole.y_max - sole.y_min) - model_.config.polygon_margin;
   const int to = static_cast<int>(taking_weight);
   const int from = static_cast<int>(opposite(taking_weight));
-  const Eigen::Vector2d a = foot_reference_[from].position.head<2>() + centre_offset;
-  const Eigen::Vector2d b = foot_reference_[to].position.head<2>() + centre_offset;
+  const Eigen::Vector2d a = data_.foot_reference[from].position.head<2>() + centre_offset;
+  const Eigen::Vector2d b = data_.foot_reference[to].position.head<2>() + centre_offset;
   Eigen::Vector2d axis = b - a;
   const double distance = axis.norm();
   axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
-  corridor_rotation_.col(0) = axis;
-  corridor_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
-  corridor_origin_ = 0.5 * (a + b);
+  data_.corridor_rotation.col(0) = axis;
+  data_.corridor_rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
+  data_.corridor_origin = 0.5 * (a + b);
   // Half-width r of the corridor between the sole centres, and how far e it reaches past each
   // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
   const double r = 0.6 * half_width;
   const auto inside = [&](double e) {
     for (const double side : {-1.0, 1.0}) {
-      const Eigen::Vector2d corner = e * axis + side * r * corridor_rotation_.col(1);
+      const Eigen::Vector2d corner = e * axis + side * r * data_.corridor_rotation.col(1);
       if (std::abs(corner.x()) > half_length || std::abs(corner.y()) > half_width) return false;
     }
     return true;
@@ -349,46 +408,47 @@ void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
     const double mid = 0.5 * (e_in + e_out);
     (inside(mid) ? e_in : e_out) = mid;
   }
-  corridor_polygon_ = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
+  data_.corridor_polygon = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
   Eigen::Vector2d corners[8];
   for (int side = 0; side < 2; ++side) {
     const planning::SupportPolygon u =
-        placed(sole, foot_reference_[side].position, config_.polygon_margin);
+        placed(sole, data_.foot_reference[side].position, model_.config.polygon_margin);
     corners[4 * side + 0] = {u.x_min, u.y_min};
     corners[4 * side + 1] = {u.x_max, u.y_min};
     corners[4 * side + 2] = {u.x_max, u.y_max};
     corners[4 * side + 3] = {u.x_min, u.y_max};
   }
-  ds_hull_ = convexHull(corners, 8);
+  data_.ds_hull = convexHull(corners, 8);
 }
 
 void WalkController::referenceDoubleSupport(double now) noexcept {
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const double omega = reference_.omega;
-  if (config_.strategy == Strategy::online_planning &&
-      config_.double_support == DoubleSupportReference::planned && !ds_solved_ && !finished_) {
-    ds_solved_ = true;  // once per phase: an infeasible start replays the nominal transfer
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const double omega = model_.reference.omega;
+  if (model_.config.strategy == Strategy::online_planning &&
+      model_.config.double_support == DoubleSupportReference::planned && !data_.ds_solved &&
+      !data_.finished) {
+    data_.ds_solved = true;  // once per phase: an infeasible start replays the nominal transfer
     // Once, at the phase start: from the current state to the nominal state at the phase end,
     // in a duration scaled by the previous step's mean pace.
-    const EstimatedState& s = estimator_data_.state;
+    const EstimatedState& s = data_.estimator.state;
     // Goal: the next single support's nominal start state, relative to where its support foot
     // actually is; after the last step, the nominal final state relative to the actual feet.
     Eigen::Vector2d goal_c, goal_v;
-    if (phase.step < static_cast<int>(reference_.steps.size())) {
-      const ReferenceStep& next = reference_.steps[phase.step];
+    if (phase.step < static_cast<int>(model_.reference.steps.size())) {
+      const ReferenceStep& next = model_.reference.steps[phase.step];
       const Eigen::Vector2d sole =
-          foot_reference_[static_cast<int>(next.support)].position.head<2>();
+          data_.foot_reference[static_cast<int>(next.support)].position.head<2>();
       goal_c = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
       goal_v = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
     } else {
       double weight = 0.0;
-      const int k = reference_.sampleIndex(phase.end, weight);
-      goal_c = reference_.com.col(k) + finalFeetShift();
-      goal_v = reference_.com_velocity.col(k);
+      const int k = model_.reference.sampleIndex(phase.end, weight);
+      goal_c = model_.reference.com.col(k) + finalFeetShift();
+      goal_v = model_.reference.com_velocity.col(k);
     }
     const double target_time =
-        (phase.end - phase.start) / std::clamp(previous_step_mean_rate_ratio_, 0.25, 4.0);
-    const planning::PlannerModel model{omega, config_.planner_horizon};
+        (phase.end - phase.start) / std::clamp(data_.previous_step_mean_rate_ratio, 0.25, 4.0);
+    const planning::PlannerModel model{omega, model_.config.planner_horizon};
     const auto solveIn = [&](const Eigen::Matrix2d& rotation, const Eigen::Vector2d& origin,
                              const planning::SupportPolygon& polygon) {
       const Eigen::Matrix2d to_frame = rotation.transpose();
@@ -403,12 +463,12 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
       request.goal.y = {cf.y(), vf.y()};
       request.polygon = polygon;
       request.target_time = target_time;
-      const planning::PlanStatus result = planning::solve(model, request, ds_plan_);
+      const planning::PlanStatus result = planning::solve(model, request, data_.ds_plan);
       const bool planned =
           result == planning::PlanStatus::granted || result == planning::PlanStatus::overridden;
       if (planned) {
-        ds_rotation_ = rotation;
-        ds_origin_ = origin;
+        data_.ds_rotation = rotation;
+        data_.ds_origin = origin;
       }
       return result;
     };
@@ -429,7 +489,7 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
       const double half = 0.5 * way.norm();
       for (const double room : {0.05, 0.03, 0.015}) {
         const double width =
-            widestRectangleHalfWidth(ds_hull_, origin, axis, half + room, half + room);
+            widestRectangleHalfWidth(data_.ds_hull, origin, axis, half + room, half + room);
         if (width < 0.01) continue;
         status = solveIn(rotation, origin, {-half - room, half + room, -width, width});
         if (status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden) {
@@ -438,219 +498,226 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
       }
     }
     if (status != planning::PlanStatus::granted && status != planning::PlanStatus::overridden) {
-      status = solveIn(corridor_rotation_, corridor_origin_, corridor_polygon_);
+      status = solveIn(data_.corridor_rotation, data_.corridor_origin, data_.corridor_polygon);
     }
-    ds_has_plan_ =
+    data_.ds_has_plan =
         status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
-    if (ds_has_plan_) phase_duration_ = ds_plan_.result.time;
-    log_.planner_status = status;
-    log_.target_time = target_time;
-    log_.planned_time = ds_has_plan_ ? ds_plan_.result.time : 0.0;
+    if (data_.ds_has_plan) data_.phase_duration = data_.ds_plan.result.time;
+    data_.log.planner_status = status;
+    data_.log.target_time = target_time;
+    data_.log.planned_time = data_.ds_has_plan ? data_.ds_plan.result.time : 0.0;
   }
-  const double elapsed = now - phase_start_;
-  if (ds_has_plan_) {
-    const planning::PlanSample sample = planning::samplePlan(ds_plan_, elapsed);
-    com_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.com, sample.y.com) + ds_origin_;
-    com_ref_velocity_ = ds_rotation_ * Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-    cop_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.cop, sample.y.cop) + ds_origin_;
-    dcm_ref_ = ds_rotation_ * Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + ds_origin_;
+  const double elapsed = now - data_.phase_start;
+  if (data_.ds_has_plan) {
+    const planning::PlanSample sample = planning::samplePlan(data_.ds_plan, elapsed);
+    data_.com_ref =
+        data_.ds_rotation * Eigen::Vector2d(sample.x.com, sample.y.com) + data_.ds_origin;
+    data_.com_ref_velocity =
+        data_.ds_rotation * Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+    data_.cop_ref =
+        data_.ds_rotation * Eigen::Vector2d(sample.x.cop, sample.y.cop) + data_.ds_origin;
+    data_.dcm_ref =
+        data_.ds_rotation * Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + data_.ds_origin;
     return;
   }
   // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
   double weight = 0.0;
-  const double t = finished_ ? reference_.duration() : nominalTime(now);
-  const int k = reference_.sampleIndex(t, weight);
-  const int k1 = std::min(k + 1, static_cast<int>(reference_.com.cols()) - 1);
+  const double t = data_.finished ? model_.reference.duration() : nominalTime(now);
+  const int k = model_.reference.sampleIndex(t, weight);
+  const int k1 = std::min(k + 1, static_cast<int>(model_.reference.com.cols()) - 1);
   const double scale =
-      finished_ ? 0.0 : (phase.end - phase.start) / std::max(phase_duration_, 1e-6);
-  com_ref_ = (1 - weight) * reference_.com.col(k) + weight * reference_.com.col(k1);
-  com_ref_velocity_ = scale * ((1 - weight) * reference_.com_velocity.col(k) +
-                               weight * reference_.com_velocity.col(k1));
-  cop_ref_ =
-      finished_
-          ? com_ref_
-          : Eigen::Vector2d((1 - weight) * reference_.cop.col(k) + weight * reference_.cop.col(k1));
-  if (phase.step >= static_cast<int>(reference_.steps.size()) || finished_) {
+      data_.finished ? 0.0 : (phase.end - phase.start) / std::max(data_.phase_duration, 1e-6);
+  data_.com_ref =
+      (1 - weight) * model_.reference.com.col(k) + weight * model_.reference.com.col(k1);
+  data_.com_ref_velocity = scale * ((1 - weight) * model_.reference.com_velocity.col(k) +
+                                    weight * model_.reference.com_velocity.col(k1));
+  data_.cop_ref = data_.finished ? data_.com_ref
+                                 : Eigen::Vector2d((1 - weight) * model_.reference.cop.col(k) +
+                                                   weight * model_.reference.cop.col(k1));
+  if (phase.step >= static_cast<int>(model_.reference.steps.size()) || data_.finished) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
     const Eigen::Vector2d shift = finalFeetShift();
-    com_ref_ += shift;
-    cop_ref_ += shift;
+    data_.com_ref += shift;
+    data_.cop_ref += shift;
   } else if (phase.step > 0) {
     // Between two steps: the single supports are planned relative to the actual support
     // soles, so the transfer is too. The landing error of the sole giving the weight is blended
     // into that of the sole taking it, linearly over the phase: with s(t) = (1 - w) d_from +
     // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
-    const double w = std::clamp(elapsed / std::max(phase_duration_, 1e-6), 0.0, 1.0);
+    const double w = std::clamp(elapsed / std::max(data_.phase_duration, 1e-6), 0.0, 1.0);
     const Eigen::Vector2d from = landingError(phase.step - 1);
     const Eigen::Vector2d to = landingError(phase.step);
-    com_ref_ += (1.0 - w) * from + w * to;
-    cop_ref_ += (1.0 - w) * from + w * to;
-    if (w < 1.0) com_ref_velocity_ += (to - from) / std::max(phase_duration_, 1e-6);
+    data_.com_ref += (1.0 - w) * from + w * to;
+    data_.cop_ref += (1.0 - w) * from + w * to;
+    if (w < 1.0) data_.com_ref_velocity += (to - from) / std::max(data_.phase_duration, 1e-6);
   }
-  dcm_ref_ = com_ref_ + com_ref_velocity_ / omega;
+  data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
 }
 
 void WalkController::fillTasks(double now) noexcept {
-  const TaskGains& g = config_.tasks;
-  const int nv = model_.velocitySize();
-  const double omega = reference_.omega;
-  model_.update(q_target_, v_target_);
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
+  const TaskGains& g = model_.config.tasks;
+  const int nv = target_robot_.velocitySize();
+  const double omega = model_.reference.omega;
+  target_robot_.update(data_.q_target, data_.v_target);
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
   const Side support = phase.support;
 
   // L0: feet on the ground held in place; in single support, the swing leg on P(sigma*).
-  TaskLevel& contacts = stack_.level(kLevelContacts);
+  TaskLevel& contacts = data_.stack.level(kLevelContacts);
   contacts.matrix.setZero();
   contacts.target.setZero();
   int row = 0;
-  contact_count_ = 0;
+  data_.contact_count = 0;
   for (int side = 0; side < 2; ++side) {
     if (single && side != static_cast<int>(support)) continue;
-    const int frame = estimator_model_.sole_frame[side];
-    model_.frameJacobian(frame, jacobian_);
-    contact_jacobian_.middleRows<6>(6 * contact_count_++) = jacobian_;
-    const FramePlacement current = model_.framePlacement(frame);
+    const int frame = model_.estimator.sole_frame[side];
+    target_robot_.frameJacobian(frame, data_.jacobian);
+    data_.contact_jacobian.middleRows<6>(6 * data_.contact_count++) = data_.jacobian;
+    const FramePlacement current = target_robot_.framePlacement(frame);
     Eigen::Matrix<double, 6, 1> error;
-    error.head<3>() = foot_reference_[side].position - current.position;
-    error.tail<3>() = rotationError(foot_reference_[side].rotation, current.rotation);
+    error.head<3>() = data_.foot_reference[side].position - current.position;
+    error.tail<3>() = rotationError(data_.foot_reference[side].rotation, current.rotation);
     Eigen::Matrix<double, 6, 1> velocity;
-    velocity.noalias() = jacobian_ * v_target_;
-    contacts.matrix.block(row, 0, 6, nv) = jacobian_;
+    velocity.noalias() = data_.jacobian * data_.v_target;
+    contacts.matrix.block(row, 0, 6, nv) = data_.jacobian;
     contacts.target.segment<6>(row) = g.foot_stiffness * error - g.foot_damping * velocity;
     row += 6;
   }
   if (single) {
-    const guide::PathPoint& point = swing_point_;
+    const guide::PathPoint& point = data_.swing_point;
     const int offset = 6 + 6 * static_cast<int>(opposite(support));
     for (int i = 0; i < 6; ++i) {
       contacts.matrix(row + i, offset + i) = 1.0;
-      const double q = q_target_[offset + 1 + i];
-      const double v = v_target_[offset + i];
+      const double q = data_.q_target[offset + 1 + i];
+      const double v = data_.v_target[offset + i];
       contacts.target[row + i] = g.swing_stiffness * (point.position[i] - q) +
-                                 g.swing_damping * (point.tangent[i] * sigma_rate_ - v);
+                                 g.swing_damping * (point.tangent[i] * data_.sigma_rate - v);
     }
   }
 
   // L1: CoM acceleration realising the LIP with the commanded CoP, c'' = omega^2 (c - u_d),
   // around the reference, plus the constant height.
-  TaskLevel& com = stack_.level(kLevelCom);
-  model_.centerOfMassJacobian(com_jacobian_);
-  const Eigen::Vector3d c = model_.centerOfMass();
+  TaskLevel& com = data_.stack.level(kLevelCom);
+  target_robot_.centerOfMassJacobian(data_.com_jacobian);
+  const Eigen::Vector3d c = target_robot_.centerOfMass();
   Eigen::Vector3d cd;
-  cd.noalias() = com_jacobian_ * v_target_;
-  com.matrix = com_jacobian_;
-  log_.com_target = c;
-  const Eigen::Vector2d lip = omega * omega * (com_ref_ - log_.cop_cmd);
-  com.target.head<2>() = lip + g.com_stiffness * (com_ref_ - c.head<2>()) +
-                         g.com_damping * (com_ref_velocity_ - cd.head<2>());
-  com.target[2] = g.com_stiffness * (reference_.com_height - c.z()) - g.com_damping * cd.z();
+  cd.noalias() = data_.com_jacobian * data_.v_target;
+  com.matrix = data_.com_jacobian;
+  data_.log.com_target = c;
+  const Eigen::Vector2d lip = omega * omega * (data_.com_ref - data_.log.cop_cmd);
+  com.target.head<2>() = lip + g.com_stiffness * (data_.com_ref - c.head<2>()) +
+                         g.com_damping * (data_.com_ref_velocity - cd.head<2>());
+  com.target[2] = g.com_stiffness * (model_.reference.com_height - c.z()) - g.com_damping * cd.z();
 
   // L2: pelvis roll and pitch level (world x, y angular accelerations).
-  TaskLevel& pelvis = stack_.level(kLevelPelvis);
-  model_.frameJacobian(estimator_model_.pelvis_frame, jacobian_);
-  const FramePlacement pelvis_placement = model_.framePlacement(estimator_model_.pelvis_frame);
+  TaskLevel& pelvis = data_.stack.level(kLevelPelvis);
+  target_robot_.frameJacobian(model_.estimator.pelvis_frame, data_.jacobian);
+  const FramePlacement pelvis_placement =
+      target_robot_.framePlacement(model_.estimator.pelvis_frame);
   const Eigen::Vector3d up = pelvis_placement.rotation.col(2);
   const Eigen::Vector3d tilt = up.cross(Eigen::Vector3d::UnitZ());  // rotate up onto z
   Eigen::Vector3d angular;
-  angular.noalias() = jacobian_.bottomRows<3>() * v_target_;
-  pelvis.matrix = jacobian_.block(3, 0, 2, nv);
+  angular.noalias() = data_.jacobian.bottomRows<3>() * data_.v_target;
+  pelvis.matrix = data_.jacobian.block(3, 0, 2, nv);
   pelvis.target = g.pelvis_stiffness * tilt.head<2>() - g.pelvis_damping * angular.head<2>();
 
   // L3: posture toward the nominal gait at the current nominal time.
-  TaskLevel& posture = stack_.level(kLevelPosture);
+  TaskLevel& posture = data_.stack.level(kLevelPosture);
   posture.matrix.setZero();
   double weight = 0.0;
-  const int k = reference_.sampleIndex(nominalTime(now), weight);
-  const int k1 = std::min(k + 1, static_cast<int>(reference_.joints.cols()) - 1);
-  posture_ = (1 - weight) * reference_.joints.col(k) + weight * reference_.joints.col(k1);
+  const int k = model_.reference.sampleIndex(nominalTime(now), weight);
+  const int k1 = std::min(k + 1, static_cast<int>(model_.reference.joints.cols()) - 1);
+  data_.posture =
+      (1 - weight) * model_.reference.joints.col(k) + weight * model_.reference.joints.col(k1);
   for (int i = 0; i < 12; ++i) {
     posture.matrix(i, 6 + i) = 1.0;
-    posture.target[i] = g.posture_stiffness * (posture_[i] - q_target_[7 + i]) -
-                        g.posture_damping * v_target_[6 + i];
+    posture.target[i] = g.posture_stiffness * (data_.posture[i] - data_.q_target[7 + i]) -
+                        g.posture_damping * data_.v_target[6 + i];
   }
 }
 
 void WalkController::computeFeedforward() noexcept {
   // tau = (M a + h)_joints - J_c,joints^T f, the contact wrenches f balancing the base rows:
   // J_c,base^T f = (M a + h)_base (one foot: exact; two: weighted least norm by load share).
-  model_.inverseDynamics(acceleration_, generalized_);
-  const Eigen::Matrix<double, 6, 1> base = generalized_.head<6>();
+  target_robot_.inverseDynamics(data_.acceleration, data_.generalized);
+  const Eigen::Matrix<double, 6, 1> base = data_.generalized.head<6>();
   Eigen::Matrix<double, 12, 1> wrench = Eigen::Matrix<double, 12, 1>::Zero();
-  if (contact_count_ == 1) {
-    const Eigen::Matrix<double, 6, 6> a = contact_jacobian_.topLeftCorner<6, 6>().transpose();
+  if (data_.contact_count == 1) {
+    const Eigen::Matrix<double, 6, 6> a = data_.contact_jacobian.topLeftCorner<6, 6>().transpose();
     wrench.head<6>() = a.partialPivLu().solve(base);
   } else {
     // Share of the weight on the left foot from where the commanded CoP lies between the sole
     // centres (not the sole frames, which sit under the ankles: with the feet a step apart, the
     // frames would put a CoP at the rear sole's centre about a quarter of the way across).
-    const planning::SupportPolygon& sole = reference_.sole_polygon;
+    const planning::SupportPolygon& sole = model_.reference.sole_polygon;
     const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
                                  0.0);
     const Eigen::Vector2d left =
-        (foot_reference_[0].position + foot_reference_[0].rotation * centre).head<2>();
+        (data_.foot_reference[0].position + data_.foot_reference[0].rotation * centre).head<2>();
     const Eigen::Vector2d right =
-        (foot_reference_[1].position + foot_reference_[1].rotation * centre).head<2>();
+        (data_.foot_reference[1].position + data_.foot_reference[1].rotation * centre).head<2>();
     const Eigen::Vector2d across = left - right;
-    const double share = std::clamp(across.squaredNorm() > 0.0
-                                        ? (log_.cop_cmd - right).dot(across) / across.squaredNorm()
-                                        : 0.5,
-                                    0.05, 0.95);
+    const double share = std::clamp(
+        across.squaredNorm() > 0.0 ? (data_.log.cop_cmd - right).dot(across) / across.squaredNorm()
+                                   : 0.5,
+        0.05, 0.95);
     Eigen::Matrix<double, 6, 12> a;
-    a.leftCols<6>() = contact_jacobian_.block<6, 6>(0, 0).transpose();
-    a.rightCols<6>() = contact_jacobian_.block<6, 6>(6, 0).transpose();
+    a.leftCols<6>() = data_.contact_jacobian.block<6, 6>(0, 0).transpose();
+    a.rightCols<6>() = data_.contact_jacobian.block<6, 6>(6, 0).transpose();
     Eigen::Matrix<double, 12, 1> weight;
     weight.head<6>().setConstant(share);
     weight.tail<6>().setConstant(1.0 - share);
     const Eigen::Matrix<double, 6, 6> gram = a * weight.asDiagonal() * a.transpose();
     wrench = weight.asDiagonal() * a.transpose() * gram.ldlt().solve(base);
   }
-  const int joints = static_cast<int>(generalized_.size()) - 6;
-  feedforward_ = generalized_.tail(joints);
-  feedforward_.noalias() -=
-      contact_jacobian_.topRows(6 * contact_count_).rightCols(joints).transpose() *
-      wrench.head(6 * contact_count_);
-  if (!feedforward_.allFinite()) feedforward_.setZero();
+  const int joints = static_cast<int>(data_.generalized.size()) - 6;
+  data_.feedforward = data_.generalized.tail(joints);
+  data_.feedforward.noalias() -=
+      data_.contact_jacobian.topRows(6 * data_.contact_count).rightCols(joints).transpose() *
+      wrench.head(6 * data_.contact_count);
+  if (!data_.feedforward.allFinite()) data_.feedforward.setZero();
 }
 
 void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
-  const Vector12 position_error = q_target_.tail<12>() - sensors.joint_position;
-  const Vector12 velocity_error = v_target_.tail<12>() - sensors.joint_velocity;
-  log_.joint_error = position_error.cwiseAbs().maxCoeff();
-  torque_ = config_.support_stiffness.cwiseProduct(position_error) +
-            config_.support_damping.cwiseProduct(velocity_error);
-  if (config_.feedforward) torque_ += feedforward_;
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
+  const Vector12 position_error = data_.q_target.tail<12>() - sensors.joint_position;
+  const Vector12 velocity_error = data_.v_target.tail<12>() - sensors.joint_velocity;
+  data_.log.joint_error = position_error.cwiseAbs().maxCoeff();
+  data_.torque = model_.config.support_stiffness.cwiseProduct(position_error) +
+                 model_.config.support_damping.cwiseProduct(velocity_error);
+  if (model_.config.feedforward) data_.torque += data_.feedforward;
   if (single) {
-    const guide::PathPoint& point = swing_point_;
+    const guide::PathPoint& point = data_.swing_point;
     const int offset = 6 * static_cast<int>(opposite(phase.support));
-    torque_.segment<6>(offset) = guide::virtualGuideTorque(
-        config_.guide, point.position, point.tangent, sigma_rate_,
+    data_.torque.segment<6>(offset) = guide::virtualGuideTorque(
+        model_.config.guide, point.position, point.tangent, data_.sigma_rate,
         sensors.joint_position.segment<6>(offset), sensors.joint_velocity.segment<6>(offset));
-    if (config_.feedforward) torque_.segment<6>(offset) += feedforward_.segment<6>(offset);
+    if (model_.config.feedforward)
+      data_.torque.segment<6>(offset) += data_.feedforward.segment<6>(offset);
   }
 }
 
 const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_ratio) noexcept {
   const double now = sensors.time;
-  const double dt = config_.period;
-  log_.time = now;
-  if (!control::estimate(estimator_model_, model_, sensors, estimator_data_)) {
-    log_.status = TickStatus::held_invalid_sensors;
-    return torque_;  // last safe torques
+  const double dt = model_.config.period;
+  data_.log.time = now;
+  if (!control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
+    data_.log.status = TickStatus::held_invalid_sensors;
+    return data_.torque;  // last safe torques
   }
-  const EstimatedState& s = estimator_data_.state;
+  const EstimatedState& s = data_.estimator.state;
   updatePhase(now);
-  const ReferencePhase& phase = reference_.phases[phase_index_];
-  const bool single = !finished_ && phase.kind == PhaseKind::single_support;
-  const double omega = reference_.omega;
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
+  const double omega = model_.reference.omega;
 
   double v_t = 0.0;
   double patient_time = std::numeric_limits<double>::quiet_NaN();
   if (single) {
-    const ReferenceStep& step = reference_.steps[phase.step];
+    const ReferenceStep& step = model_.reference.steps[phase.step];
     const double nominal_speed = step.swing_path.length() / (step.touch_down - step.take_off);
     if (std::isfinite(pace_ratio)) {
       // The pre-recorded pace: the patient moves at `ratio` times the nominal path speed,
@@ -661,80 +728,84 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
       const double ratio = std::max(pace_ratio, 0.0);
       // Not clamped at the step's end: while the touch-down is awaited, TR keeps replaying the
       // nominal gait (which goes on into double support) instead of freezing its reference.
-      patient_clock_ += ratio * dt;
-      patient_time = patient_clock_;
-      const double tau = config_.strategy == Strategy::time_rescaling
-                             ? std::min(patient_clock_, step.swing_path.duration())
-                             : swing_point_.time;  // s^-1(sigma*)
+      data_.patient_clock += ratio * dt;
+      patient_time = data_.patient_clock;
+      const double tau = model_.config.strategy == Strategy::time_rescaling
+                             ? std::min(data_.patient_clock, step.swing_path.duration())
+                             : data_.swing_point.time;  // s^-1(sigma*)
       v_t = ratio * step.swing_path.speed(tau);
     } else {
-      // swing_point_ is P(sigma*), T(sigma*) at the current sigma* (evaluated at the end of the
-      // previous tick, or at the phase start).
-      const guide::PathPoint& point = swing_point_;
+      // data_.swing_point is P(sigma*), T(sigma*) at the current sigma* (evaluated at the end of
+      // the previous tick, or at the phase start).
+      const guide::PathPoint& point = data_.swing_point;
       const int offset = 6 * static_cast<int>(opposite(step.support));
-      v_t = guide::targetVelocity(config_.guide, point.position, point.tangent,
+      v_t = guide::targetVelocity(model_.config.guide, point.position, point.tangent,
                                   sensors.joint_position.segment<6>(offset),
                                   sensors.joint_velocity.segment<6>(offset));
     }
     const double raw = v_t;
-    v_t = std::clamp(v_t, config_.pace_min * nominal_speed, config_.pace_max * nominal_speed);
-    sigma_ = std::isfinite(patient_time)
-                 ? step.swing_path.arcLength(std::min(patient_time, step.swing_path.duration()))
-                 : std::min(sigma_ + v_t * dt, step.swing_path.length());
+    v_t = std::clamp(v_t, model_.config.pace_min * nominal_speed,
+                     model_.config.pace_max * nominal_speed);
+    data_.sigma =
+        std::isfinite(patient_time)
+            ? step.swing_path.arcLength(std::min(patient_time, step.swing_path.duration()))
+            : std::min(data_.sigma + v_t * dt, step.swing_path.length());
     // TR replays the patient's clock itself; OP needs a strictly positive, saturated v_t.
     referenceSingleSupport(
         now,
-        config_.strategy == Strategy::time_rescaling && std::isfinite(patient_time) ? raw : v_t,
+        model_.config.strategy == Strategy::time_rescaling && std::isfinite(patient_time) ? raw
+                                                                                          : v_t,
         patient_time);
     // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
-    step.swing_path.evaluate(sigma_ref_, swing_point_);
-    log_.polygon = placed(step.polygon, sole_origin_, 0.0);
+    step.swing_path.evaluate(data_.sigma_ref, data_.swing_point);
+    data_.log.polygon = placed(step.polygon, data_.sole_origin, 0.0);
   } else {
     referenceDoubleSupport(now);
-    log_.solve_us = 0.0;
-    log_.polygon = boundingBox(placed(reference_.sole_polygon, foot_reference_[0].position, 0.0),
-                               placed(reference_.sole_polygon, foot_reference_[1].position, 0.0));
+    data_.log.solve_us = 0.0;
+    data_.log.polygon =
+        boundingBox(placed(model_.reference.sole_polygon, data_.foot_reference[0].position, 0.0),
+                    placed(model_.reference.sole_polygon, data_.foot_reference[1].position, 0.0));
   }
 
   // Eq. (4): DCM admittance per axis, then the commanded CoP kept inside the support.
   const Eigen::Vector2d dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
-  Eigen::Vector2d cop_cmd(commandedCop(config_.admittance_x, omega, cop_ref_.x(), dcm_ref_.x(),
-                                       dcm.x(), dt, admittance_x_),
-                          commandedCop(config_.admittance_y, omega, cop_ref_.y(), dcm_ref_.y(),
-                                       dcm.y(), dt, admittance_y_));
+  Eigen::Vector2d cop_cmd(commandedCop(model_.config.admittance_x, omega, data_.cop_ref.x(),
+                                       data_.dcm_ref.x(), dcm.x(), dt, data_.admittance_x),
+                          commandedCop(model_.config.admittance_y, omega, data_.cop_ref.y(),
+                                       data_.dcm_ref.y(), dcm.y(), dt, data_.admittance_y));
   if (single) {
-    cop_cmd = clampToPolygon(cop_cmd, log_.polygon);
+    cop_cmd = clampToPolygon(cop_cmd, data_.log.polygon);
   } else {
-    cop_cmd = projectOntoHull(ds_hull_, cop_cmd);
+    cop_cmd = projectOntoHull(data_.ds_hull, cop_cmd);
   }
-  log_.cop_cmd = cop_cmd;
+  data_.log.cop_cmd = cop_cmd;
 
   // Stack of tasks -> joint accelerations, integrated into position and velocity targets.
   fillTasks(now);
-  if (stack_.solve() == StackStatus::solved) {
-    acceleration_ = stack_.solution();
-    if (config_.feedforward) computeFeedforward();
-    v_target_ += acceleration_ * dt;
-    model_.integrate(q_target_, v_target_, dt, q_target_);
+  if (data_.stack.solve() == StackStatus::solved) {
+    data_.acceleration = data_.stack.solution();
+    if (model_.config.feedforward) computeFeedforward();
+    data_.v_target += data_.acceleration * dt;
+    target_robot_.integrate(data_.q_target, data_.v_target, dt, data_.q_target);
   }
   computeTorques(sensors);
 
-  log_.phase = finished_ ? PhaseKind::double_support : phase.kind;
-  log_.support = phase.support;
-  log_.step = single ? phase.step : -1;
-  log_.sigma = sigma_;
-  log_.sigma_ref = sigma_ref_;
-  log_.target_velocity = v_t;
-  log_.granted_velocity = single ? sigma_rate_ : 0.0;
-  log_.com = s.com.head<2>();
-  log_.com_velocity = s.com_velocity.head<2>();
-  log_.dcm = dcm;
-  log_.dcm_ref = dcm_ref_;
-  log_.com_ref = com_ref_;
-  log_.cop = s.cop;
-  log_.cop_ref = cop_ref_;
-  log_.status = finished_ ? TickStatus::finished : TickStatus::ok;
-  return torque_;
+  data_.log.phase = data_.finished ? PhaseKind::double_support : phase.kind;
+  data_.log.support = phase.support;
+  data_.log.step = single ? phase.step : -1;
+  data_.log.sigma = data_.sigma;
+  data_.log.sigma_ref = data_.sigma_ref;
+  data_.log.target_velocity = v_t;
+  data_.log.granted_velocity = single ? data_.sigma_rate : 0.0;
+  data_.log.com = s.com.head<2>();
+  data_.log.com_velocity = s.com_velocity.head<2>();
+  data_.log.dcm = dcm;
+  data_.log.dcm_ref = data_.dcm_ref;
+  data_.log.com_ref = data_.com_ref;
+  data_.log.cop = s.cop;
+  data_.log.cop_ref = data_.cop_ref;
+  data_.log.status = data_.finished ? TickStatus::finished : TickStatus::ok;
+  return data_.torque;
 }
 
 }  // namespace exorehab::control

@@ -268,7 +268,9 @@ WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
     throw std::invalid_argument("walk: the prepared patient does not match the walk's set-up");
   }
   // Configuration: every object built (and every error thrown) before the first tick.
+  // The controller's model of the robot, evaluated at the estimate and at its targets.
   model::MujocoRobotModel belief(copyModel(*prepared.belief));
+  model::MujocoRobotModel belief_targets(copyModel(*prepared.belief));
   const control::WalkReference& reference = prepared.reference;
   // Both start at rest in the gait's first configuration (its CoM over the ankles), the plant's
   // pelvis height adjusted to its own legs.
@@ -277,7 +279,7 @@ WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
   simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
   control::WalkControllerConfig config = setup.controller;
   config.period = setup.simulator.control_period;
-  control::WalkController controller(config, belief, reference, start);
+  control::WalkController controller(config, belief, belief_targets, reference, start);
 
   WalkResult result;
   result.steps_planned = static_cast<int>(reference.steps.size());

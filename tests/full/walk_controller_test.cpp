@@ -19,6 +19,7 @@ using namespace exorehab;
 struct Loop {
   model::ModelParameters parameters;
   model::MujocoRobotModel belief{parameters};
+  model::MujocoRobotModel belief_targets{parameters};
   gait::NominalGait nominal =
       gait::NominalGait::build(gait::GaitParameters{}, belief,
                                model::standingConfiguration(parameters), gait::jointLimits(belief));
@@ -28,7 +29,7 @@ struct Loop {
   control::WalkController controller;
 
   explicit Loop(control::Strategy strategy)
-      : controller(config(strategy), belief, reference, start) {
+      : controller(config(strategy), belief, belief_targets, reference, start) {
     simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
   }
   static control::WalkControllerConfig config(control::Strategy strategy) {

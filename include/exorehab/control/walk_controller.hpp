@@ -104,12 +104,84 @@ struct TickLog {
   TickStatus status = TickStatus::ok;
 };
 
-/// The controller. Construction sizes everything (may allocate and throw); tick() allocates
-/// nothing and never throws.
+/// What stays constant during a walk: the configuration, the nominal reference and the robot's
+/// description as the controller uses it (frame ids, sizes). Built once, at configuration time.
+struct WalkControllerModel {
+  WalkControllerConfig config;
+  const WalkReference& reference;  ///< the nominal gait; outlives the controller
+  EstimatorModel estimator;        ///< frame ids of the soles and pelvis, sensor height, filters
+  int velocity_size = 0;           ///< nv of both robot models (18)
+};
+
+/// What each tick writes: the controller's state and its working memory, sized once by the
+/// constructor (no tick resizes anything).
+struct WalkControllerData {
+  /// Sizes every buffer for `velocity_size` (nv); the planner on `planner_model`. Configuration
+  /// time.
+  WalkControllerData(int velocity_size, const planning::PlannerModel& planner_model);
+
+  EstimatorData estimator;  ///< estimation's memory and the estimated state
+  StackOfTasks stack;
+  planning::OnlinePlanner planner;
+  planning::PlannerData ds_plan;
+  AdmittanceState admittance_x, admittance_y;
+
+  Eigen::VectorXd q_target, v_target, acceleration;
+  Eigen::MatrixXd jacobian, com_jacobian;
+  Eigen::VectorXd generalized;                                 ///< nv: M a + h
+  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian;  ///< rows of the feet on ground
+  int contact_count = 0;
+  Vector12 feedforward = Vector12::Zero();  ///< inverse-dynamics torques [N m]
+  guide::PathPoint swing_point;             ///< P(sigma*), T(sigma*) of this tick
+  std::array<FramePlacement, 2> foot_reference{};
+  Vector12 torque = Vector12::Zero();
+  Vector12 posture = Vector12::Zero();
+
+  int phase_index = 0;
+  double phase_start = 0.0;     ///< actual start of the current phase [s]
+  double phase_duration = 0.0;  ///< planned duration of the current phase [s]
+  double path_done_at = -1.0;   ///< when sigma* reached L_max in this step [s]
+  bool finished = false;
+  int steps_completed = 0;
+  double sigma = 0.0, sigma_ref = 0.0, sigma_rate = 0.0;
+  double previous_step_mean_rate_ratio = 1.0;  ///< mean pace of the previous step / nominal
+  Eigen::Vector3d sole_origin = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
+  double plan_age = 0.0;   ///< time since the stored plan was solved [s]
+  bool ds_solved = false;  ///< OP's double-support solve of this phase was attempted
+  // Planned double support: ds_plan lives in a frame of its own (along the DCM's way, or the
+  // corridor whose x axis runs from the sole being left to the sole taking the weight; the LIP
+  // is isotropic, so the planner works in any orthonormal frame).
+  Eigen::Matrix2d ds_rotation = Eigen::Matrix2d::Identity();        ///< world <- frame of ds_plan
+  Eigen::Vector2d ds_origin = Eigen::Vector2d::Zero();              ///< frame origin, world [m]
+  Eigen::Matrix2d corridor_rotation = Eigen::Matrix2d::Identity();  ///< sole centre to centre
+  Eigen::Vector2d corridor_origin = Eigen::Vector2d::Zero();        ///< [m]
+  planning::SupportPolygon corridor_polygon;                        ///< [m]
+  SupportHull ds_hull;  ///< hull of both soles (shrunk by the margin), where u_d may go
+  bool ds_has_plan = false;
+  double tau = 0.0, tau_rate = 0.0;  ///< TR: nominal time within the step and its rate
+  double tau_acceleration = 0.0;     ///< TR: low-passed tau'' [1/s]
+  double patient_clock = 0.0;        ///< nominal time of the pre-recorded pace [s]
+  Eigen::Vector2d com_ref = Eigen::Vector2d::Zero(), com_ref_velocity = Eigen::Vector2d::Zero();
+  Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
+  std::vector<double> ss_durations;
+  std::vector<double> end_errors;
+  TickLog log;
+};
+
+/// The controller: a WalkControllerModel and a WalkControllerData, and two robot models (one
+/// description, two evaluations, as Pinocchio's one Model and two Data): `estimation_robot` is
+/// updated only by the state estimation, at the estimated configuration; `target_robot` only at
+/// the targets q*, v* of the kinematic integration. No result depends on the order of the two.
+/// Construction sizes everything (may allocate and throw); tick() allocates nothing and never
+/// throws.
 class WalkController {
  public:
-  WalkController(const WalkControllerConfig& config, RobotModel& model,
-                 const WalkReference& reference, const Eigen::VectorXd& initial_q);
+  /// Throws std::invalid_argument on a reference without phases, a bad period or pace range,
+  /// bad admittance gains, a negative filter time, or two robot models that differ in size or
+  /// frames.
+  WalkController(const WalkControllerConfig& config, RobotModel& estimation_robot,
+                 RobotModel& target_robot, const WalkReference& reference,
+                 const Eigen::VectorXd& initial_q);
 
   /// One control tick on the sensor readings: returns the 12 joint torques [N m].
   /// `pace_ratio`, when finite, replaces the estimate (2) by a pre-recorded pace: the patient's
@@ -117,19 +189,22 @@ class WalkController {
   /// at that clock times the ratio (ratio 1 is the nominal gait's timing exactly).
   const Vector12& tick(const SensorReadings& sensors, double pace_ratio) noexcept;
 
-  const TickLog& log() const noexcept { return log_; }
-  bool finished() const noexcept { return finished_; }
-  int stepsCompleted() const noexcept { return steps_completed_; }
+  const TickLog& log() const noexcept { return data_.log; }
+  bool finished() const noexcept { return data_.finished; }
+  int stepsCompleted() const noexcept { return data_.steps_completed; }
   /// Measured single-support durations so far [s] (fixed capacity: one per step).
-  const std::vector<double>& singleSupportDurations() const noexcept { return ss_durations_; }
+  const std::vector<double>& singleSupportDurations() const noexcept { return data_.ss_durations; }
   /// CoM error to the nominal end-of-step state at each touch-down [m].
-  const std::vector<double>& endOfStepComErrors() const noexcept { return end_errors_; }
-  const EstimatedState& estimate() const noexcept { return estimator_data_.state; }
+  const std::vector<double>& endOfStepComErrors() const noexcept { return data_.end_errors; }
+  const EstimatedState& estimate() const noexcept { return data_.estimator.state; }
   /// Target configuration of the kinematic integration (19) [m, -, rad].
-  const Eigen::VectorXd& targetConfiguration() const noexcept { return q_target_; }
+  const Eigen::VectorXd& targetConfiguration() const noexcept { return data_.q_target; }
 
   /// Cost of the last planner solve measured inside tick() [us].
-  double lastSolveMicroseconds() const noexcept { return log_.solve_us; }
+  double lastSolveMicroseconds() const noexcept { return data_.log.solve_us; }
+
+  const WalkControllerModel& model() const noexcept { return model_; }
+  const WalkControllerData& data() const noexcept { return data_; }
 
  private:
   void startPhase(int index, double now) noexcept;
@@ -137,67 +212,20 @@ class WalkController {
   void referenceSingleSupport(double now, double v_t, double patient_time) noexcept;
   void referenceDoubleSupport(double now) noexcept;
   void doubleSupportFrame(Side taking_weight) noexcept;
-  /// Actual minus nominal midpoint of the final feet [m]: the final transfer and standing are
-  /// planned relative to where the feet are.
   /// Where the support sole of step `step` actually is, minus its nominal place [m] (x, y).
   Eigen::Vector2d landingError(int step) const noexcept;
+  /// Actual minus nominal midpoint of the final feet [m]: the final transfer and standing are
+  /// planned relative to where the feet are.
   Eigen::Vector2d finalFeetShift() const noexcept;
   void fillTasks(double now) noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
   void computeFeedforward() noexcept;
   double nominalTime(double now) const noexcept;
 
-  WalkControllerConfig config_;
-  RobotModel& model_;
-  const WalkReference& reference_;
-  EstimatorModel estimator_model_;
-  EstimatorData estimator_data_;
-  StackOfTasks stack_;
-  planning::OnlinePlanner planner_;
-  planning::PlannerData ds_plan_;
-  AdmittanceState admittance_x_, admittance_y_;
-
-  Eigen::VectorXd q_target_, v_target_, acceleration_;
-  Eigen::MatrixXd jacobian_, com_jacobian_;
-  Eigen::VectorXd generalized_;                                 ///< nv: M a + h
-  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian_;  ///< rows of the feet on ground
-  int contact_count_ = 0;
-  Vector12 feedforward_ = Vector12::Zero();  ///< inverse-dynamics torques [N m]
-  guide::PathPoint swing_point_;             ///< P(sigma*), T(sigma*) of this tick
-  std::array<FramePlacement, 2> foot_reference_{};
-  Vector12 torque_ = Vector12::Zero();
-  Vector12 posture_ = Vector12::Zero();
-
-  int phase_index_ = 0;
-  double phase_start_ = 0.0;     ///< actual start of the current phase [s]
-  double phase_duration_ = 0.0;  ///< planned duration of the current phase [s]
-  double path_done_at_ = -1.0;   ///< when sigma* reached L_max in this step [s]
-  double nominal_offset_ = 0.0;  ///< nominal time - actual time [s]
-  bool finished_ = false;
-  int steps_completed_ = 0;
-  double sigma_ = 0.0, sigma_ref_ = 0.0, sigma_rate_ = 0.0;
-  double previous_step_mean_rate_ratio_ = 1.0;  ///< mean pace of the previous step / nominal
-  Eigen::Vector3d sole_origin_ = Eigen::Vector3d::Zero();  ///< planner frame origin (world)
-  double plan_age_ = 0.0;   ///< time since the stored plan was solved [s]
-  bool ds_solved_ = false;  ///< OP's double-support solve of this phase was attempted
-  // Planned double support: ds_plan_ lives in a frame of its own (along the DCM's way, or the
-  // corridor whose x axis runs from the sole being left to the sole taking the weight; the LIP
-  // is isotropic, so the planner works in any orthonormal frame).
-  Eigen::Matrix2d ds_rotation_ = Eigen::Matrix2d::Identity();        ///< world <- frame of ds_plan_
-  Eigen::Vector2d ds_origin_ = Eigen::Vector2d::Zero();              ///< frame origin, world [m]
-  Eigen::Matrix2d corridor_rotation_ = Eigen::Matrix2d::Identity();  ///< sole centre to centre
-  Eigen::Vector2d corridor_origin_ = Eigen::Vector2d::Zero();        ///< [m]
-  planning::SupportPolygon corridor_polygon_;                        ///< [m]
-  SupportHull ds_hull_;  ///< hull of both soles (shrunk by the margin), where u_d may go
-  bool ds_has_plan_ = false;
-  double tau_ = 0.0, tau_rate_ = 0.0;  ///< TR: nominal time within the step and its rate
-  double tau_acceleration_ = 0.0;      ///< TR: low-passed tau'' [1/s]
-  double patient_clock_ = 0.0;         ///< nominal time of the pre-recorded pace [s]
-  Eigen::Vector2d com_ref_ = Eigen::Vector2d::Zero(), com_ref_velocity_ = Eigen::Vector2d::Zero();
-  Eigen::Vector2d cop_ref_ = Eigen::Vector2d::Zero(), dcm_ref_ = Eigen::Vector2d::Zero();
-  std::vector<double> ss_durations_;
-  std::vector<double> end_errors_;
-  TickLog log_;
+  const WalkControllerModel model_;
+  WalkControllerData data_;
+  RobotModel& estimation_robot_;  ///< evaluated at the estimated configuration only
+  RobotModel& target_robot_;      ///< evaluated at the targets q*, v* only
 };
 
 /// Lower-case names for logs.
