@@ -102,4 +102,21 @@ double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& 
   return inside;
 }
 
+planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
+                                    const Eigen::Vector3d& origin, double margin) noexcept {
+  return {origin.x() + sole.x_min + margin, origin.x() + sole.x_max - margin,
+          origin.y() + sole.y_min + margin, origin.y() + sole.y_max - margin};
+}
+
+planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,
+                                     const planning::SupportPolygon& b) noexcept {
+  return {std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min),
+          std::max(a.y_max, b.y_max)};
+}
+
+Eigen::Vector2d clampToPolygon(const Eigen::Vector2d& p,
+                               const planning::SupportPolygon& u) noexcept {
+  return {std::clamp(p.x(), u.x_min, u.x_max), std::clamp(p.y(), u.y_min, u.y_max)};
+}
+
 }  // namespace exorehab::control

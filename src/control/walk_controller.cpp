@@ -6,8 +6,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "exorehab/planning/feasible_times.hpp"
-
 namespace exorehab::control {
 
 const char* toString(Strategy strategy) noexcept {
@@ -34,27 +32,6 @@ Eigen::Vector3d rotationError(const Eigen::Matrix3d& reference, const Eigen::Mat
   const Eigen::AngleAxisd error(reference * current.transpose());
   return error.angle() * error.axis();
 }
-
-/// A sole polygon (sole frame) placed at `origin` (world-aligned soles on flat ground).
-planning::SupportPolygon placed(const planning::SupportPolygon& sole, const Eigen::Vector3d& origin,
-                                double margin) noexcept {
-  return {origin.x() + sole.x_min + margin, origin.x() + sole.x_max - margin,
-          origin.y() + sole.y_min + margin, origin.y() + sole.y_max - margin};
-}
-
-planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,
-                                     const planning::SupportPolygon& b) noexcept {
-  return {std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min),
-          std::max(a.y_max, b.y_max)};
-}
-
-Eigen::Vector2d clampToPolygon(const Eigen::Vector2d& p, const planning::SupportPolygon& u) {
-  return {std::clamp(p.x(), u.x_min, u.x_max), std::clamp(p.y(), u.y_min, u.y_max)};
-}
-
-}  // namespace
-
-namespace {
 
 /// Checks the configuration and the reference, and that both robot models describe the same
 /// robot (sizes and frames). Throws std::invalid_argument. Configuration time.
@@ -109,8 +86,7 @@ WalkControllerData makeControllerData(const WalkControllerModel& model,
                                       const Eigen::VectorXd& initial_q) {
   const int nv = model.velocity_size;
   const std::array<int, 2>& soles = model.estimator.sole_frame;
-  WalkControllerData data(
-      nv, planning::PlannerModel{model.reference.omega, model.config.planner_horizon});
+  WalkControllerData data(nv);
   data.estimator = makeEstimatorData(estimation_robot, Side::left,
                                      estimation_robot.framePlacement(soles[0]).position);
   // Until the first tick, the estimate is the initial configuration at rest.
@@ -123,9 +99,9 @@ WalkControllerData makeControllerData(const WalkControllerModel& model,
   data.ss_durations.reserve(model.reference.steps.size());
   data.end_errors.reserve(model.reference.steps.size());
   const Eigen::Vector3d com = target_robot.centerOfMass();
-  data.com_ref = com.head<2>();
-  data.cop_ref = com.head<2>();
-  data.dcm_ref = com.head<2>();
+  data.reference.lip.com = com.head<2>();
+  data.reference.lip.cop = com.head<2>();
+  data.reference.lip.dcm = com.head<2>();
   for (int side = 0; side < 2; ++side) {
     data.foot_reference[side] = target_robot.framePlacement(soles[side]);
   }
@@ -134,10 +110,8 @@ WalkControllerData makeControllerData(const WalkControllerModel& model,
 
 }  // namespace
 
-WalkControllerData::WalkControllerData(int velocity_size,
-                                       const planning::PlannerModel& planner_model)
+WalkControllerData::WalkControllerData(int velocity_size)
     : stack(velocity_size, {kContactRows, kComRows, kPelvisRows, kPostureRows}),
-      planner(planner_model),
       v_target(Eigen::VectorXd::Zero(velocity_size)),
       acceleration(Eigen::VectorXd::Zero(velocity_size)),
       jacobian(Eigen::MatrixXd::Zero(6, velocity_size)),
@@ -151,7 +125,9 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& e
     : model_(makeControllerModel(config, estimation_robot, target_robot, reference, initial_q)),
       data_(makeControllerData(model_, estimation_robot, target_robot, initial_q)),
       estimation_robot_(estimation_robot),
-      target_robot_(target_robot) {
+      target_robot_(target_robot),
+      single_support_reference_(makeSingleSupportReference(config, reference)),
+      double_support_reference_(makeDoubleSupportReference(config, reference)) {
   startPhase(0, 0.0);
 }
 
@@ -159,11 +135,11 @@ double WalkController::nominalTime(double now) const noexcept {
   if (data_.finished) return model_.reference.duration();
   const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   if (phase.kind == PhaseKind::single_support) {
-    return model_.reference.steps[phase.step].take_off + data_.tau;
+    return model_.reference.steps[phase.step].take_off + data_.reference.step_time;
   }
   const double elapsed = now - data_.phase_start;
-  const double scale =
-      data_.phase_duration > 0.0 ? (phase.end - phase.start) / data_.phase_duration : 1.0;
+  const double duration = data_.reference.phase_duration;
+  const double scale = duration > 0.0 ? (phase.end - phase.start) / duration : 1.0;
   return std::min(phase.start + elapsed * scale, phase.end);
 }
 
@@ -171,7 +147,7 @@ void WalkController::startPhase(int index, double now) noexcept {
   data_.phase_index = index;
   data_.phase_start = now;
   const ReferencePhase& phase = model_.reference.phases[index];
-  data_.phase_duration = phase.end - phase.start;
+  data_.reference.phase_duration = phase.end - phase.start;
   // Re-anchor the odometry and the target model on the support foot at take-off (a foot that
   // just landed may still bounce or slide; in double support the previous anchor stays).
   const Side anchor = phase.kind == PhaseKind::single_support || index == 0
@@ -196,27 +172,23 @@ void WalkController::startPhase(int index, double now) noexcept {
     placement.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     data_.foot_reference[side] = placement;
   }
+  const double no_pace = std::numeric_limits<double>::quiet_NaN();
   if (phase.kind == PhaseKind::single_support) {
     const ReferenceStep& step = model_.reference.steps[phase.step];
     data_.sigma = 0.0;
-    data_.sigma_ref = 0.0;
     data_.path_done_at = -1.0;
-    data_.sigma_rate = 0.0;
-    data_.tau = 0.0;
-    data_.tau_rate = 1.0;  // the nominal clock's rate, as in the double support before
-    data_.tau_acceleration = 0.0;
     data_.patient_clock = 0.0;
-    data_.sole_origin = data_.estimator.anchor;
-    data_.plan_age = 0.0;
-    data_.planner.reset();
-    data_.phase_duration = step.touch_down - step.take_off;
-    step.swing_path.evaluate(data_.sigma_ref,
-                             data_.swing_point);  // the new path's start, until the tick
+    data_.support_origin = data_.estimator.anchor;
+    data_.reference.path = 0.0;
+    data_.reference.path_rate = 0.0;
+    data_.reference.step_time = 0.0;
+    data_.reference.phase_duration = step.touch_down - step.take_off;
+    single_support_reference_->startPhase(referenceInput(now, 0.0, no_pace), data_.reference);
+    // The new path's start, until the tick.
+    step.swing_path.evaluate(data_.reference.path, data_.swing_point);
   } else {
-    data_.ds_has_plan = false;
-    data_.ds_solved = false;
-    doubleSupportFrame(phase.support);
-    referenceDoubleSupport(now);
+    data_.feet_hull = feetHull();
+    double_support_reference_->startPhase(referenceInput(now, 0.0, no_pace), data_.reference);
   }
 }
 
@@ -229,7 +201,7 @@ void WalkController::updatePhase(double now) noexcept {
     const ReferenceStep& step = model_.reference.steps[phase.step];
     const double length = step.swing_path.length();
     const int swing = static_cast<int>(opposite(step.support));
-    const bool path_done = data_.sigma_ref >= length * (1.0 - 1e-9);
+    const bool path_done = data_.reference.path >= length * (1.0 - 1e-9);
     const bool touched = data_.estimator.state.normal_force[swing] > model_.config.touch_down_force;
     const double nominal = step.touch_down - step.take_off;
     if (path_done && data_.path_done_at < 0.0) data_.path_done_at = now;
@@ -238,14 +210,14 @@ void WalkController::updatePhase(double now) noexcept {
            elapsed > model_.config.max_step_extension * nominal;
     if (done) {
       data_.ss_durations.push_back(elapsed);
-      const Eigen::Vector2d goal(step.goal.x.position + data_.sole_origin.x(),
-                                 step.goal.y.position + data_.sole_origin.y());
+      const Eigen::Vector2d goal(step.goal.x.position + data_.support_origin.x(),
+                                 step.goal.y.position + data_.support_origin.y());
       data_.end_errors.push_back((data_.estimator.state.com.head<2>() - goal).norm());
-      data_.previous_step_mean_rate_ratio = elapsed > 0.0 ? nominal / elapsed : 1.0;
+      data_.previous_step_pace = elapsed > 0.0 ? nominal / elapsed : 1.0;
       ++data_.steps_completed;
     }
   } else {
-    done = elapsed >= data_.phase_duration;
+    done = elapsed >= data_.reference.phase_duration;
   }
   if (!done) return;
   if (data_.phase_index + 1 >= static_cast<int>(model_.reference.phases.size())) {
@@ -255,304 +227,33 @@ void WalkController::updatePhase(double now) noexcept {
   startPhase(data_.phase_index + 1, now);
 }
 
-void WalkController::referenceSingleSupport(double now, double v_t, double patient_time) noexcept {
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
-  const ReferenceStep& step = model_.reference.steps[phase.step];
-  const double length = step.swing_path.length();
-  const double dt = model_.config.period;
-  const double omega = model_.reference.omega;
-  const double remaining = std::max(length - data_.sigma_ref, 0.0);
-  data_.log.target_time = v_t > 0.0 ? remaining / v_t : 0.0;
-  if (model_.config.strategy == Strategy::time_rescaling) {
-    data_.sigma_rate = v_t;
-    // Nominal CoM replayed at the patient's pace: tau = s^-1(sigma*), u* from eq. (3). With a
-    // pre-recorded pace tau is the patient's own clock (sigma* = s(tau) exactly, no division
-    // by s' where the nominal swing is at rest).
-    const double tau_next =
-        std::isfinite(patient_time) ? patient_time
-        : data_.sigma_ref >= length
-            ? data_.tau + dt
-            : step.swing_path.timeAt(std::min(data_.sigma_ref + v_t * dt, length));
-    const double rate = (tau_next - data_.tau) / dt;
-    const double blend = dt / (model_.config.tr_filter_time + dt);
-    data_.tau_acceleration += blend * ((rate - data_.tau_rate) / dt - data_.tau_acceleration);
-    const double tau_acceleration = data_.tau_acceleration;
-    data_.tau_rate = rate;
-    double weight = 0.0;
-    const int k = model_.reference.sampleIndex(step.take_off + data_.tau, weight);
-    const int k1 = std::min(k + 1, static_cast<int>(model_.reference.com.cols()) - 1);
-    const Eigen::Vector2d c =
-        (1 - weight) * model_.reference.com.col(k) + weight * model_.reference.com.col(k1);
-    const Eigen::Vector2d cd = (1 - weight) * model_.reference.com_velocity.col(k) +
-                               weight * model_.reference.com_velocity.col(k1);
-    const Eigen::Vector2d u =
-        (1 - weight) * model_.reference.cop.col(k) + weight * model_.reference.cop.col(k1);
-    const Eigen::Vector2d cdd = omega * omega * (c - u);
-    // c*(t) = C(tau(t)): c*' = C' tau', c*'' = C'' tau'^2 + C' tau''.
-    data_.com_ref = c - step.support_sole.head<2>() + data_.sole_origin.head<2>();
-    data_.com_ref_velocity = cd * data_.tau_rate;
-    const Eigen::Vector2d acceleration =
-        cdd * data_.tau_rate * data_.tau_rate + cd * std::clamp(tau_acceleration, -1e3, 1e3);
-    data_.cop_ref = data_.com_ref - acceleration / (omega * omega);
-    data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
-    data_.log.planned_time = data_.log.target_time;
-    data_.log.planner_status = planning::PlanStatus::granted;
-    data_.log.band_min = 0.0;
-    data_.log.band_max = 0.0;
-    data_.log.solve_us = 0.0;
-    data_.tau = tau_next;
-  } else {
-    planning::PlanRequest request;
-    const EstimatedState& s = data_.estimator.state;
-    if (model_.config.planning_start == PlanningStart::previous_plan &&
-        data_.planner.data().has_plan) {
-      const planning::PlanSample next = data_.planner.sample(data_.plan_age + dt);
-      request.start.x = {next.x.com, next.x.velocity};
-      request.start.y = {next.y.com, next.y.velocity};
-    } else {
-      request.start.x = {s.com.x() - data_.sole_origin.x(), s.com_velocity.x()};
-      request.start.y = {s.com.y() - data_.sole_origin.y(), s.com_velocity.y()};
-    }
-    request.goal = step.goal;
-    const planning::SupportPolygon& u = step.polygon;
-    const double m = model_.config.polygon_margin;
-    request.polygon = {u.x_min + m, u.x_max - m, u.y_min + m, u.y_max - m};
-    request.target_time = std::max(data_.log.target_time, planning::kMinimumDuration);
-    request.remaining_path = remaining;
-    const auto start = std::chrono::steady_clock::now();
-    const planning::PlanResult& result = data_.planner.solve(request);
-    const auto end = std::chrono::steady_clock::now();
-    data_.log.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
-    data_.log.planner_status = result.status;
-    data_.log.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
-    data_.log.band_max =
-        result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
-    if (result.status == planning::PlanStatus::granted ||
-        result.status == planning::PlanStatus::overridden) {
-      data_.plan_age = 0.0;
-      data_.log.planned_time = result.time;
-      data_.sigma_rate = result.time > 0.0 ? remaining / result.time : 0.0;
-    } else {
-      data_.plan_age += dt;  // keep following the previous plan
-      data_.log.planned_time = std::max(data_.log.planned_time - dt, 0.0);
-    }
-    if (!data_.planner.data().has_plan) {
-      // No feasible plan yet in this step: grant the patient's pace and hold the CoM
-      // reference on the measured state, so that the admittance does not fight the start.
-      data_.sigma_rate = v_t;
-      data_.com_ref = s.com.head<2>();
-      data_.com_ref_velocity = s.com_velocity.head<2>();
-      data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
-      data_.cop_ref = clampToPolygon(data_.dcm_ref, placed(step.polygon, data_.sole_origin, m));
-    } else {
-      const planning::PlanSample sample = data_.planner.sample(data_.plan_age);
-      data_.com_ref = Eigen::Vector2d(sample.x.com, sample.y.com) + data_.sole_origin.head<2>();
-      data_.com_ref_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-      data_.cop_ref = Eigen::Vector2d(sample.x.cop, sample.y.cop) + data_.sole_origin.head<2>();
-      data_.dcm_ref = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + data_.sole_origin.head<2>();
-    }
-  }
-  if (model_.config.strategy == Strategy::time_rescaling && std::isfinite(patient_time)) {
-    data_.sigma_ref = step.swing_path.arcLength(std::min(data_.tau, step.swing_path.duration()));
-  } else {
-    data_.sigma_ref = std::min(data_.sigma_ref + data_.sigma_rate * dt, length);
-  }
-  if (model_.config.strategy == Strategy::online_planning) {
-    data_.tau = step.swing_path.timeAt(data_.sigma_ref);
-  }
-  (void)now;
+ReferenceInput WalkController::referenceInput(double now, double target_velocity,
+                                              double patient_time) const noexcept {
+  return {.phase = model_.reference.phases[data_.phase_index],
+          .finished = data_.finished,
+          .elapsed = now - data_.phase_start,
+          .nominal_time = nominalTime(now),
+          .estimate = data_.estimator.state,
+          .feet = data_.foot_reference,
+          .feet_hull = data_.feet_hull,
+          .support_origin = data_.support_origin,
+          .target_velocity = target_velocity,
+          .patient_time = patient_time,
+          .previous_step_pace = data_.previous_step_pace};
 }
 
-Eigen::Vector2d WalkController::landingError(int step) const noexcept {
-  const ReferenceStep& nominal = model_.reference.steps[static_cast<std::size_t>(step)];
-  return (data_.foot_reference[static_cast<int>(nominal.support)].position - nominal.support_sole)
-      .head<2>();
-}
-
-Eigen::Vector2d WalkController::finalFeetShift() const noexcept {
-  const Eigen::Vector2d nominal_mid =
-      0.5 * (model_.reference.final_soles[0] + model_.reference.final_soles[1]).head<2>();
-  const Eigen::Vector2d actual_mid =
-      0.5 * (data_.foot_reference[0].position + data_.foot_reference[1].position).head<2>();
-  return actual_mid - nominal_mid;
-}
-
-void WalkController::doubleSupportFrame(Side taking_weight) noexcept {
+SupportHull WalkController::feetHull() const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  const Eigen::Vector2d centre_offset(0.5 * (sole.x_min + sole.x_max),
-                                      0.5 * (sole.y_min + sole.y_max));
-  const double half_length = 0.5 * (sole.x_max - sole.x_min) - model_.config.polygon_margin;
-  const double half_width = 0.5 * (sole.y_max - sole.y_min) - model_.config.polygon_margin;
-  const int to = static_cast<int>(taking_weight);
-  const int from = static_cast<int>(opposite(taking_weight));
-  const Eigen::Vector2d a = data_.foot_reference[from].position.head<2>() + centre_offset;
-  const Eigen::Vector2d b = data_.foot_reference[to].position.head<2>() + centre_offset;
-  Eigen::Vector2d axis = b - a;
-  const double distance = axis.norm();
-  axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
-  data_.corridor_rotation.col(0) = axis;
-  data_.corridor_rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
-  data_.corridor_origin = 0.5 * (a + b);
-  // Half-width r of the corridor between the sole centres, and how far e it reaches past each
-  // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
-  const double r = 0.6 * half_width;
-  const auto inside = [&](double e) {
-    for (const double side : {-1.0, 1.0}) {
-      const Eigen::Vector2d corner = e * axis + side * r * data_.corridor_rotation.col(1);
-      if (std::abs(corner.x()) > half_length || std::abs(corner.y()) > half_width) return false;
-    }
-    return true;
-  };
-  double e_in = 0.0, e_out = half_length;
-  for (int i = 0; i < 30; ++i) {
-    const double mid = 0.5 * (e_in + e_out);
-    (inside(mid) ? e_in : e_out) = mid;
-  }
-  data_.corridor_polygon = {-0.5 * distance - e_in, 0.5 * distance + e_in, -r, r};
   Eigen::Vector2d corners[8];
   for (int side = 0; side < 2; ++side) {
     const planning::SupportPolygon u =
-        placed(sole, data_.foot_reference[side].position, model_.config.polygon_margin);
+        placedSole(sole, data_.foot_reference[side].position, model_.config.polygon_margin);
     corners[4 * side + 0] = {u.x_min, u.y_min};
     corners[4 * side + 1] = {u.x_max, u.y_min};
     corners[4 * side + 2] = {u.x_max, u.y_max};
     corners[4 * side + 3] = {u.x_min, u.y_max};
   }
-  data_.ds_hull = convexHull(corners, 8);
-}
-
-void WalkController::referenceDoubleSupport(double now) noexcept {
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
-  const double omega = model_.reference.omega;
-  if (model_.config.strategy == Strategy::online_planning &&
-      model_.config.double_support == DoubleSupportReference::planned && !data_.ds_solved &&
-      !data_.finished) {
-    data_.ds_solved = true;  // once per phase: an infeasible start replays the nominal transfer
-    // Once, at the phase start: from the current state to the nominal state at the phase end,
-    // in a duration scaled by the previous step's mean pace.
-    const EstimatedState& s = data_.estimator.state;
-    // Goal: the next single support's nominal start state, relative to where its support foot
-    // actually is; after the last step, the nominal final state relative to the actual feet.
-    Eigen::Vector2d goal_c, goal_v;
-    if (phase.step < static_cast<int>(model_.reference.steps.size())) {
-      const ReferenceStep& next = model_.reference.steps[phase.step];
-      const Eigen::Vector2d sole =
-          data_.foot_reference[static_cast<int>(next.support)].position.head<2>();
-      goal_c = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
-      goal_v = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
-    } else {
-      double weight = 0.0;
-      const int k = model_.reference.sampleIndex(phase.end, weight);
-      goal_c = model_.reference.com.col(k) + finalFeetShift();
-      goal_v = model_.reference.com_velocity.col(k);
-    }
-    const double target_time =
-        (phase.end - phase.start) / std::clamp(data_.previous_step_mean_rate_ratio, 0.25, 4.0);
-    const planning::PlannerModel model{omega, model_.config.planner_horizon};
-    const auto solveIn = [&](const Eigen::Matrix2d& rotation, const Eigen::Vector2d& origin,
-                             const planning::SupportPolygon& polygon) {
-      const Eigen::Matrix2d to_frame = rotation.transpose();
-      const Eigen::Vector2d c0 = to_frame * (s.com.head<2>() - origin);
-      const Eigen::Vector2d v0 = to_frame * s.com_velocity.head<2>();
-      const Eigen::Vector2d cf = to_frame * (goal_c - origin);
-      const Eigen::Vector2d vf = to_frame * goal_v;
-      planning::PlanRequest request;
-      request.start.x = {c0.x(), v0.x()};
-      request.start.y = {c0.y(), v0.y()};
-      request.goal.x = {cf.x(), vf.x()};
-      request.goal.y = {cf.y(), vf.y()};
-      request.polygon = polygon;
-      request.target_time = target_time;
-      const planning::PlanStatus result = planning::solve(model, request, data_.ds_plan);
-      const bool planned =
-          result == planning::PlanStatus::granted || result == planning::PlanStatus::overridden;
-      if (planned) {
-        data_.ds_rotation = rotation;
-        data_.ds_origin = origin;
-      }
-      return result;
-    };
-    // Rectangles inside the hull of both soles, which X/Y-decoupled planning needs, tried in
-    // turn (one solve each, a few microseconds, once per phase): aligned with the DCM's way
-    // from now to the goal and as wide as the hull allows there, with 5, 3, then 1.5 cm of
-    // room for the CoP past both ends; then the corridor between the sole centres.
-    planning::PlanStatus status = planning::PlanStatus::infeasible;
-    const Eigen::Vector2d dcm_start = s.com.head<2>() + s.com_velocity.head<2>() / omega;
-    const Eigen::Vector2d dcm_goal = goal_c + goal_v / omega;
-    const Eigen::Vector2d way = dcm_goal - dcm_start;
-    if (way.norm() > 1e-3) {
-      const Eigen::Vector2d axis = way.normalized();
-      Eigen::Matrix2d rotation;
-      rotation.col(0) = axis;
-      rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
-      const Eigen::Vector2d origin = 0.5 * (dcm_start + dcm_goal);
-      const double half = 0.5 * way.norm();
-      for (const double room : {0.05, 0.03, 0.015}) {
-        const double width =
-            widestRectangleHalfWidth(data_.ds_hull, origin, axis, half + room, half + room);
-        if (width < 0.01) continue;
-        status = solveIn(rotation, origin, {-half - room, half + room, -width, width});
-        if (status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden) {
-          break;
-        }
-      }
-    }
-    if (status != planning::PlanStatus::granted && status != planning::PlanStatus::overridden) {
-      status = solveIn(data_.corridor_rotation, data_.corridor_origin, data_.corridor_polygon);
-    }
-    data_.ds_has_plan =
-        status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
-    if (data_.ds_has_plan) data_.phase_duration = data_.ds_plan.result.time;
-    data_.log.planner_status = status;
-    data_.log.target_time = target_time;
-    data_.log.planned_time = data_.ds_has_plan ? data_.ds_plan.result.time : 0.0;
-  }
-  const double elapsed = now - data_.phase_start;
-  if (data_.ds_has_plan) {
-    const planning::PlanSample sample = planning::samplePlan(data_.ds_plan, elapsed);
-    data_.com_ref =
-        data_.ds_rotation * Eigen::Vector2d(sample.x.com, sample.y.com) + data_.ds_origin;
-    data_.com_ref_velocity =
-        data_.ds_rotation * Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-    data_.cop_ref =
-        data_.ds_rotation * Eigen::Vector2d(sample.x.cop, sample.y.cop) + data_.ds_origin;
-    data_.dcm_ref =
-        data_.ds_rotation * Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + data_.ds_origin;
-    return;
-  }
-  // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
-  double weight = 0.0;
-  const double t = data_.finished ? model_.reference.duration() : nominalTime(now);
-  const int k = model_.reference.sampleIndex(t, weight);
-  const int k1 = std::min(k + 1, static_cast<int>(model_.reference.com.cols()) - 1);
-  const double scale =
-      data_.finished ? 0.0 : (phase.end - phase.start) / std::max(data_.phase_duration, 1e-6);
-  data_.com_ref =
-      (1 - weight) * model_.reference.com.col(k) + weight * model_.reference.com.col(k1);
-  data_.com_ref_velocity = scale * ((1 - weight) * model_.reference.com_velocity.col(k) +
-                                    weight * model_.reference.com_velocity.col(k1));
-  data_.cop_ref = data_.finished ? data_.com_ref
-                                 : Eigen::Vector2d((1 - weight) * model_.reference.cop.col(k) +
-                                                   weight * model_.reference.cop.col(k1));
-  if (phase.step >= static_cast<int>(model_.reference.steps.size()) || data_.finished) {
-    // Final transfer and standing: relative to where the feet actually are, not where the
-    // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
-    const Eigen::Vector2d shift = finalFeetShift();
-    data_.com_ref += shift;
-    data_.cop_ref += shift;
-  } else if (phase.step > 0) {
-    // Between two steps: the single supports are planned relative to the actual support
-    // soles, so the transfer is too. The landing error of the sole giving the weight is blended
-    // into that of the sole taking it, linearly over the phase: with s(t) = (1 - w) d_from +
-    // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
-    const double w = std::clamp(elapsed / std::max(data_.phase_duration, 1e-6), 0.0, 1.0);
-    const Eigen::Vector2d from = landingError(phase.step - 1);
-    const Eigen::Vector2d to = landingError(phase.step);
-    data_.com_ref += (1.0 - w) * from + w * to;
-    data_.cop_ref += (1.0 - w) * from + w * to;
-    if (w < 1.0) data_.com_ref_velocity += (to - from) / std::max(data_.phase_duration, 1e-6);
-  }
-  data_.dcm_ref = data_.com_ref + data_.com_ref_velocity / omega;
+  return convexHull(corners, 8);
 }
 
 void WalkController::fillTasks(double now) noexcept {
@@ -592,8 +293,9 @@ void WalkController::fillTasks(double now) noexcept {
       contacts.matrix(row + i, offset + i) = 1.0;
       const double q = data_.q_target[offset + 1 + i];
       const double v = data_.v_target[offset + i];
-      contacts.target[row + i] = g.swing_stiffness * (point.position[i] - q) +
-                                 g.swing_damping * (point.tangent[i] * data_.sigma_rate - v);
+      contacts.target[row + i] =
+          g.swing_stiffness * (point.position[i] - q) +
+          g.swing_damping * (point.tangent[i] * data_.reference.path_rate - v);
     }
   }
 
@@ -606,9 +308,9 @@ void WalkController::fillTasks(double now) noexcept {
   cd.noalias() = data_.com_jacobian * data_.v_target;
   com.matrix = data_.com_jacobian;
   data_.log.com_target = c;
-  const Eigen::Vector2d lip = omega * omega * (data_.com_ref - data_.log.cop_cmd);
-  com.target.head<2>() = lip + g.com_stiffness * (data_.com_ref - c.head<2>()) +
-                         g.com_damping * (data_.com_ref_velocity - cd.head<2>());
+  const Eigen::Vector2d lip = omega * omega * (data_.reference.lip.com - data_.log.cop_cmd);
+  com.target.head<2>() = lip + g.com_stiffness * (data_.reference.lip.com - c.head<2>()) +
+                         g.com_damping * (data_.reference.lip.com_velocity - cd.head<2>());
   com.target[2] = g.com_stiffness * (model_.reference.com_height - c.z()) - g.com_damping * cd.z();
 
   // L2: pelvis roll and pitch level (world x, y angular accelerations).
@@ -693,7 +395,7 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
     const guide::PathPoint& point = data_.swing_point;
     const int offset = 6 * static_cast<int>(opposite(phase.support));
     data_.torque.segment<6>(offset) = guide::virtualGuideTorque(
-        model_.config.guide, point.position, point.tangent, data_.sigma_rate,
+        model_.config.guide, point.position, point.tangent, data_.reference.path_rate,
         sensors.joint_position.segment<6>(offset), sensors.joint_velocity.segment<6>(offset));
     if (model_.config.feedforward)
       data_.torque.segment<6>(offset) += data_.feedforward.segment<6>(offset);
@@ -730,7 +432,7 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
       // nominal gait (which goes on into double support) instead of freezing its reference.
       data_.patient_clock += ratio * dt;
       patient_time = data_.patient_clock;
-      const double tau = model_.config.strategy == Strategy::time_rescaling
+      const double tau = single_support_reference_->followsPatientClock()
                              ? std::min(data_.patient_clock, step.swing_path.duration())
                              : data_.swing_point.time;  // s^-1(sigma*)
       v_t = ratio * step.swing_path.speed(tau);
@@ -751,32 +453,33 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
             ? step.swing_path.arcLength(std::min(patient_time, step.swing_path.duration()))
             : std::min(data_.sigma + v_t * dt, step.swing_path.length());
     // TR replays the patient's clock itself; OP needs a strictly positive, saturated v_t.
-    referenceSingleSupport(
-        now,
-        model_.config.strategy == Strategy::time_rescaling && std::isfinite(patient_time) ? raw
-                                                                                          : v_t,
-        patient_time);
+    const double asked =
+        single_support_reference_->followsPatientClock() && std::isfinite(patient_time) ? raw : v_t;
+    const double remaining = std::max(step.swing_path.length() - data_.reference.path, 0.0);
+    data_.reference.plan.target_time = asked > 0.0 ? remaining / asked : 0.0;
+    single_support_reference_->update(referenceInput(now, asked, patient_time), data_.reference);
     // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
-    step.swing_path.evaluate(data_.sigma_ref, data_.swing_point);
-    data_.log.polygon = placed(step.polygon, data_.sole_origin, 0.0);
+    step.swing_path.evaluate(data_.reference.path, data_.swing_point);
+    data_.log.polygon = placedSole(step.polygon, data_.support_origin, 0.0);
   } else {
-    referenceDoubleSupport(now);
-    data_.log.solve_us = 0.0;
-    data_.log.polygon =
-        boundingBox(placed(model_.reference.sole_polygon, data_.foot_reference[0].position, 0.0),
-                    placed(model_.reference.sole_polygon, data_.foot_reference[1].position, 0.0));
+    double_support_reference_->update(referenceInput(now, 0.0, patient_time), data_.reference);
+    data_.reference.plan.solve_us = 0.0;
+    data_.log.polygon = boundingBox(
+        placedSole(model_.reference.sole_polygon, data_.foot_reference[0].position, 0.0),
+        placedSole(model_.reference.sole_polygon, data_.foot_reference[1].position, 0.0));
   }
 
   // Eq. (4): DCM admittance per axis, then the commanded CoP kept inside the support.
   const Eigen::Vector2d dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
-  Eigen::Vector2d cop_cmd(commandedCop(model_.config.admittance_x, omega, data_.cop_ref.x(),
-                                       data_.dcm_ref.x(), dcm.x(), dt, data_.admittance_x),
-                          commandedCop(model_.config.admittance_y, omega, data_.cop_ref.y(),
-                                       data_.dcm_ref.y(), dcm.y(), dt, data_.admittance_y));
+  Eigen::Vector2d cop_cmd(
+      commandedCop(model_.config.admittance_x, omega, data_.reference.lip.cop.x(),
+                   data_.reference.lip.dcm.x(), dcm.x(), dt, data_.admittance_x),
+      commandedCop(model_.config.admittance_y, omega, data_.reference.lip.cop.y(),
+                   data_.reference.lip.dcm.y(), dcm.y(), dt, data_.admittance_y));
   if (single) {
     cop_cmd = clampToPolygon(cop_cmd, data_.log.polygon);
   } else {
-    cop_cmd = projectOntoHull(data_.ds_hull, cop_cmd);
+    cop_cmd = projectOntoHull(data_.feet_hull, cop_cmd);
   }
   data_.log.cop_cmd = cop_cmd;
 
@@ -794,16 +497,23 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   data_.log.support = phase.support;
   data_.log.step = single ? phase.step : -1;
   data_.log.sigma = data_.sigma;
-  data_.log.sigma_ref = data_.sigma_ref;
+  data_.log.sigma_ref = data_.reference.path;
   data_.log.target_velocity = v_t;
-  data_.log.granted_velocity = single ? data_.sigma_rate : 0.0;
+  data_.log.granted_velocity = single ? data_.reference.path_rate : 0.0;
   data_.log.com = s.com.head<2>();
   data_.log.com_velocity = s.com_velocity.head<2>();
   data_.log.dcm = dcm;
-  data_.log.dcm_ref = data_.dcm_ref;
-  data_.log.com_ref = data_.com_ref;
+  data_.log.dcm_ref = data_.reference.lip.dcm;
+  data_.log.com_ref = data_.reference.lip.com;
   data_.log.cop = s.cop;
-  data_.log.cop_ref = data_.cop_ref;
+  data_.log.cop_ref = data_.reference.lip.cop;
+  const PlanReport& plan = data_.reference.plan;
+  data_.log.target_time = plan.target_time;
+  data_.log.planned_time = plan.planned_time;
+  data_.log.band_min = plan.band_min;
+  data_.log.band_max = plan.band_max;
+  data_.log.planner_status = plan.status;
+  data_.log.solve_us = plan.solve_us;
   data_.log.status = data_.finished ? TickStatus::finished : TickStatus::ok;
   return data_.torque;
 }

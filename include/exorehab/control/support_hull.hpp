@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "exorehab/planning/online_planner.hpp"
+
 namespace exorehab::control {
 
 /// Convex hull of at most kCapacity points, counter-clockwise. No allocation.
@@ -28,5 +30,18 @@ bool hullContains(const SupportHull& hull, const Eigen::Vector2d& p) noexcept;
 /// the segment fits. Bisection to 1e-12 m. Cost: O(40 x vertices).
 double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& origin,
                                 const Eigen::Vector2d& axis, double back, double front) noexcept;
+
+/// A sole's rectangle (sole frame) placed at `origin` and shrunk by `margin` on every side
+/// (world-aligned soles on flat ground) [m].
+planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
+                                    const Eigen::Vector3d& origin, double margin) noexcept;
+
+/// The smallest rectangle holding both [m].
+planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,
+                                     const planning::SupportPolygon& b) noexcept;
+
+/// The point of the rectangle nearest to p: p itself when inside [m].
+Eigen::Vector2d clampToPolygon(const Eigen::Vector2d& p,
+                               const planning::SupportPolygon& u) noexcept;
 
 }  // namespace exorehab::control

@@ -1,0 +1,92 @@
+// The reference strategies of the walk controller behind one interface: each gives the tick's
+// LIP reference c*, c*', u*, xi* (docs/design.md, "Time rescaling", "Online planning", "Double
+// support"). The controller holds one strategy for the single supports and one for the double
+// supports, chosen by the configuration in makeSingleSupportReference() and
+// makeDoubleSupportReference(); a new strategy is one new type and one line there.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <memory>
+
+#include "exorehab/control/robot_model.hpp"
+#include "exorehab/control/state_estimator.hpp"
+#include "exorehab/control/support_hull.hpp"
+#include "exorehab/control/walk_controller_config.hpp"
+#include "exorehab/control/walk_reference.hpp"
+#include "exorehab/planning/online_planner.hpp"
+
+namespace exorehab::control {
+
+/// The LIP reference of one tick, in the world frame.
+struct LipReference {
+  Eigen::Vector2d com = Eigen::Vector2d::Zero();           ///< c* [m]
+  Eigen::Vector2d com_velocity = Eigen::Vector2d::Zero();  ///< c*' [m/s]
+  Eigen::Vector2d cop = Eigen::Vector2d::Zero();           ///< u* [m]
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();           ///< xi* = c* + c*' / omega [m]
+};
+
+/// What the planner (or the strategy standing in for it) decided, for the tick log. It persists
+/// between ticks: a phase whose strategy plans nothing leaves it as the last plan left it.
+struct PlanReport {
+  double target_time = 0.0;   ///< T_t, the duration the patient asks for [s]
+  double planned_time = 0.0;  ///< T_opt, the duration granted [s]
+  double band_min = 0.0;      ///< feasible-velocity band, lowest velocity [rad/s]
+  double band_max = 0.0;      ///< and highest [rad/s]
+  planning::PlanStatus status = planning::PlanStatus::invalid;
+  double solve_us = 0.0;  ///< cost of this tick's solve [us]; 0 when the tick solved nothing
+};
+
+/// What the strategies write, kept in the controller's data between ticks.
+struct ReferenceState {
+  LipReference lip;             ///< this tick's reference
+  double path = 0.0;            ///< sigma*, the progress granted along the swing path [rad]
+  double path_rate = 0.0;       ///< sigma*', its rate [rad/s]
+  double step_time = 0.0;       ///< tau, the nominal time reached within the step [s]
+  double phase_duration = 0.0;  ///< planned duration of the current phase [s]
+  PlanReport plan;
+};
+
+/// What a strategy reads at a tick (world frame), gathered by the controller.
+struct ReferenceInput {
+  const ReferencePhase& phase;  ///< the current phase of the nominal timeline
+  bool finished;                ///< the walk is over: the robot stands
+  double elapsed;               ///< time since the phase's actual start [s]
+  double nominal_time;          ///< the nominal gait's clock (double support, standing) [s]
+  const EstimatedState& estimate;
+  const std::array<FramePlacement, 2>& feet;  ///< the soles held on the ground, by Side
+  const SupportHull& feet_hull;               ///< both soles shrunk by the margin
+  const Eigen::Vector3d& support_origin;  ///< the support sole at take-off: the step's frame [m]
+  double target_velocity;                 ///< v_t the strategy is asked to grant [rad/s]
+  double patient_time;        ///< the pre-recorded pace's clock in the step [s]; NaN without one
+  double previous_step_pace;  ///< nominal / actual duration of the last single support [-]
+};
+
+/// One reference strategy. Constructed at configuration time (may allocate and throw);
+/// startPhase() and update() allocate nothing and never throw.
+class ReferenceStrategy {
+ public:
+  virtual ~ReferenceStrategy() = default;
+
+  /// At the start of a phase the strategy serves, before its first update(); the controller has
+  /// reset `state`'s path, path rate and step time and set the phase's nominal duration.
+  virtual void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept = 0;
+
+  /// One tick: writes `state.lip` and what the strategy decided.
+  virtual void update(const ReferenceInput& input, ReferenceState& state) noexcept = 0;
+
+  /// Whether a pre-recorded pace drives the strategy's own clock (the patient's v_t taken as it
+  /// is, at the patient's clock) rather than through sigma* (v_t saturated, at s^-1(sigma*)).
+  virtual bool followsPatientClock() const noexcept { return false; }
+};
+
+/// The single-support strategy of `config.strategy`. Configuration time.
+std::unique_ptr<ReferenceStrategy> makeSingleSupportReference(const WalkControllerConfig& config,
+                                                              const WalkReference& nominal);
+
+/// The double-support strategy of `config` (the planned transfer for OP with
+/// `double_support: planned`, else the moved nominal transfer). Configuration time.
+std::unique_ptr<ReferenceStrategy> makeDoubleSupportReference(const WalkControllerConfig& config,
+                                                              const WalkReference& nominal);
+
+}  // namespace exorehab::control

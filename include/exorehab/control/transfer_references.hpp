@@ -1,0 +1,85 @@
+// The double-support references (docs/design.md, "Double support"): the nominal transfer moved
+// with the landing errors of both soles (TR, and OP by default), and the transfer planned once
+// at the phase start by Problem 1 (OP with `double_support: planned`).
+#pragma once
+
+#include <array>
+
+#include "exorehab/control/reference_strategy.hpp"
+#include "exorehab/planning/online_planner.hpp"
+
+namespace exorehab::control {
+
+/// Where the support sole of step `step` actually is, minus its nominal place [m] (x, y).
+Eigen::Vector2d landingError(const WalkReference& nominal,
+                             const std::array<FramePlacement, 2>& feet, int step) noexcept;
+
+/// Actual minus nominal midpoint of the final feet [m]: the final transfer and standing are
+/// planned relative to where the feet are.
+Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
+                               const std::array<FramePlacement, 2>& feet) noexcept;
+
+/// The nominal transfer replayed on the nominal clock, moved to where the feet are: between two
+/// steps the landing error of the sole giving the weight is blended linearly into that of the
+/// sole taking it (with s(t) = (1 - w) d_from + w d_to, c* + s, c*' + s', u* + s is again a LIP
+/// trajectory, s'' = 0); the final transfer and standing follow the feet's midpoint.
+class MovedNominalTransfer final : public ReferenceStrategy {
+ public:
+  explicit MovedNominalTransfer(const WalkReference& nominal) : nominal_(nominal) {}
+
+  void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept override;
+  void update(const ReferenceInput& input, ReferenceState& state) noexcept override;
+
+ private:
+  const WalkReference& nominal_;
+};
+
+/// Problem 1 solved once at the phase start, from the estimated state to the next single
+/// support's start state (relative to where its support sole is), in the nominal duration scaled
+/// by the previous step's mean pace; in a rectangle inside the soles' hull (X/Y-decoupled
+/// planning needs one) laid along the DCM's way, else in the corridor between the sole centres.
+/// A phase without a plan replays the moved nominal transfer. A plan sets the phase's duration.
+class PlannedTransfer final : public ReferenceStrategy {
+ public:
+  PlannedTransfer(const WalkControllerConfig& config, const WalkReference& nominal);
+
+  void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept override;
+  void update(const ReferenceInput& input, ReferenceState& state) noexcept override;
+
+ private:
+  /// The corridor between the sole centres, from the sole giving the weight to the sole taking
+  /// it: its frame and its rectangle.
+  void placeCorridor(const ReferenceInput& input) noexcept;
+  /// The transfer to plan, in the world frame.
+  struct Transfer {
+    Eigen::Vector2d start_com, start_velocity;  ///< the estimated CoM state [m, m/s]
+    Eigen::Vector2d goal_com, goal_velocity;    ///< the state to reach [m, m/s]
+    double target_time = 0.0;                   ///< the duration asked for [s]
+  };
+  /// The transfer of this phase (goal and duration).
+  Transfer transferOf(const ReferenceInput& input) const noexcept;
+  /// One solve of `transfer` in the frame (rotation: world <- frame, origin [m]) and rectangle
+  /// (that frame) given; a plan found is kept with its frame.
+  planning::PlanStatus solveIn(const Eigen::Matrix2d& rotation, const Eigen::Vector2d& origin,
+                               const planning::SupportPolygon& polygon,
+                               const Transfer& transfer) noexcept;
+  /// The rectangles along the DCM's way tried in turn, then the corridor.
+  planning::PlanStatus solve(const ReferenceInput& input, const Transfer& transfer) noexcept;
+
+  const WalkReference& nominal_;
+  planning::PlannerModel planner_model_;
+  double polygon_margin_;  ///< shrink of the soles [m]
+  MovedNominalTransfer fallback_;
+  planning::PlannerData plan_;
+  bool has_plan_ = false;  ///< this phase's solve found a plan
+  // plan_ lives in a frame of its own (along the DCM's way, or the corridor whose x axis runs
+  // from the sole being left to the sole taking the weight; the LIP is isotropic, so the planner
+  // works in any orthonormal frame).
+  Eigen::Matrix2d plan_rotation_ = Eigen::Matrix2d::Identity();      ///< world <- frame of plan_
+  Eigen::Vector2d plan_origin_ = Eigen::Vector2d::Zero();            ///< frame origin, world [m]
+  Eigen::Matrix2d corridor_rotation_ = Eigen::Matrix2d::Identity();  ///< sole centre to centre
+  Eigen::Vector2d corridor_origin_ = Eigen::Vector2d::Zero();        ///< [m]
+  planning::SupportPolygon corridor_polygon_;                        ///< corridor frame [m]
+};
+
+}  // namespace exorehab::control

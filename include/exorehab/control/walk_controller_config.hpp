@@ -1,0 +1,65 @@
+// Configuration of the walk controller: every number a walk may tune, with its unit (all of it
+// can come from configs/controller.yaml; src/io/controller_config.cpp maps the keys).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "exorehab/control/dcm_admittance.hpp"
+#include "exorehab/guide/virtual_guide.hpp"
+
+namespace exorehab::control {
+
+using Vector12 = Eigen::Matrix<double, 12, 1>;
+
+/// The reference strategy of SYSTEM.md section 6.
+enum class Strategy {
+  time_rescaling,   ///< TR: the nominal CoM replayed at the patient's pace
+  online_planning,  ///< OP: Problem 1 re-solved every tick in single support
+};
+
+/// From which LIP state OP plans each tick.
+enum class PlanningStart {
+  estimated_state,  ///< the estimated CoM state (feedback through re-planning)
+  previous_plan,    ///< the previous plan evaluated one tick later (feedback by the admittance)
+};
+
+/// OP's reference in double support.
+enum class DoubleSupportReference {
+  nominal,  ///< the nominal transfer, moved with the landing errors of both soles
+  planned,  ///< Problem 1 solved once at the phase start (SYSTEM.md section 6), else nominal
+};
+
+/// Gains of the tasks of the stack (accelerations [1/s^2] and [1/s]).
+struct TaskGains {
+  double foot_stiffness = 400.0, foot_damping = 40.0;
+  double swing_stiffness = 400.0, swing_damping = 40.0;
+  double com_stiffness = 100.0, com_damping = 20.0;
+  double pelvis_stiffness = 100.0, pelvis_damping = 20.0;
+  double posture_stiffness = 25.0, posture_damping = 10.0;
+};
+
+/// Configuration of the controller (all of it can come from configs/controller.yaml).
+struct WalkControllerConfig {
+  Strategy strategy = Strategy::online_planning;
+  PlanningStart planning_start = PlanningStart::previous_plan;
+  DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
+  double period = 0.001;                                                    ///< control period [s]
+  guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
+  Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
+  Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
+  AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
+  TaskGains tasks;
+  double pace_min = 0.25;           ///< saturation of v_t, fraction of the step's nominal speed [-]
+  double pace_max = 3.0;            ///< [-]
+  double polygon_margin = 0.01;     ///< shrink of the sole for the planner and u_d [m]
+  double touch_down_force = 60.0;   ///< sole force that counts as touch-down [N]
+  double touch_down_wait = 0.03;    ///< SS ends this long after sigma* = L_max without it [s]
+  double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
+  bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
+  double planner_horizon = 5.0;     ///< T_max [s]
+  double tr_filter_time = 0.02;     ///< TR: low-pass time constant of tau'' [s]
+  double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
+  double imu_orientation_filter_time = 0.02;  ///< estimator: complementary attitude filter [s]
+};
+
+}  // namespace exorehab::control

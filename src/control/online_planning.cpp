@@ -1,0 +1,94 @@
+#include "exorehab/control/online_planning.hpp"
+
+#include <algorithm>
+#include <chrono>
+
+#include "exorehab/planning/feasible_times.hpp"
+
+namespace exorehab::control {
+
+OnlinePlanningReference::OnlinePlanningReference(const WalkControllerConfig& config,
+                                                 const WalkReference& nominal)
+    : nominal_(nominal),
+      period_(config.period),
+      polygon_margin_(config.polygon_margin),
+      planning_start_(config.planning_start),
+      planner_(planning::PlannerModel{nominal.omega, config.planner_horizon}) {}
+
+void OnlinePlanningReference::startPhase(const ReferenceInput& /*input*/,
+                                         ReferenceState& /*state*/) noexcept {
+  plan_age_ = 0.0;
+  planner_.reset();
+}
+
+planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& input,
+                                                       const ReferenceState& state,
+                                                       double remaining_path) const noexcept {
+  const ReferenceStep& step = nominal_.steps[input.phase.step];
+  planning::PlanRequest request;
+  const EstimatedState& s = input.estimate;
+  const Eigen::Vector3d& origin = input.support_origin;
+  if (planning_start_ == PlanningStart::previous_plan && planner_.data().has_plan) {
+    const planning::PlanSample next = planner_.sample(plan_age_ + period_);
+    request.start.x = {next.x.com, next.x.velocity};
+    request.start.y = {next.y.com, next.y.velocity};
+  } else {
+    request.start.x = {s.com.x() - origin.x(), s.com_velocity.x()};
+    request.start.y = {s.com.y() - origin.y(), s.com_velocity.y()};
+  }
+  request.goal = step.goal;
+  const planning::SupportPolygon& u = step.polygon;
+  const double m = polygon_margin_;
+  request.polygon = {u.x_min + m, u.x_max - m, u.y_min + m, u.y_max - m};
+  request.target_time = std::max(state.plan.target_time, planning::kMinimumDuration);
+  request.remaining_path = remaining_path;
+  return request;
+}
+
+void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState& state) noexcept {
+  const ReferenceStep& step = nominal_.steps[input.phase.step];
+  const double length = step.swing_path.length();
+  const double dt = period_;
+  const double omega = nominal_.omega;
+  const double remaining = std::max(length - state.path, 0.0);
+  const planning::PlanRequest plan_request = request(input, state, remaining);
+  const auto start = std::chrono::steady_clock::now();
+  const planning::PlanResult& result = planner_.solve(plan_request);
+  const auto end = std::chrono::steady_clock::now();
+  PlanReport& plan = state.plan;
+  plan.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
+  plan.status = result.status;
+  plan.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
+  plan.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
+  if (result.status == planning::PlanStatus::granted ||
+      result.status == planning::PlanStatus::overridden) {
+    plan_age_ = 0.0;
+    plan.planned_time = result.time;
+    state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
+  } else {
+    plan_age_ += dt;  // keep following the previous plan
+    plan.planned_time = std::max(plan.planned_time - dt, 0.0);
+  }
+  const Eigen::Vector3d& origin = input.support_origin;
+  LipReference& lip = state.lip;
+  if (!planner_.data().has_plan) {
+    // No feasible plan yet in this step: grant the patient's pace and hold the CoM
+    // reference on the measured state, so that the admittance does not fight the start.
+    const EstimatedState& s = input.estimate;
+    state.path_rate = input.target_velocity;
+    lip.com = s.com.head<2>();
+    lip.com_velocity = s.com_velocity.head<2>();
+    lip.dcm = lip.com + lip.com_velocity / omega;
+    lip.cop = clampToPolygon(lip.dcm, placedSole(step.polygon, origin, polygon_margin_));
+  } else {
+    const planning::PlanSample sample = planner_.sample(plan_age_);
+    lip.com = Eigen::Vector2d(sample.x.com, sample.y.com) + origin.head<2>();
+    lip.com_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+    lip.cop = Eigen::Vector2d(sample.x.cop, sample.y.cop) + origin.head<2>();
+    lip.dcm = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + origin.head<2>();
+  }
+  state.path = std::min(state.path + state.path_rate * dt, length);
+  state.step_time = step.swing_path.timeAt(state.path);
+}
+
+}  // namespace exorehab::control
