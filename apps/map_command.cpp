@@ -18,7 +18,7 @@
 #include "command_registry.hpp"
 #include "exorehab/campaign/map_runner.hpp"
 #include "exorehab/campaign/worker_pool.hpp"
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/sim/stability_map.hpp"
 #include "walk_setup_options.hpp"
@@ -53,7 +53,7 @@ char symbol(sim::CellOutcome outcome) {
 }
 
 void writeMapCsv(const std::string& path, const campaign::MapRunResult& map) {
-  io::writeFileAtomically(path, [&](std::ostream& out) {
+  common::writeFileAtomically(path, [&](std::ostream& out) {
     out << "strategy,magnitude,duration_ms,outcome,steps_completed,steps_completed_alone,"
            "max_help_force_N,mean_single_support_s,max_reference_cop_outside_m\n";
     for (std::size_t i = 0; i < map.cells.size(); ++i) {

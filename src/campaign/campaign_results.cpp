@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/walk_log.hpp"
 
 namespace exorehab::campaign {
@@ -137,7 +137,7 @@ void writeCaseRecord(const std::string& dir, const CaseRecord& record, const Cam
   const std::string path = caseRecordPath(dir, record.index);
   std::filesystem::create_directories(std::filesystem::path(path).parent_path());
   const std::string text = caseRecordJson(record, drawn).dump() + "\n";
-  io::writeFileAtomically(path, [&text](std::ostream& out) { out << text; });
+  common::writeFileAtomically(path, [&text](std::ostream& out) { out << text; });
 }
 
 std::vector<CaseRecord> readCaseRecords(const std::string& dir,

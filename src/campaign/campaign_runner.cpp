@@ -9,12 +9,12 @@
 #include <stdexcept>
 
 #include "exorehab/campaign/worker_pool.hpp"
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/io/walk_log.hpp"
-#include "io/yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace fs = std::filesystem;
@@ -27,7 +27,7 @@ std::string orDefault(const std::string& path, const std::string& fallback) {
 }
 
 void writeText(const fs::path& path, const std::string& text) {
-  io::writeFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
+  common::writeFileAtomically(path.string(), [&text](std::ostream& out) { out << text; });
 }
 
 std::string readText(const fs::path& path) {
@@ -80,7 +80,7 @@ std::string patientPace(const CampaignCase& c) {
   std::string pace = "patient:";
   for (const double e : c.efforts) {
     if (pace.back() != ':') pace += ',';
-    pace += io::detail::formatNumber(e);
+    pace += common::formatNumber(e);
   }
   return pace;
 }
@@ -88,7 +88,7 @@ std::string patientPace(const CampaignCase& c) {
 // The `exorehab walk` command that replays the walk alone, from the run directory's files.
 std::string replayCommand(const CampaignSpec& spec, const CampaignCase& c,
                           const sim::WalkSetup& setup, const fs::path& run) {
-  using io::detail::formatNumber;
+  using common::formatNumber;
   const std::string pace = patientPace(c);
   std::string command =
       "exorehab walk --strategy " + std::string(control::toString(setup.controller.strategy)) +
@@ -210,7 +210,7 @@ std::vector<CaseRecord> recordsOf(const std::string& dir, const std::set<int>& w
 Json writeResults(const std::string& dir, const CampaignSpec& spec,
                   const std::vector<CaseRecord>& records, int expected,
                   const CampaignTiming& timing) {
-  io::writeFileAtomically((fs::path(dir) / "cases.csv").string(),
+  common::writeFileAtomically((fs::path(dir) / "cases.csv").string(),
                           [&](std::ostream& out) { writeCasesCsv(out, spec, records); });
   const Json summary = campaignSummaryJson(spec, records, expected, timing);
   writeText(fs::path(dir) / "summary.json", summary.dump(2) + "\n");

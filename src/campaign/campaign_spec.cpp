@@ -8,7 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 
-#include "io/yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace {

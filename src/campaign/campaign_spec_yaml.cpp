@@ -5,7 +5,7 @@
 #include <string>
 
 #include "exorehab/campaign/campaign_spec.hpp"
-#include "io/yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace {
@@ -28,8 +28,8 @@ const CampaignParameter* findParameter(const std::string& key) {
 
 double numberValue(const CampaignParameter& p, const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a number");
-  const double value = io::detail::parseFiniteNumber(node.Scalar(), quoted(key));
-  io::detail::checkInRange(quoted(key), value, p.lower, p.upper, false, p.unit);
+  const double value = common::parseFiniteNumber(node.Scalar(), quoted(key));
+  common::checkInRange(quoted(key), value, p.lower, p.upper, false, p.unit);
   if (p.integer && std::floor(value) != value) {
     throw std::invalid_argument(quoted(key) + ": expected a whole number, got " + node.Scalar());
   }
@@ -37,7 +37,7 @@ double numberValue(const CampaignParameter& p, const YAML::Node& node, const std
 }
 
 std::string wordValue(const CampaignParameter& p, const YAML::Node& node, const std::string& key) {
-  const std::string word = node.IsScalar() ? io::detail::trimmed(node.Scalar()) : "";
+  const std::string word = node.IsScalar() ? common::trimmed(node.Scalar()) : "";
   if (std::find(p.words.begin(), p.words.end(), word) == p.words.end()) {
     std::string allowed;
     for (const std::string& w : p.words) {
@@ -110,8 +110,8 @@ Distribution defaultDistribution(const CampaignParameter& p) {
 
 int wholeNumber(const YAML::Node& node, const std::string& key, double lower, double upper) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a whole number");
-  const double value = io::detail::parseFiniteNumber(node.Scalar(), quoted(key));
-  io::detail::checkInRange(quoted(key), value, lower, upper, false, "");
+  const double value = common::parseFiniteNumber(node.Scalar(), quoted(key));
+  common::checkInRange(quoted(key), value, lower, upper, false, "");
   if (std::floor(value) != value) {
     throw std::invalid_argument(quoted(key) + ": expected a whole number, got " + node.Scalar());
   }
@@ -124,7 +124,7 @@ std::vector<control::Strategy> parseStrategies(const YAML::Node& node) {
   }
   std::vector<control::Strategy> strategies;
   for (const YAML::Node& item : node) {
-    const std::string word = item.IsScalar() ? io::detail::trimmed(item.Scalar()) : "";
+    const std::string word = item.IsScalar() ? common::trimmed(item.Scalar()) : "";
     control::Strategy s = control::Strategy::online_planning;
     if (word == "tr") {
       s = control::Strategy::time_rescaling;
@@ -141,7 +141,7 @@ std::vector<control::Strategy> parseStrategies(const YAML::Node& node) {
 
 std::string scalarText(const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a text");
-  return io::detail::trimmed(node.Scalar());
+  return common::trimmed(node.Scalar());
 }
 
 // The keys that are not distributions.
@@ -175,7 +175,7 @@ void checkRelations(const CampaignSpec& spec) {
     if (key != "push.step") continue;
     for (const double step : d.numbers) {
       if (step >= spec.steps) {
-        throw std::invalid_argument(quoted(key) + ": step " + io::detail::formatNumber(step) +
+        throw std::invalid_argument(quoted(key) + ": step " + common::formatNumber(step) +
                                     " is not among the walk's " + std::to_string(spec.steps) +
                                     " steps (0.." + std::to_string(spec.steps - 1) + ")");
       }
@@ -211,7 +211,7 @@ void parseNode(const YAML::Node& node, const std::string& prefix, CampaignSpec& 
 
 std::string distributionText(const Distribution& d) {
   auto value = [&](std::size_t i) {
-    return d.isWord() ? d.words[i] : io::detail::formatNumber(d.numbers[i]);
+    return d.isWord() ? d.words[i] : common::formatNumber(d.numbers[i]);
   };
   const std::size_t n = d.isWord() ? d.words.size() : d.numbers.size();
   if (d.kind == Distribution::Kind::fixed) return value(0);
@@ -224,7 +224,7 @@ std::string distributionText(const Distribution& d) {
 }  // namespace
 
 CampaignSpec parseCampaignSpec(const std::string& yaml_text) {
-  const YAML::Node root = io::detail::parseYaml(yaml_text, "campaign spec");
+  const YAML::Node root = common::parseYaml(yaml_text, "campaign spec");
   CampaignSpec spec;
   for (const CampaignParameter& p : campaignParameterTable()) {
     spec.parameters.emplace_back(p.key, defaultDistribution(p));
@@ -237,7 +237,7 @@ CampaignSpec parseCampaignSpec(const std::string& yaml_text) {
 }
 
 CampaignSpec loadCampaignSpec(const std::string& path) {
-  const std::string text = io::detail::readTextFile(path, "campaign spec");
+  const std::string text = common::readTextFile(path, "campaign spec");
   try {
     return parseCampaignSpec(text);
   } catch (const std::invalid_argument& e) {

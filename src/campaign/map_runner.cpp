@@ -9,11 +9,11 @@
 
 #include "exorehab/campaign/campaign_spec.hpp"
 #include "exorehab/campaign/worker_pool.hpp"
-#include "exorehab/io/atomic_file.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/model/mjcf.hpp"
-#include "io/yaml_tree.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace fs = std::filesystem;
@@ -38,7 +38,7 @@ std::string list(const std::vector<double>& values, double scale) {
   std::string out = "[";
   for (std::size_t i = 0; i < values.size(); ++i) {
     if (i > 0) out += ", ";
-    out += io::detail::formatNumber(values[i] * scale);
+    out += common::formatNumber(values[i] * scale);
   }
   return out + "]";
 }
@@ -132,7 +132,7 @@ void claimDirectory(const std::string& dir, const std::string& identity) {
     }
     return;
   }
-  io::writeFileAtomically(path.string(), [&identity](std::ostream& out) { out << identity; });
+  common::writeFileAtomically(path.string(), [&identity](std::ostream& out) { out << identity; });
 }
 
 }  // namespace
@@ -152,12 +152,12 @@ std::string mapIdentityText(const sim::StabilityMapSetup& setup) {
          "strategies: " +
          strategies + "]\n" + "magnitudes: " + list(setup.magnitudes, 1.0) + "\n" +
          "durations_ms: " + list(setup.durations, kMillisecondsPerSecond) + "\n" +
-         "help_force_cap_N: " + io::detail::formatNumber(setup.help_force_cap) + "\n" +
+         "help_force_cap_N: " + common::formatNumber(setup.help_force_cap) + "\n" +
          "walk_fingerprint: \"" + fingerprint(walk) + "\"\n";
 }
 
 sim::StabilityMapSetup mapGridFromIdentity(const std::string& text) {
-  const YAML::Node root = io::detail::parseYaml(text, "map.yaml");
+  const YAML::Node root = common::parseYaml(text, "map.yaml");
   sim::StabilityMapSetup setup;
   try {
     for (const YAML::Node& s : root["strategies"]) {
@@ -197,7 +197,7 @@ MapRunResult runMap(const sim::StabilityMapSetup& setup, const MapRunOptions& op
     const sim::StabilityCell cell = sim::runStabilityCell(
         setup.walk, at.strategy, at.magnitude, at.duration, setup.help_force_cap, prepared.get());
     const std::string text = cellJson(cell).dump() + "\n";
-    io::writeFileAtomically(cellPath(options.output, static_cast<std::size_t>(index)),
+    common::writeFileAtomically(cellPath(options.output, static_cast<std::size_t>(index)),
                             [&text](std::ostream& out) { out << text; });
     return std::string(sim::toString(cell.outcome));
   };
@@ -236,7 +236,7 @@ MapRunResult mergeMaps(const std::vector<std::string>& inputs, const std::string
     for (std::size_t i = 0; i < part.cells.size(); ++i) {
       if (!part.done[i]) continue;
       const std::string text = readText(cellPath(dir, i));
-      io::writeFileAtomically(cellPath(output, i), [&text](std::ostream& out) { out << text; });
+      common::writeFileAtomically(cellPath(output, i), [&text](std::ostream& out) { out << text; });
     }
   }
   MapRunResult result = readCells(output, grid);
