@@ -8,6 +8,7 @@
 #include "exorehab/gait/com_plan.hpp"
 #include "exorehab/gait/footstep_plan.hpp"
 #include "exorehab/gait/swing_foot.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 
 namespace exorehab::gait {
 namespace {
@@ -15,7 +16,7 @@ namespace {
 constexpr double kSpacing = 0.20;    // lateral spacing of the soles [m]
 constexpr double kComHeight = 0.86;  // [m]
 
-bool insideRectangle(const Eigen::Vector2d& p, const planning::SupportPolygon& r, double slack) {
+bool insideRectangle(const Eigen::Vector2d& p, const lip::SupportPolygon& r, double slack) {
   return p.x() >= r.x_min - slack && p.x() <= r.x_max + slack && p.y() >= r.y_min - slack &&
          p.y() <= r.y_max + slack;
 }
@@ -53,7 +54,7 @@ bool insideHull(const Eigen::Vector2d& p, const std::vector<Eigen::Vector2d>& co
 }
 
 std::vector<Eigen::Vector2d> soleCorners(const Eigen::Vector3d& sole,
-                                         const planning::SupportPolygon& r) {
+                                         const lip::SupportPolygon& r) {
   const Eigen::Vector2d o = sole.head<2>();
   return {o + Eigen::Vector2d{r.x_min, r.y_min}, o + Eigen::Vector2d{r.x_max, r.y_min},
           o + Eigen::Vector2d{r.x_max, r.y_max}, o + Eigen::Vector2d{r.x_min, r.y_max}};

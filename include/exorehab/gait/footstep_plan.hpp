@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "exorehab/gait/gait_parameters.hpp"
-#include "exorehab/gait/lip_walk.hpp"
+#include "exorehab/gait/support_side.hpp"
 
 namespace exorehab::gait {
 

@@ -9,8 +9,9 @@
 #include <variant>
 #include <vector>
 
-#include "exorehab/gait/lip_walk.hpp"
-#include "exorehab/planning/online_planner.hpp"
+#include "exorehab/gait/support_side.hpp"
+#include "exorehab/lip/pendulum.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 
 namespace exorehab::gait {
 
@@ -74,7 +75,7 @@ struct GaitParameters {
   IkParameters ik;
   /// The sole as support polygon U in the sole frame (origin under the ankle axis, x forward)
   /// [m]; must match the model's sole (docs/design.md, "The plant").
-  planning::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
+  lip::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
 };
 
 /// One settable parameter: dotted key, where it lives, admissible range, unit.

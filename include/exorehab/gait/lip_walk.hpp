@@ -13,14 +13,13 @@
 #include <span>
 #include <vector>
 
+#include "exorehab/gait/support_side.hpp"
 #include "exorehab/lip/pendulum.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 #include "exorehab/planning/online_planner.hpp"
 #include "exorehab/planning/time_intervals.hpp"
 
 namespace exorehab::gait {
-
-/// Which foot carries the body in a single-support phase.
-enum class SupportSide { left, right };
 
 /// Parameters of the nominal walk. Lengths in the world frame unless stated.
 struct LipWalkParameters {
@@ -32,7 +31,7 @@ struct LipWalkParameters {
   double com_height = 0.85;                ///< constant CoM height c_z; omega = sqrt(g / c_z) [m]
   double gravity = lip::kStandardGravity;  ///< [m/s^2]
   /// Support polygon U in the support-sole frame (origin at the ankle, x forward) [m].
-  planning::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
+  lip::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
   double cop_heel_x = 0.05;        ///< CoP at touch-down, sole frame [m]
   double cop_toe_x = 0.19;         ///< CoP at the end of single support, sole frame [m]
   double cop_inward_y = 0.0;       ///< CoP offset toward the other foot, sole frame [m]

@@ -16,7 +16,7 @@
 #include "exorehab/gait/swing_foot.hpp"
 #include "exorehab/guide/arc_length_path.hpp"
 #include "exorehab/lip/pendulum.hpp"
-#include "exorehab/planning/online_planner.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 
 namespace exorehab::gait {
 
@@ -45,9 +45,9 @@ struct StepGait {
   /// The swing leg's joint path P(sigma) = T_sw o s^-1 over the phase, with L_max, s, s^-1 and
   /// the unit tangent (its nominal time runs from 0 at take-off).
   guide::ArcLengthPath swing_path;
-  lip::PlanarState start;            ///< LIP state x_0 at take-off, support-sole frame [m, m/s]
-  lip::PlanarState goal;             ///< nominal end-of-step state x_f at touch-down, same frame
-  planning::SupportPolygon polygon;  ///< U: the support sole in its frame [m]
+  lip::PlanarState start;       ///< LIP state x_0 at take-off, support-sole frame [m, m/s]
+  lip::PlanarState goal;        ///< nominal end-of-step state x_f at touch-down, same frame
+  lip::SupportPolygon polygon;  ///< U: the support sole in its frame [m]
 };
 
 /// Quality figures of the inverse kinematics over all samples.

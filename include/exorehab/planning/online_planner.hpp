@@ -4,6 +4,7 @@
 #include <array>
 
 #include "exorehab/lip/pendulum.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 #include "exorehab/planning/minimum_energy.hpp"
 #include "exorehab/planning/time_intervals.hpp"
 
@@ -22,13 +23,8 @@ enum class PlanStatus {
 /// Lower-case name of a status ("granted", ...), as written in logs and JSON.
 const char* toString(PlanStatus status) noexcept;
 
-/// The support polygon U of eq. (3): a rectangle in the support-sole frame [m].
-struct SupportPolygon {
-  double x_min = 0.0;
-  double x_max = 0.0;
-  double y_min = 0.0;
-  double y_max = 0.0;
-};
+/// The support polygon U of eq. (3), under the planner's name (the type is lip's).
+using SupportPolygon = lip::SupportPolygon;
 
 /// A target time within this distance of a boundary of TT is planned on the boundary [s]
 /// (still reported granted): the control there is bang-bang and exact, while just inside it
