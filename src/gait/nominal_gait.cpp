@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "exorehab/gait/whole_body_ik.hpp"
+#include "exorehab/model/joint_names.hpp"
 
 namespace exorehab::gait {
 namespace {
@@ -66,12 +67,8 @@ std::string formatTime(double t) {
 
 const std::vector<std::string>& jointNames() {
   static const std::vector<std::string> names = [] {
-    const char* leg[] = {"hip_flexion", "hip_abduction", "hip_rotation",
-                         "knee",        "ankle_flexion", "ankle_inversion"};
     std::vector<std::string> out;
-    for (const char* side : {"left_", "right_"}) {
-      for (const char* joint : leg) out.push_back(std::string(side) + joint);
-    }
+    for (std::size_t k = 0; k < model::kModelJointCount; ++k) out.push_back(model::jointName(k));
     return out;
   }();
   return names;

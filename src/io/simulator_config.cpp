@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "exorehab/common/yaml_tree.hpp"
+#include "exorehab/model/joint_names.hpp"
 
 namespace exorehab::io {
 namespace {
@@ -33,9 +34,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 /// knee extensors reach about 250 N m), a guard against a unit slip.
 constexpr double kTorqueCap = 1000.0;
 
-/// The swing-leg joints in the order of SimulatedPatientGains::torque_limit.
-constexpr const char* kLegJointNames[6] = {"hip_flexion", "hip_abduction", "hip_rotation",
-                                           "knee",        "ankle_flexion", "ankle_inversion"};
 constexpr const char* kTorqueLimitKey = "patient.torque_limit";
 
 constexpr std::array kPractitionerModes{sim::PractitionerMode::tipping,
@@ -108,7 +106,9 @@ Enum word(std::string_view key, const YAML::Node& node, const std::array<Enum, N
 /// The message for `key`, under patient.torque_limit, that names no leg joint.
 std::string unknownJointMessage(const std::string& key) {
   std::string joints;
-  for (const char* name : kLegJointNames) joints += std::string(joints.empty() ? "" : ", ") + name;
+  for (const std::string_view name : model::kLegJointNames) {
+    joints += std::string(joints.empty() ? "" : ", ") + std::string(name);
+  }
   return "simulator configuration: unknown joint in '" + key + "': expected a number or a map of " +
          joints;
 }

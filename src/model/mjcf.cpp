@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "exorehab/common/atomic_file.hpp"
+#include "exorehab/model/joint_names.hpp"
 #include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
@@ -39,8 +40,8 @@ std::string vec(double x, double y, double z) {
 /// their y; axial vectors (joint axes) flip their x and z, so that a joint angle means the same
 /// anatomical motion on both legs.
 struct Side {
-  const char* prefix;
-  double sign;  // +1 left, -1 right
+  std::string_view prefix;  // "left" or "right" (kSideNames)
+  double sign;              // +1 left, -1 right
 
   Eigen::Vector3d position(const Eigen::Vector3d& p) const { return {p.x(), sign * p.y(), p.z()}; }
   Eigen::Vector3d axis(const Eigen::Vector3d& a) const {
@@ -135,7 +136,7 @@ class MjcfWriter {
   void leg(int depth, const Side& side) {
     const ModelLayout& l = layout_;
     const double s = side.sign;
-    const std::string n = side.prefix;
+    const std::string n(side.prefix);
     const double lt = l.thigh_length;
     const double ls = l.shank_length;
     const SoleParameters& sole = p_.exo.sole;
@@ -252,19 +253,16 @@ class MjcfWriter {
                 vec(0, 0, shoulder + 0.16) + "\"/>");
     line(3, "</body>");
 
-    leg(3, Side{"left", 1.0});
-    leg(3, Side{"right", -1.0});
+    leg(3, Side{kSideNames[0], 1.0});
+    leg(3, Side{kSideNames[1], -1.0});
     line(2, "</body>");
     line(1, "</worldbody>");
   }
 
+  /// f(name, index within the leg) for every actuated joint, in model order.
   template <typename F>
   void forEachJoint(F&& f) {
-    for (const char* side : {"left_", "right_"}) {
-      for (std::size_t i = 0; i < kLegJointNames.size(); ++i) {
-        f(std::string(side) + std::string(kLegJointNames[i]), i);
-      }
-    }
+    for (std::size_t k = 0; k < kModelJointCount; ++k) f(jointName(k), k % kLegJointNames.size());
   }
 
   void actuators() {
@@ -292,8 +290,8 @@ class MjcfWriter {
     line(2, "<framequat name=\"imu_quat\" objtype=\"site\" objname=\"imu\"/>");
     line(2, "<gyro name=\"imu_gyro\" site=\"imu\"/>");
     line(2, "<accelerometer name=\"imu_accel\" site=\"imu\"/>");
-    for (const char* side : {"left", "right"}) {
-      const std::string s = side;
+    for (const std::string_view side : kSideNames) {
+      const std::string s(side);
       line(2, "<force name=\"" + s + "_ft_force\" site=\"" + s + "_ft\"/>");
       line(2, "<torque name=\"" + s + "_ft_torque\" site=\"" + s + "_ft\"/>");
     }

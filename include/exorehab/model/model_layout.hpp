@@ -5,16 +5,11 @@
 #pragma once
 
 #include <Eigen/Core>
-#include <array>
-#include <string_view>
 
+#include "exorehab/model/joint_names.hpp"  // kLegJointNames, formerly declared here
 #include "exorehab/model/model_parameters.hpp"
 
 namespace exorehab::model {
-
-/// Joint names of one leg, in model order (prefix "left_" or "right_").
-inline constexpr std::array<std::string_view, 6> kLegJointNames{
-    "hip_flexion", "hip_abduction", "hip_rotation", "knee", "ankle_flexion", "ankle_inversion"};
 
 /// A rigid inertial element in its carrier body's frame (left leg; mirror y for the right).
 struct InertialElement {
