@@ -4,6 +4,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
 namespace exorehab::gait {
@@ -31,8 +32,9 @@ JointLimits jointLimits(const model::MujocoRobotModel& robot) {
 
 NominalGait buildNominalGait(const GaitParameters& parameters,
                              const model::ModelParameters& model_parameters) {
-  model::MujocoRobotModel robot(model_parameters);
-  const Eigen::VectorXd standing = model::standingConfiguration(model_parameters);
+  const model::GeneratedModel generated = model::generateModel(model_parameters);
+  model::MujocoRobotModel robot(model::loadMjcfString(generated.mjcf));
+  const Eigen::VectorXd standing = model::standingConfiguration(generated.posture);
   return NominalGait::build(parameters, robot, standing, jointLimits(robot));
 }
 

@@ -318,11 +318,17 @@ class MjcfWriter {
 
 }  // namespace
 
-std::string generateMjcf(const ModelParameters& parameters) {
+GeneratedModel generateModel(const ModelParameters& parameters) {
   validate(parameters);
-  const ModelLayout layout = computeLayout(parameters);
-  const StandingPosture posture = computeStandingPosture(parameters);
-  return MjcfWriter(parameters, layout, posture).write();
+  GeneratedModel generated;
+  generated.layout = computeLayout(parameters);
+  generated.posture = computeStandingPosture(parameters, generated.layout);
+  generated.mjcf = MjcfWriter(parameters, generated.layout, generated.posture).write();
+  return generated;
+}
+
+std::string generateMjcf(const ModelParameters& parameters) {
+  return generateModel(parameters).mjcf;
 }
 
 void writeMjcfFile(const ModelParameters& parameters, const std::string& path) {

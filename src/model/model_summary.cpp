@@ -19,11 +19,12 @@ bool isPatientBody(const mjModel& m, int body) {
 }  // namespace
 
 ModelSummary summarizeModel(const ModelParameters& parameters) {
-  const MjModelPtr model = loadMjcfString(generateMjcf(parameters));
+  const GeneratedModel generated = generateModel(parameters);
+  const MjModelPtr model = loadMjcfString(generated.mjcf);
   const MjDataPtr data(mj_makeData(model.get()));
   const mjModel& m = *model;
   mjData& d = *data;
-  const Eigen::VectorXd q = standingConfiguration(parameters);
+  const Eigen::VectorXd q = standingConfiguration(generated.posture);
   Eigen::Map<Eigen::VectorXd>(d.qpos, m.nq) = q;
   mj_kinematics(&m, &d);
   mj_comPos(&m, &d);
@@ -45,7 +46,7 @@ ModelSummary summarizeModel(const ModelParameters& parameters) {
   s.exoskeleton_com = exo_moment / s.exoskeleton_mass;
   s.pelvis_height = q(2);
 
-  const ModelLayout layout = computeLayout(parameters);
+  const ModelLayout& layout = generated.layout;
   s.thigh_length = layout.thigh_length;
   s.shank_length = layout.shank_length;
   s.patient_thigh_length = layout.patient.thigh_length;

@@ -26,7 +26,11 @@ void checkLimit(const char* joint, double angle_rad, const JointParameters& j) {
 
 StandingPosture computeStandingPosture(const ModelParameters& parameters) {
   validate(parameters);
-  const ModelLayout layout = computeLayout(parameters);
+  return computeStandingPosture(parameters, computeLayout(parameters));
+}
+
+StandingPosture computeStandingPosture(const ModelParameters& parameters,
+                                       const ModelLayout& layout) {
   const double a = layout.thigh_length;
   const double b = layout.shank_length;
   const double knee = parameters.standing.knee_flexion_deg * kDegToRad;
@@ -63,7 +67,10 @@ StandingPosture computeStandingPosture(const ModelParameters& parameters) {
 }
 
 Eigen::VectorXd standingConfiguration(const ModelParameters& parameters) {
-  const StandingPosture posture = computeStandingPosture(parameters);
+  return standingConfiguration(computeStandingPosture(parameters));
+}
+
+Eigen::VectorXd standingConfiguration(const StandingPosture& posture) {
   Eigen::VectorXd q = Eigen::VectorXd::Zero(19);
   q(0) = posture.pelvis_x;
   q(2) = posture.pelvis_z;

@@ -235,9 +235,8 @@ Eigen::Vector3d stepPushForce(const std::vector<StepPush>& pushes, const control
 }  // namespace
 
 bool PreparedWalk::matches(const WalkSetup& setup) const {
-  return model::generateMjcf(controller_model) == model::generateMjcf(setup.controller_model) &&
-         model::generateMjcf(plant_model) == model::generateMjcf(setup.plant_model) &&
-         sameGait(gait, setup.gait);
+  return sameGait(gait, setup.gait) && belief_mjcf == model::generateMjcf(setup.controller_model) &&
+         plant_mjcf == model::generateMjcf(setup.plant_model);
 }
 
 std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
@@ -245,13 +244,15 @@ std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
   prepared->controller_model = setup.controller_model;
   prepared->plant_model = setup.plant_model;
   prepared->gait = setup.gait;
-  const std::string belief_mjcf = model::generateMjcf(setup.controller_model);
-  const std::string plant_mjcf = model::generateMjcf(setup.plant_model);
-  prepared->belief = shareModel(model::loadMjcfString(belief_mjcf));
-  prepared->plant =
-      plant_mjcf == belief_mjcf ? prepared->belief : shareModel(model::loadMjcfString(plant_mjcf));
+  const model::GeneratedModel belief_model = model::generateModel(setup.controller_model);
+  prepared->belief_mjcf = belief_model.mjcf;
+  prepared->plant_mjcf = model::generateMjcf(setup.plant_model);
+  prepared->belief = shareModel(model::loadMjcfString(prepared->belief_mjcf));
+  prepared->plant = prepared->plant_mjcf == prepared->belief_mjcf
+                        ? prepared->belief
+                        : shareModel(model::loadMjcfString(prepared->plant_mjcf));
   model::MujocoRobotModel belief(copyModel(*prepared->belief));
-  const Eigen::VectorXd standing = model::standingConfiguration(setup.controller_model);
+  const Eigen::VectorXd standing = model::standingConfiguration(belief_model.posture);
   const gait::NominalGait nominal =
       gait::NominalGait::build(setup.gait, belief, standing, gait::jointLimits(belief));
   prepared->reference = makeWalkReference(nominal);
@@ -259,14 +260,10 @@ std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
   return prepared;
 }
 
-WalkResult runWalk(const WalkSetup& setup) {
-  return runWalk(*prepareWalk(setup), setup);
-}
+namespace {
 
-WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
-  if (!prepared.matches(setup)) {
-    throw std::invalid_argument("walk: the prepared patient does not match the walk's set-up");
-  }
+// The walk of `setup` on `prepared`, which the caller knows to match it.
+WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
   // Configuration: every object built (and every error thrown) before the first tick.
   model::MujocoRobotModel belief(copyModel(*prepared.belief));
   const control::WalkReference& reference = prepared.reference;
@@ -379,6 +376,19 @@ WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
     result.tick_max_us = sorted.back();
   }
   return result;
+}
+
+}  // namespace
+
+WalkResult runWalk(const WalkSetup& setup) {
+  return runPreparedWalk(*prepareWalk(setup), setup);  // prepared from this set-up: it matches
+}
+
+WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
+  if (!prepared.matches(setup)) {
+    throw std::invalid_argument("walk: the prepared patient does not match the walk's set-up");
+  }
+  return runPreparedWalk(prepared, setup);
 }
 
 }  // namespace exorehab::sim

@@ -21,12 +21,26 @@
 #include <memory>
 #include <string>
 
+#include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/model_parameters.hpp"
+#include "exorehab/model/standing_posture.hpp"
 
 namespace exorehab::model {
 
-/// Validates `parameters` and returns the MJCF text of the model. Throws std::invalid_argument
-/// naming a parameter when one is out of range. Cost: builds a ~20 kB string.
+/// One model generated from its parameters, each part computed once: the layout, the standing
+/// posture (the MJCF's keyframe, and the start of a gait) and the MJCF text written from them.
+struct GeneratedModel {
+  ModelLayout layout;
+  StandingPosture posture;
+  std::string mjcf;
+};
+
+/// Validates `parameters` once, computes the layout and the standing posture once, and writes
+/// the MJCF text from them. Throws std::invalid_argument naming a parameter when one is out of
+/// range or the standing posture is unreachable. Cost: builds a ~20 kB string.
+GeneratedModel generateModel(const ModelParameters& parameters);
+
+/// generateModel(parameters).mjcf: the MJCF text of the model. Throws like generateModel.
 std::string generateMjcf(const ModelParameters& parameters);
 
 /// Writes generateMjcf(parameters) to `path` atomically (a temporary file in the same

@@ -9,6 +9,8 @@
 
 namespace exorehab::model {
 
+struct ModelLayout;
+
 /// Sagittal joint angles of the standing posture (identical for both legs) and the pelvis pose.
 struct StandingPosture {
   double hip_flexion = 0.0;    ///< [rad]
@@ -25,9 +27,18 @@ struct StandingPosture {
 /// standing.* key when the posture is unreachable or violates a joint limit. Cost: O(1).
 StandingPosture computeStandingPosture(const ModelParameters& parameters);
 
+/// The same for parameters already validated, from their layout (computeLayout(parameters)), for
+/// callers that have computed it: no second validation, no second layout. Throws like
+/// computeStandingPosture when the posture is unreachable. Cost: O(1).
+StandingPosture computeStandingPosture(const ModelParameters& parameters,
+                                       const ModelLayout& layout);
+
 /// The same posture as a configuration vector q (size 19, RobotModel conventions: pelvis
 /// position [m], quaternion w,x,y,z, 12 joint angles [rad], left leg first). Throws like
 /// computeStandingPosture. Allocates the returned vector.
 Eigen::VectorXd standingConfiguration(const ModelParameters& parameters);
+
+/// `posture` as a configuration vector q (as above). Allocates the returned vector.
+Eigen::VectorXd standingConfiguration(const StandingPosture& posture);
 
 }  // namespace exorehab::model

@@ -76,18 +76,22 @@ struct PreparedWalk {
   model::ModelParameters controller_model;
   model::ModelParameters plant_model;
   gait::GaitParameters gait;
+  std::string belief_mjcf;                ///< MJCF text of the controller model
+  std::string plant_mjcf;                 ///< MJCF text of the plant
   std::shared_ptr<const mjModel> belief;  ///< compiled controller model
   std::shared_ptr<const mjModel> plant;   ///< compiled plant (the same object when equal)
   control::WalkReference reference;
   Eigen::VectorXd start;  ///< first configuration of the gait (19) [m, -, rad]
 
-  /// Whether `setup` describes this patient and gait (same models and gait parameters).
+  /// Whether `setup` describes this patient and gait: its models generate the same MJCF text
+  /// (one generation each, no compilation) and its gait parameters are the same.
   bool matches(const WalkSetup& setup) const;
 };
 
-/// Builds the patient's part of a walk: generates and compiles the models (the plant only once
-/// when it equals the belief), computes the nominal gait (one IK per sample, the main cost:
-/// about 0.3 s for 10 steps). Throws at configuration time.
+/// Builds the patient's part of a walk, each part once: generates each model (its layout and
+/// standing posture computed once) and compiles it (the plant only once when it equals the
+/// belief), and computes the nominal gait from the belief's standing posture (one IK per sample,
+/// the main cost: about 0.3 s for 10 steps). Throws at configuration time.
 std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup);
 
 /// One row of the tick log.
@@ -123,7 +127,8 @@ struct WalkResult {
   std::vector<TickRow> rows;
 };
 
-/// Runs the walk. Configuration errors throw before anything runs.
+/// Runs the walk: prepareWalk(setup), then the walk on it. Configuration errors throw before
+/// anything runs.
 WalkResult runWalk(const WalkSetup& setup);
 
 /// Runs the walk of `setup` on its prepared patient (`prepared.matches(setup)`, else
