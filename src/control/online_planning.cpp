@@ -60,8 +60,7 @@ void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState
   plan.status = result.status;
   plan.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
   plan.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
-  if (result.status == planning::PlanStatus::granted ||
-      result.status == planning::PlanStatus::overridden) {
+  if (hasPlan(result.status)) {
     plan_age_ = 0.0;
     plan.planned_time = result.time;
     state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;

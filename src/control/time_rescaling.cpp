@@ -36,13 +36,10 @@ void TimeRescalingReference::update(const ReferenceInput& input, ReferenceState&
   clock_acceleration_ += blend * ((rate - clock_rate_) / dt - clock_acceleration_);
   const double tau_acceleration = clock_acceleration_;
   clock_rate_ = rate;
-  double weight = 0.0;
-  const int k = nominal_.sampleIndex(step.take_off + clock_, weight);
-  const int k1 = std::min(k + 1, static_cast<int>(nominal_.com.cols()) - 1);
-  const Eigen::Vector2d c = (1 - weight) * nominal_.com.col(k) + weight * nominal_.com.col(k1);
-  const Eigen::Vector2d cd =
-      (1 - weight) * nominal_.com_velocity.col(k) + weight * nominal_.com_velocity.col(k1);
-  const Eigen::Vector2d u = (1 - weight) * nominal_.cop.col(k) + weight * nominal_.cop.col(k1);
+  const WalkReference::SamplePoint at = nominal_.samplePoint(step.take_off + clock_);
+  const Eigen::Vector2d c = nominal_.interpolate(nominal_.com, at);
+  const Eigen::Vector2d cd = nominal_.interpolate(nominal_.com_velocity, at);
+  const Eigen::Vector2d u = nominal_.interpolate(nominal_.cop, at);
   const Eigen::Vector2d cdd = omega * omega * (c - u);
   // c*(t) = C(tau(t)): c*' = C' tau', c*'' = C'' tau'^2 + C' tau''.
   LipReference& lip = state.lip;

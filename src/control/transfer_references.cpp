@@ -29,18 +29,11 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
   const bool finished = input.finished;
   LipReference& lip = state.lip;
   // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
-  double weight = 0.0;
-  const double t = input.nominal_time;
-  const int k = nominal_.sampleIndex(t, weight);
-  const int k1 = std::min(k + 1, static_cast<int>(nominal_.com.cols()) - 1);
+  const WalkReference::SamplePoint at = nominal_.samplePoint(input.nominal_time);
   const double scale = finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, 1e-6);
-  lip.com = (1 - weight) * nominal_.com.col(k) + weight * nominal_.com.col(k1);
-  lip.com_velocity = scale * ((1 - weight) * nominal_.com_velocity.col(k) +
-                              weight * nominal_.com_velocity.col(k1));
-  lip.cop =
-      finished
-          ? lip.com
-          : Eigen::Vector2d((1 - weight) * nominal_.cop.col(k) + weight * nominal_.cop.col(k1));
+  lip.com = nominal_.interpolate(nominal_.com, at);
+  lip.com_velocity = scale * nominal_.interpolate(nominal_.com_velocity, at);
+  lip.cop = finished ? lip.com : nominal_.interpolate(nominal_.cop, at);
   if (phase.step >= static_cast<int>(nominal_.steps.size()) || finished) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
@@ -116,10 +109,10 @@ PlannedTransfer::Transfer PlannedTransfer::transferOf(const ReferenceInput& inpu
     transfer.goal_com = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
     transfer.goal_velocity = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
   } else {
-    double weight = 0.0;
-    const int k = nominal_.sampleIndex(phase.end, weight);
-    transfer.goal_com = nominal_.com.col(k) + finalFeetShift(nominal_, input.feet);
-    transfer.goal_velocity = nominal_.com_velocity.col(k);
+    const WalkReference::SamplePoint at = nominal_.samplePoint(phase.end);
+    transfer.goal_com =
+        nominal_.interpolate(nominal_.com, at) + finalFeetShift(nominal_, input.feet);
+    transfer.goal_velocity = nominal_.interpolate(nominal_.com_velocity, at);
   }
   // The nominal duration scaled by the previous step's mean pace.
   transfer.target_time =
@@ -144,9 +137,7 @@ planning::PlanStatus PlannedTransfer::solveIn(const Eigen::Matrix2d& rotation,
   request.polygon = polygon;
   request.target_time = transfer.target_time;
   const planning::PlanStatus result = planning::solve(planner_model_, request, plan_);
-  const bool planned =
-      result == planning::PlanStatus::granted || result == planning::PlanStatus::overridden;
-  if (planned) {
+  if (hasPlan(result)) {
     plan_rotation_ = rotation;
     plan_origin_ = origin;
   }
@@ -176,12 +167,10 @@ planning::PlanStatus PlannedTransfer::solve(const ReferenceInput& input,
           widestRectangleHalfWidth(input.feet_hull, origin, axis, half + room, half + room);
       if (width < 0.01) continue;
       status = solveIn(rotation, origin, {-half - room, half + room, -width, width}, transfer);
-      if (status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden) {
-        break;
-      }
+      if (hasPlan(status)) break;
     }
   }
-  if (status != planning::PlanStatus::granted && status != planning::PlanStatus::overridden) {
+  if (!hasPlan(status)) {
     status = solveIn(corridor_rotation_, corridor_origin_, corridor_polygon_, transfer);
   }
   return status;
@@ -194,7 +183,7 @@ void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& st
   // Once per phase: an infeasible start replays the nominal transfer.
   const Transfer transfer = transferOf(input);
   const planning::PlanStatus status = solve(input, transfer);
-  has_plan_ = status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
+  has_plan_ = hasPlan(status);
   if (has_plan_) state.phase_duration = plan_.result.time;
   state.plan.status = status;
   state.plan.target_time = transfer.target_time;

@@ -307,8 +307,8 @@ void WalkController::fillTasks(double now) noexcept {
   Eigen::Vector3d cd;
   cd.noalias() = data_.com_jacobian * data_.v_target;
   com.matrix = data_.com_jacobian;
-  data_.log.com_target = c;
-  const Eigen::Vector2d lip = omega * omega * (data_.reference.lip.com - data_.log.cop_cmd);
+  data_.com_target = c;
+  const Eigen::Vector2d lip = omega * omega * (data_.reference.lip.com - data_.cop_command);
   com.target.head<2>() = lip + g.com_stiffness * (data_.reference.lip.com - c.head<2>()) +
                          g.com_damping * (data_.reference.lip.com_velocity - cd.head<2>());
   com.target[2] = g.com_stiffness * (model_.reference.com_height - c.z()) - g.com_damping * cd.z();
@@ -328,11 +328,7 @@ void WalkController::fillTasks(double now) noexcept {
   // L3: posture toward the nominal gait at the current nominal time.
   TaskLevel& posture = data_.stack.level(kLevelPosture);
   posture.matrix.setZero();
-  double weight = 0.0;
-  const int k = model_.reference.sampleIndex(nominalTime(now), weight);
-  const int k1 = std::min(k + 1, static_cast<int>(model_.reference.joints.cols()) - 1);
-  data_.posture =
-      (1 - weight) * model_.reference.joints.col(k) + weight * model_.reference.joints.col(k1);
+  data_.posture = model_.reference.interpolate(model_.reference.joints, nominalTime(now));
   for (int i = 0; i < 12; ++i) {
     posture.matrix(i, 6 + i) = 1.0;
     posture.target[i] = g.posture_stiffness * (data_.posture[i] - data_.q_target[7 + i]) -
@@ -362,7 +358,7 @@ void WalkController::computeFeedforward() noexcept {
         (data_.foot_reference[1].position + data_.foot_reference[1].rotation * centre).head<2>();
     const Eigen::Vector2d across = left - right;
     const double share = std::clamp(
-        across.squaredNorm() > 0.0 ? (data_.log.cop_cmd - right).dot(across) / across.squaredNorm()
+        across.squaredNorm() > 0.0 ? (data_.cop_command - right).dot(across) / across.squaredNorm()
                                    : 0.5,
         0.05, 0.95);
     Eigen::Matrix<double, 6, 12> a;
@@ -387,7 +383,7 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
   const Vector12 position_error = data_.q_target.tail<12>() - sensors.joint_position;
   const Vector12 velocity_error = data_.v_target.tail<12>() - sensors.joint_velocity;
-  data_.log.joint_error = position_error.cwiseAbs().maxCoeff();
+  data_.joint_error = position_error.cwiseAbs().maxCoeff();
   data_.torque = model_.config.support_stiffness.cwiseProduct(position_error) +
                  model_.config.support_damping.cwiseProduct(velocity_error);
   if (model_.config.feedforward) data_.torque += data_.feedforward;
@@ -460,28 +456,30 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     single_support_reference_->update(referenceInput(now, asked, patient_time), data_.reference);
     // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
     step.swing_path.evaluate(data_.reference.path, data_.swing_point);
-    data_.log.polygon = placedSole(step.polygon, data_.support_origin, 0.0);
+    data_.support_polygon = placedSole(step.polygon, data_.support_origin, 0.0);
   } else {
     double_support_reference_->update(referenceInput(now, 0.0, patient_time), data_.reference);
     data_.reference.plan.solve_us = 0.0;
-    data_.log.polygon = boundingBox(
+    data_.support_polygon = boundingBox(
         placedSole(model_.reference.sole_polygon, data_.foot_reference[0].position, 0.0),
         placedSole(model_.reference.sole_polygon, data_.foot_reference[1].position, 0.0));
   }
 
   // Eq. (4): DCM admittance per axis, then the commanded CoP kept inside the support.
+  data_.target_velocity = v_t;
   const Eigen::Vector2d dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
+  data_.dcm = dcm;
   Eigen::Vector2d cop_cmd(
       commandedCop(model_.config.admittance_x, omega, data_.reference.lip.cop.x(),
                    data_.reference.lip.dcm.x(), dcm.x(), dt, data_.admittance_x),
       commandedCop(model_.config.admittance_y, omega, data_.reference.lip.cop.y(),
                    data_.reference.lip.dcm.y(), dcm.y(), dt, data_.admittance_y));
   if (single) {
-    cop_cmd = clampToPolygon(cop_cmd, data_.log.polygon);
+    cop_cmd = clampToPolygon(cop_cmd, data_.support_polygon);
   } else {
     cop_cmd = projectOntoHull(data_.feet_hull, cop_cmd);
   }
-  data_.log.cop_cmd = cop_cmd;
+  data_.cop_command = cop_cmd;
 
   // Stack of tasks -> joint accelerations, integrated into position and velocity targets.
   fillTasks(now);
@@ -493,29 +491,41 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   }
   computeTorques(sensors);
 
-  data_.log.phase = data_.finished ? PhaseKind::double_support : phase.kind;
-  data_.log.support = phase.support;
-  data_.log.step = single ? phase.step : -1;
-  data_.log.sigma = data_.sigma;
-  data_.log.sigma_ref = data_.reference.path;
-  data_.log.target_velocity = v_t;
-  data_.log.granted_velocity = single ? data_.reference.path_rate : 0.0;
-  data_.log.com = s.com.head<2>();
-  data_.log.com_velocity = s.com_velocity.head<2>();
-  data_.log.dcm = dcm;
-  data_.log.dcm_ref = data_.reference.lip.dcm;
-  data_.log.com_ref = data_.reference.lip.com;
-  data_.log.cop = s.cop;
-  data_.log.cop_ref = data_.reference.lip.cop;
-  const PlanReport& plan = data_.reference.plan;
-  data_.log.target_time = plan.target_time;
-  data_.log.planned_time = plan.planned_time;
-  data_.log.band_min = plan.band_min;
-  data_.log.band_max = plan.band_max;
-  data_.log.planner_status = plan.status;
-  data_.log.solve_us = plan.solve_us;
-  data_.log.status = data_.finished ? TickStatus::finished : TickStatus::ok;
+  writeLog();
   return data_.torque;
+}
+
+void WalkController::writeLog() noexcept {
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
+  const EstimatedState& s = data_.estimator.state;
+  const ReferenceState& reference = data_.reference;
+  TickLog& log = data_.log;
+  log.phase = data_.finished ? PhaseKind::double_support : phase.kind;
+  log.support = phase.support;
+  log.step = single ? phase.step : -1;
+  log.sigma = data_.sigma;
+  log.sigma_ref = reference.path;
+  log.target_velocity = data_.target_velocity;
+  log.granted_velocity = single ? reference.path_rate : 0.0;
+  log.target_time = reference.plan.target_time;
+  log.planned_time = reference.plan.planned_time;
+  log.band_min = reference.plan.band_min;
+  log.band_max = reference.plan.band_max;
+  log.com = s.com.head<2>();
+  log.com_velocity = s.com_velocity.head<2>();
+  log.dcm = data_.dcm;
+  log.dcm_ref = reference.lip.dcm;
+  log.com_ref = reference.lip.com;
+  log.com_target = data_.com_target;
+  log.joint_error = data_.joint_error;
+  log.cop = s.cop;
+  log.cop_cmd = data_.cop_command;
+  log.cop_ref = reference.lip.cop;
+  log.polygon = data_.support_polygon;
+  log.planner_status = reference.plan.status;
+  log.solve_us = reference.plan.solve_us;
+  log.status = data_.finished ? TickStatus::finished : TickStatus::ok;
 }
 
 }  // namespace exorehab::control

@@ -18,6 +18,11 @@
 
 namespace exorehab::control {
 
+/// Whether a solve left a plan to follow: its target time granted, or overridden.
+constexpr bool hasPlan(planning::PlanStatus status) noexcept {
+  return status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
+}
+
 /// The LIP reference of one tick, in the world frame.
 struct LipReference {
   Eigen::Vector2d com = Eigen::Vector2d::Zero();           ///< c* [m]

@@ -94,8 +94,16 @@ struct WalkControllerData {
   double patient_clock = 0.0;       ///< nominal time of the pre-recorded pace [s]
   double previous_step_pace = 1.0;  ///< nominal / actual duration of the previous single support
   Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
-  SupportHull feet_hull;     ///< hull of both soles (shrunk by the margin), where u_d may go
-  ReferenceState reference;  ///< what the reference strategies wrote
+  SupportHull feet_hull;         ///< hull of both soles (shrunk by the margin), where u_d may go
+  ReferenceState reference;      ///< what the reference strategies wrote
+  double target_velocity = 0.0;  ///< v_t of this tick, saturated [rad/s]; 0 in double support
+  /// The support sole in single support, the box around both soles in double support (world,
+  /// unshrunk) [m]; u_d stays in the sole (single support) or the hull (double support).
+  planning::SupportPolygon support_polygon;
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();          ///< measured xi = c + c'/omega [m]
+  Eigen::Vector2d cop_command = Eigen::Vector2d::Zero();  ///< u_d of eq. (4) [m]
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();   ///< CoM of the targets q* [m]
+  double joint_error = 0.0;  ///< largest |q* - q| over the joints [rad]
   std::vector<double> ss_durations;
   std::vector<double> end_errors;
   TickLog log;
@@ -151,6 +159,8 @@ class WalkController {
   void fillTasks(double now) noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
   void computeFeedforward() noexcept;
+  /// The tick log, written from the state (never read back).
+  void writeLog() noexcept;
   double nominalTime(double now) const noexcept;
 
   const WalkControllerModel model_;

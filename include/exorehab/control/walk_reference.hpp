@@ -3,6 +3,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <algorithm>
+#include <array>
 #include <vector>
 
 #include "exorehab/control/sensor_readings.hpp"
@@ -55,6 +57,34 @@ struct WalkReference {
   double duration() const noexcept { return period * static_cast<double>(joints.cols() - 1); }
   /// Index of the sample at or before t (clamped) and the interpolation weight. O(1).
   int sampleIndex(double t, double& weight) const noexcept;
+
+  /// Where t [s] falls between two samples: X(t) = (1 - weight) X_index + weight X_next.
+  struct SamplePoint {
+    int index = 0;        ///< the sample at or before t (clamped to the span)
+    int next = 0;         ///< the one after it (the last sample at the end)
+    double weight = 0.0;  ///< [0, 1)
+  };
+  /// The sample point of t [s] (clamped to [0, duration()]). O(1).
+  SamplePoint samplePoint(double t) const noexcept {
+    SamplePoint point;
+    point.index = sampleIndex(t, point.weight);
+    point.next = std::min(point.index + 1, static_cast<int>(joints.cols()) - 1);
+    return point;
+  }
+  /// A sampled signal of this reference (com, com_velocity, cop, joints, ...) linearly
+  /// interpolated at `point`: (1 - w) X_k + w X_{k+1}. O(Rows).
+  template <int Rows>
+  Eigen::Matrix<double, Rows, 1> interpolate(
+      const Eigen::Matrix<double, Rows, Eigen::Dynamic>& samples,
+      const SamplePoint& point) const noexcept {
+    return (1 - point.weight) * samples.col(point.index) + point.weight * samples.col(point.next);
+  }
+  /// The same at time t [s]. O(Rows).
+  template <int Rows>
+  Eigen::Matrix<double, Rows, 1> interpolate(
+      const Eigen::Matrix<double, Rows, Eigen::Dynamic>& samples, double t) const noexcept {
+    return interpolate(samples, samplePoint(t));
+  }
 };
 
 }  // namespace exorehab::control
