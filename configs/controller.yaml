@@ -14,6 +14,16 @@ double_support: nominal   # OP's double support: nominal (the nominal transfer, 
                           # landing errors of both soles: walked 42 of 42 robustness walks) |
                           # planned (Problem 1 once at the phase start, in a rectangle of the
                           # soles' hull along the DCM's way, else nominal: walked 39 of 42)
+planned_transfer:         # the planned double support (double_support: planned)
+  corridor_half_width: 0.6  # corridor between the sole centres, the last rectangle tried: its
+                          # half-width over the sole's half-width inside the margin [-]; the
+                          # narrower, the further it reaches past the centres when the feet are
+                          # a step apart
+  pace_min: 0.25          # saturation of the previous step's mean pace (nominal / actual single
+                          # support), the divisor of the transfer's nominal duration [-]; 0.25 =
+                          # 1 / max_step_extension, the slowest a single support can end
+  pace_max: 4.0           # [-]; above pace_max (3.0): an override may grant a step faster than
+                          # the fastest v_t
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 
 guide:                    # virtual guide of the swing leg, eq. (1)
@@ -60,6 +70,9 @@ touch_down_wait: 0.03     # single support ends this long after sigma* = L_max w
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
+feedforward_min_load_share: 0.05  # in double support the feedforward's weight split gives each
+                          # foot at least this share (at most 1 minus it) [-]: a foot on the
+                          # ground is never left without load in the split
 planner_horizon: 5.0      # T_max, longest step duration OP searches [s]
 tr_filter_time: 0.02      # TR: low-pass time constant of the nominal clock's acceleration [s]
 com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM velocity [s]; 0 = raw.

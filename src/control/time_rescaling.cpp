@@ -4,6 +4,13 @@
 #include <cmath>
 
 namespace exorehab::control {
+namespace {
+
+/// Bound on the low-passed tau'' [1/s]: tau = s^-1(sigma*) jumps where the nominal swing is at
+/// rest (s' = 0); pace changes stay far below it (a step of 1.5 in tau' filters to 71 /s).
+constexpr double kMaxClockAcceleration = 1e3;
+
+}  // namespace
 
 TimeRescalingReference::TimeRescalingReference(const WalkControllerConfig& config,
                                                const WalkReference& nominal)
@@ -46,7 +53,8 @@ void TimeRescalingReference::update(const ReferenceInput& input, ReferenceState&
   lip.com = c - step.support_sole.head<2>() + input.support_origin.head<2>();
   lip.com_velocity = cd * clock_rate_;
   const Eigen::Vector2d acceleration =
-      cdd * clock_rate_ * clock_rate_ + cd * std::clamp(tau_acceleration, -1e3, 1e3);
+      cdd * clock_rate_ * clock_rate_ +
+      cd * std::clamp(tau_acceleration, -kMaxClockAcceleration, kMaxClockAcceleration);
   lip.cop = lip.com - acceleration / (omega * omega);
   lip.dcm = lip.com + lip.com_velocity / omega;
   state.plan.planned_time = state.plan.target_time;

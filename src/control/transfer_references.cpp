@@ -4,6 +4,23 @@
 #include <cmath>
 
 namespace exorehab::control {
+namespace {
+
+/// Shortest planned phase divided by [s]: guards the division by a phase's duration.
+constexpr double kMinimumPhaseDuration = 1e-6;
+/// Sole centres closer than this [m] give the corridor no direction: it is laid along x.
+constexpr double kMinimumCorridorLength = 1e-6;
+/// Halvings of [0, half-length] that place the corridor's ends (to below a nanometre).
+constexpr int kCorridorBisections = 30;
+/// A DCM's way shorter than this [m] has no direction: only the corridor is tried.
+constexpr double kMinimumWay = 1e-3;
+/// Room for the CoP past both ends of the DCM's way [m], tried in turn: the longer the
+/// rectangle, the narrower the hull lets it be.
+constexpr std::array<double, 3> kRectangleRooms = {0.05, 0.03, 0.015};
+/// A rectangle narrower than this half-width [m] leaves the CoP no room across the way.
+constexpr double kMinimumRectangleHalfWidth = 0.01;
+
+}  // namespace
 
 Eigen::Vector2d landingError(const WalkReference& nominal,
                              const std::array<FramePlacement, 2>& feet, int step) noexcept {
@@ -30,7 +47,8 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
   LipReference& lip = state.lip;
   // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
   const WalkReference::SamplePoint at = nominal_.samplePoint(input.nominal_time);
-  const double scale = finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, 1e-6);
+  const double scale =
+      finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, kMinimumPhaseDuration);
   lip.com = nominal_.interpolate(nominal_.com, at);
   lip.com_velocity = scale * nominal_.interpolate(nominal_.com_velocity, at);
   lip.cop = finished ? lip.com : nominal_.interpolate(nominal_.cop, at);
@@ -45,12 +63,13 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
     // soles, so the transfer is too. The landing error of the sole giving the weight is blended
     // into that of the sole taking it, linearly over the phase: with s(t) = (1 - w) d_from +
     // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
-    const double w = std::clamp(input.elapsed / std::max(phase_duration, 1e-6), 0.0, 1.0);
+    const double w =
+        std::clamp(input.elapsed / std::max(phase_duration, kMinimumPhaseDuration), 0.0, 1.0);
     const Eigen::Vector2d from = landingError(nominal_, input.feet, phase.step - 1);
     const Eigen::Vector2d to = landingError(nominal_, input.feet, phase.step);
     lip.com += (1.0 - w) * from + w * to;
     lip.cop += (1.0 - w) * from + w * to;
-    if (w < 1.0) lip.com_velocity += (to - from) / std::max(phase_duration, 1e-6);
+    if (w < 1.0) lip.com_velocity += (to - from) / std::max(phase_duration, kMinimumPhaseDuration);
   }
   lip.dcm = lip.com + lip.com_velocity / omega;
 }
@@ -59,6 +78,9 @@ PlannedTransfer::PlannedTransfer(const WalkControllerConfig& config, const WalkR
     : nominal_(nominal),
       planner_model_{nominal.omega, config.planner_horizon},
       polygon_margin_(config.polygon_margin),
+      corridor_half_width_(config.planned_transfer.corridor_half_width),
+      pace_min_(config.planned_transfer.pace_min),
+      pace_max_(config.planned_transfer.pace_max),
       fallback_(nominal) {}
 
 void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
@@ -73,13 +95,14 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
   const Eigen::Vector2d b = input.feet[to].position.head<2>() + centre_offset;
   Eigen::Vector2d axis = b - a;
   const double distance = axis.norm();
-  axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
+  axis = distance > kMinimumCorridorLength ? Eigen::Vector2d(axis / distance)
+                                           : Eigen::Vector2d::UnitX();
   corridor_rotation_.col(0) = axis;
   corridor_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
   corridor_origin_ = 0.5 * (a + b);
   // Half-width r of the corridor between the sole centres, and how far e it reaches past each
   // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
-  const double r = 0.6 * half_width;
+  const double r = corridor_half_width_ * half_width;
   const auto inside = [&](double e) {
     for (const double side : {-1.0, 1.0}) {
       const Eigen::Vector2d corner = e * axis + side * r * corridor_rotation_.col(1);
@@ -88,7 +111,7 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
     return true;
   };
   double e_in = 0.0, e_out = half_length;
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < kCorridorBisections; ++i) {
     const double mid = 0.5 * (e_in + e_out);
     (inside(mid) ? e_in : e_out) = mid;
   }
@@ -116,7 +139,7 @@ PlannedTransfer::Transfer PlannedTransfer::transferOf(const ReferenceInput& inpu
   }
   // The nominal duration scaled by the previous step's mean pace.
   transfer.target_time =
-      (phase.end - phase.start) / std::clamp(input.previous_step_pace, 0.25, 4.0);
+      (phase.end - phase.start) / std::clamp(input.previous_step_pace, pace_min_, pace_max_);
   return transfer;
 }
 
@@ -155,17 +178,17 @@ planning::PlanStatus PlannedTransfer::solve(const ReferenceInput& input,
   const Eigen::Vector2d dcm_start = transfer.start_com + transfer.start_velocity / omega;
   const Eigen::Vector2d dcm_goal = transfer.goal_com + transfer.goal_velocity / omega;
   const Eigen::Vector2d way = dcm_goal - dcm_start;
-  if (way.norm() > 1e-3) {
+  if (way.norm() > kMinimumWay) {
     const Eigen::Vector2d axis = way.normalized();
     Eigen::Matrix2d rotation;
     rotation.col(0) = axis;
     rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
     const Eigen::Vector2d origin = 0.5 * (dcm_start + dcm_goal);
     const double half = 0.5 * way.norm();
-    for (const double room : {0.05, 0.03, 0.015}) {
+    for (const double room : kRectangleRooms) {
       const double width =
           widestRectangleHalfWidth(input.feet_hull, origin, axis, half + room, half + room);
-      if (width < 0.01) continue;
+      if (width < kMinimumRectangleHalfWidth) continue;
       status = solveIn(rotation, origin, {-half - room, half + room, -width, width}, transfer);
       if (hasPlan(status)) break;
     }

@@ -23,9 +23,23 @@ constexpr int kLevelContacts = 0;
 constexpr int kLevelCom = 1;
 constexpr int kLevelPelvis = 2;
 constexpr int kLevelPosture = 3;
-/// Rows of the levels: L0 contacts (a support foot 6 + the swing leg 6, or two feet), L1 CoM
-/// (3), L2 pelvis roll and pitch (2), L3 posture (12 joints).
-constexpr int kContactRows = 12, kComRows = 3, kPelvisRows = 2, kPostureRows = 12;
+/// Layout of q and v (robot_model.hpp): the floating base first, then the joints, left leg first.
+constexpr int kBaseCoordinates = 7;               ///< q: pelvis position (3), quaternion (4)
+constexpr int kBaseVelocities = 6;                ///< v: pelvis linear (3), angular (3) velocity
+constexpr int kLegJoints = 6;                     ///< joints of one leg
+constexpr int kJoints = RobotModel::kJointCount;  ///< both legs
+/// Rows of a frame's Jacobian and of a contact wrench: linear (3), angular (3).
+constexpr int kFrameRows = 6;
+/// Rows of the levels: L0 contacts (a support foot and the swing leg, or two feet), L1 CoM
+/// (3), L2 pelvis roll and pitch (2), L3 posture (every joint).
+constexpr int kContactRows = 2 * kFrameRows, kComRows = 3, kPelvisRows = 2, kPostureRows = kJoints;
+/// Corners of a rectangular sole.
+constexpr int kSoleCorners = 4;
+/// sigma* counts as at L_max within this share of it (a sum of rate x dt may stop a rounding
+/// short).
+constexpr double kPathEndTolerance = 1e-9;
+/// The weight split between feet whose sole centres coincide: even.
+constexpr double kEvenShare = 0.5;
 
 /// Rotation error log(R_ref R^T) as a world-frame vector [rad] (axis-angle).
 Eigen::Vector3d rotationError(const Eigen::Matrix3d& reference, const Eigen::Matrix3d& current) {
@@ -52,6 +66,16 @@ void validateController(const WalkControllerConfig& config, const WalkReference&
   }
   if (!(config.imu_orientation_filter_time >= 0.0)) {
     throw std::invalid_argument("walk controller: imu_orientation_filter_time must be >= 0");
+  }
+  const PlannedTransferConfig& transfer = config.planned_transfer;
+  if (!(transfer.corridor_half_width > 0.0 && transfer.corridor_half_width <= 1.0) ||
+      !(transfer.pace_min > 0.0) || !(transfer.pace_max > transfer.pace_min)) {
+    throw std::invalid_argument(
+        "walk controller: need 0 < planned_transfer.corridor_half_width <= 1 and 0 < "
+        "planned_transfer.pace_min < planned_transfer.pace_max");
+  }
+  if (!(config.feedforward_min_load_share >= 0.0 && config.feedforward_min_load_share <= 0.5)) {
+    throw std::invalid_argument("walk controller: need 0 <= feedforward_min_load_share <= 0.5");
   }
   if (target_robot.configurationSize() != estimation_robot.configurationSize() ||
       target_robot.velocitySize() != estimation_robot.velocitySize() ||
@@ -114,10 +138,11 @@ WalkControllerData::WalkControllerData(int velocity_size)
     : stack(velocity_size, {kContactRows, kComRows, kPelvisRows, kPostureRows}),
       v_target(Eigen::VectorXd::Zero(velocity_size)),
       acceleration(Eigen::VectorXd::Zero(velocity_size)),
-      jacobian(Eigen::MatrixXd::Zero(6, velocity_size)),
+      jacobian(Eigen::MatrixXd::Zero(kFrameRows, velocity_size)),
       com_jacobian(Eigen::MatrixXd::Zero(3, velocity_size)),
       generalized(Eigen::VectorXd::Zero(velocity_size)),
-      contact_jacobian(Eigen::Matrix<double, 12, Eigen::Dynamic>::Zero(12, velocity_size)) {}
+      contact_jacobian(Eigen::Matrix<double, 2 * kFrameRows, Eigen::Dynamic>::Zero(
+          2 * kFrameRows, velocity_size)) {}
 
 WalkController::WalkController(const WalkControllerConfig& config, RobotModel& estimation_robot,
                                RobotModel& target_robot, const WalkReference& reference,
@@ -201,7 +226,7 @@ void WalkController::updatePhase(double now) noexcept {
     const ReferenceStep& step = model_.reference.steps[phase.step];
     const double length = step.swing_path.length();
     const int swing = static_cast<int>(opposite(step.support));
-    const bool path_done = data_.reference.path >= length * (1.0 - 1e-9);
+    const bool path_done = data_.reference.path >= length * (1.0 - kPathEndTolerance);
     const bool touched = data_.estimator.state.normal_force[swing] > model_.config.touch_down_force;
     const double nominal = step.touch_down - step.take_off;
     if (path_done && data_.path_done_at < 0.0) data_.path_done_at = now;
@@ -244,16 +269,17 @@ ReferenceInput WalkController::referenceInput(double now, double target_velocity
 
 SupportHull WalkController::feetHull() const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  Eigen::Vector2d corners[8];
+  std::array<Eigen::Vector2d, 2 * kSoleCorners> corners;
   for (int side = 0; side < 2; ++side) {
     const planning::SupportPolygon u =
         placedSole(sole, data_.foot_reference[side].position, model_.config.polygon_margin);
-    corners[4 * side + 0] = {u.x_min, u.y_min};
-    corners[4 * side + 1] = {u.x_max, u.y_min};
-    corners[4 * side + 2] = {u.x_max, u.y_max};
-    corners[4 * side + 3] = {u.x_min, u.y_max};
+    Eigen::Vector2d* sole_corners = corners.data() + kSoleCorners * side;
+    sole_corners[0] = {u.x_min, u.y_min};
+    sole_corners[1] = {u.x_max, u.y_min};
+    sole_corners[2] = {u.x_max, u.y_max};
+    sole_corners[3] = {u.x_min, u.y_max};
   }
-  return convexHull(corners, 8);
+  return convexHull(corners.data(), static_cast<int>(corners.size()));
 }
 
 void WalkController::fillTasks(double now) noexcept {
@@ -275,24 +301,25 @@ void WalkController::fillTasks(double now) noexcept {
     if (single && side != static_cast<int>(support)) continue;
     const int frame = model_.estimator.sole_frame[side];
     target_robot_.frameJacobian(frame, data_.jacobian);
-    data_.contact_jacobian.middleRows<6>(6 * data_.contact_count++) = data_.jacobian;
+    data_.contact_jacobian.middleRows<kFrameRows>(kFrameRows * data_.contact_count++) =
+        data_.jacobian;
     const FramePlacement current = target_robot_.framePlacement(frame);
-    Eigen::Matrix<double, 6, 1> error;
+    Eigen::Matrix<double, kFrameRows, 1> error;
     error.head<3>() = data_.foot_reference[side].position - current.position;
     error.tail<3>() = rotationError(data_.foot_reference[side].rotation, current.rotation);
-    Eigen::Matrix<double, 6, 1> velocity;
+    Eigen::Matrix<double, kFrameRows, 1> velocity;
     velocity.noalias() = data_.jacobian * data_.v_target;
-    contacts.matrix.block(row, 0, 6, nv) = data_.jacobian;
-    contacts.target.segment<6>(row) = g.foot_stiffness * error - g.foot_damping * velocity;
-    row += 6;
+    contacts.matrix.block(row, 0, kFrameRows, nv) = data_.jacobian;
+    contacts.target.segment<kFrameRows>(row) = g.foot_stiffness * error - g.foot_damping * velocity;
+    row += kFrameRows;
   }
   if (single) {
     const guide::PathPoint& point = data_.swing_point;
-    const int offset = 6 + 6 * static_cast<int>(opposite(support));
-    for (int i = 0; i < 6; ++i) {
-      contacts.matrix(row + i, offset + i) = 1.0;
-      const double q = data_.q_target[offset + 1 + i];
-      const double v = data_.v_target[offset + i];
+    const int leg = kLegJoints * static_cast<int>(opposite(support));
+    for (int i = 0; i < kLegJoints; ++i) {
+      contacts.matrix(row + i, kBaseVelocities + leg + i) = 1.0;
+      const double q = data_.q_target[kBaseCoordinates + leg + i];
+      const double v = data_.v_target[kBaseVelocities + leg + i];
       contacts.target[row + i] =
           g.swing_stiffness * (point.position[i] - q) +
           g.swing_damping * (point.tangent[i] * data_.reference.path_rate - v);
@@ -329,10 +356,11 @@ void WalkController::fillTasks(double now) noexcept {
   TaskLevel& posture = data_.stack.level(kLevelPosture);
   posture.matrix.setZero();
   data_.posture = model_.reference.interpolate(model_.reference.joints, nominalTime(now));
-  for (int i = 0; i < 12; ++i) {
-    posture.matrix(i, 6 + i) = 1.0;
-    posture.target[i] = g.posture_stiffness * (data_.posture[i] - data_.q_target[7 + i]) -
-                        g.posture_damping * data_.v_target[6 + i];
+  for (int i = 0; i < kJoints; ++i) {
+    posture.matrix(i, kBaseVelocities + i) = 1.0;
+    posture.target[i] =
+        g.posture_stiffness * (data_.posture[i] - data_.q_target[kBaseCoordinates + i]) -
+        g.posture_damping * data_.v_target[kBaseVelocities + i];
   }
 }
 
@@ -340,8 +368,9 @@ void WalkController::computeFeedforward() noexcept {
   // tau = (M a + h)_joints - J_c,joints^T f, the contact wrenches f balancing the base rows:
   // J_c,base^T f = (M a + h)_base (one foot: exact; two: weighted least norm by load share).
   target_robot_.inverseDynamics(data_.acceleration, data_.generalized);
-  const Eigen::Matrix<double, 6, 1> base = data_.generalized.head<6>();
-  Eigen::Matrix<double, 12, 1> wrench = Eigen::Matrix<double, 12, 1>::Zero();
+  const Eigen::Matrix<double, kBaseVelocities, 1> base = data_.generalized.head<kBaseVelocities>();
+  Eigen::Matrix<double, 2 * kFrameRows, 1> wrench =
+      Eigen::Matrix<double, 2 * kFrameRows, 1>::Zero();
   if (data_.contact_count == 1) {
     const Eigen::Matrix<double, 6, 6> a = data_.contact_jacobian.topLeftCorner<6, 6>().transpose();
     wrench.head<6>() = a.partialPivLu().solve(base);
@@ -359,8 +388,8 @@ void WalkController::computeFeedforward() noexcept {
     const Eigen::Vector2d across = left - right;
     const double share = std::clamp(
         across.squaredNorm() > 0.0 ? (data_.cop_command - right).dot(across) / across.squaredNorm()
-                                   : 0.5,
-        0.05, 0.95);
+                                   : kEvenShare,
+        model_.config.feedforward_min_load_share, 1.0 - model_.config.feedforward_min_load_share);
     Eigen::Matrix<double, 6, 12> a;
     a.leftCols<6>() = data_.contact_jacobian.block<6, 6>(0, 0).transpose();
     a.rightCols<6>() = data_.contact_jacobian.block<6, 6>(6, 0).transpose();
@@ -370,31 +399,33 @@ void WalkController::computeFeedforward() noexcept {
     const Eigen::Matrix<double, 6, 6> gram = a * weight.asDiagonal() * a.transpose();
     wrench = weight.asDiagonal() * a.transpose() * gram.ldlt().solve(base);
   }
-  const int joints = static_cast<int>(data_.generalized.size()) - 6;
+  const int joints = static_cast<int>(data_.generalized.size()) - kBaseVelocities;
   data_.feedforward = data_.generalized.tail(joints);
-  data_.feedforward.noalias() -=
-      data_.contact_jacobian.topRows(6 * data_.contact_count).rightCols(joints).transpose() *
-      wrench.head(6 * data_.contact_count);
+  data_.feedforward.noalias() -= data_.contact_jacobian.topRows(kFrameRows * data_.contact_count)
+                                     .rightCols(joints)
+                                     .transpose() *
+                                 wrench.head(kFrameRows * data_.contact_count);
   if (!data_.feedforward.allFinite()) data_.feedforward.setZero();
 }
 
 void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   const bool single = !data_.finished && phase.kind == PhaseKind::single_support;
-  const Vector12 position_error = data_.q_target.tail<12>() - sensors.joint_position;
-  const Vector12 velocity_error = data_.v_target.tail<12>() - sensors.joint_velocity;
+  const Vector12 position_error = data_.q_target.tail<kJoints>() - sensors.joint_position;
+  const Vector12 velocity_error = data_.v_target.tail<kJoints>() - sensors.joint_velocity;
   data_.joint_error = position_error.cwiseAbs().maxCoeff();
   data_.torque = model_.config.support_stiffness.cwiseProduct(position_error) +
                  model_.config.support_damping.cwiseProduct(velocity_error);
   if (model_.config.feedforward) data_.torque += data_.feedforward;
   if (single) {
     const guide::PathPoint& point = data_.swing_point;
-    const int offset = 6 * static_cast<int>(opposite(phase.support));
-    data_.torque.segment<6>(offset) = guide::virtualGuideTorque(
+    const int offset = kLegJoints * static_cast<int>(opposite(phase.support));
+    data_.torque.segment<kLegJoints>(offset) = guide::virtualGuideTorque(
         model_.config.guide, point.position, point.tangent, data_.reference.path_rate,
-        sensors.joint_position.segment<6>(offset), sensors.joint_velocity.segment<6>(offset));
+        sensors.joint_position.segment<kLegJoints>(offset),
+        sensors.joint_velocity.segment<kLegJoints>(offset));
     if (model_.config.feedforward)
-      data_.torque.segment<6>(offset) += data_.feedforward.segment<6>(offset);
+      data_.torque.segment<kLegJoints>(offset) += data_.feedforward.segment<kLegJoints>(offset);
   }
 }
 
@@ -436,10 +467,10 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
       // data_.swing_point is P(sigma*), T(sigma*) at the current sigma* (evaluated at the end of
       // the previous tick, or at the phase start).
       const guide::PathPoint& point = data_.swing_point;
-      const int offset = 6 * static_cast<int>(opposite(step.support));
+      const int offset = kLegJoints * static_cast<int>(opposite(step.support));
       v_t = guide::targetVelocity(model_.config.guide, point.position, point.tangent,
-                                  sensors.joint_position.segment<6>(offset),
-                                  sensors.joint_velocity.segment<6>(offset));
+                                  sensors.joint_position.segment<kLegJoints>(offset),
+                                  sensors.joint_velocity.segment<kLegJoints>(offset));
     }
     const double raw = v_t;
     v_t = std::clamp(v_t, model_.config.pace_min * nominal_speed,

@@ -139,6 +139,10 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"strategy", &c.strategy, 0.0, 0.0, false, ""});
   t.push_back({"planning_start", &c.planning_start, 0.0, 0.0, false, ""});
   t.push_back({"double_support", &c.double_support, 0.0, 0.0, false, ""});
+  t.push_back({"planned_transfer.corridor_half_width", &c.planned_transfer.corridor_half_width,
+               0.0, 1.0, true, "-"});
+  t.push_back({"planned_transfer.pace_min", &c.planned_transfer.pace_min, 0.0, 10.0, true, "-"});
+  t.push_back({"planned_transfer.pace_max", &c.planned_transfer.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
   t.push_back({"guide.stiffness", &c.guide.stiffness, 0.0, 1e5, false, "N m/rad"});
   t.push_back({"guide.damping", &c.guide.damping, 0.0, 1e4, true, "N m s/rad"});
@@ -163,6 +167,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"touch_down_wait", &c.touch_down_wait, 0.0, 1.0, false, "s"});
   t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});
   t.push_back({"feedforward", &c.feedforward, 0.0, 0.0, false, ""});
+  t.push_back({"feedforward_min_load_share", &c.feedforward_min_load_share, 0.0, 0.5, false, "-"});
   t.push_back({"planner_horizon", &c.planner_horizon, 0.0, 60.0, true, "s"});
   t.push_back({"tr_filter_time", &c.tr_filter_time, 0.0, 1.0, false, "s"});
   t.push_back({"com_velocity_filter_time", &c.com_velocity_filter_time, 0.0, 1.0, false, "s"});
@@ -208,6 +213,13 @@ void validate(const WalkControllerConfig& config) {
     throw std::invalid_argument(quoted("pace_max") + ": " + detail::formatNumber(config.pace_max) +
                                 " must be greater than pace_min (" +
                                 detail::formatNumber(config.pace_min) + ")");
+  }
+  const control::PlannedTransferConfig& transfer = config.planned_transfer;
+  if (!(transfer.pace_min < transfer.pace_max)) {
+    throw std::invalid_argument(quoted("planned_transfer.pace_max") + ": " +
+                                detail::formatNumber(transfer.pace_max) +
+                                " must be greater than planned_transfer.pace_min (" +
+                                detail::formatNumber(transfer.pace_min) + ")");
   }
 }
 

@@ -107,7 +107,10 @@ TEST(ControllerConfig, TableCoversEveryField) {
       << "AdmittanceGains changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(guide::VirtualGuideGains), 12 * sizeof(double))
       << "VirtualGuideGains changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 592u)
+  EXPECT_EQ(sizeof(control::PlannedTransferConfig), 3 * sizeof(double))
+      << "PlannedTransferConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
+  EXPECT_EQ(sizeof(WalkControllerConfig), 608u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }
@@ -188,6 +191,11 @@ TEST(ControllerConfig, RejectsBadKeysAndValuesNamingTheKey) {
       {"planning_start: now\n", "planning_start"},
       {"admittance_x: {convention: sideways}\n", "admittance_x.convention"},
       {"tr_filter_time:\n", "tr_filter_time"},
+      {"planned_transfer: {corridor_half_width: 0}\n", "planned_transfer.corridor_half_width"},
+      {"planned_transfer: {corridor_half_width: 1.5}\n", "planned_transfer.corridor_half_width"},
+      {"planned_transfer: {pace_min: 3, pace_max: 2}\n", "planned_transfer.pace_max"},
+      {"planned_transfer: {pace_mn: 3}\n", "planned_transfer.pace_mn"},
+      {"feedforward_min_load_share: 0.6\n", "feedforward_min_load_share"},
   };
   for (const BadCase& c : cases) {
     try {

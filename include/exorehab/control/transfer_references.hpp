@@ -68,7 +68,9 @@ class PlannedTransfer final : public ReferenceStrategy {
 
   const WalkReference& nominal_;
   planning::PlannerModel planner_model_;
-  double polygon_margin_;  ///< shrink of the soles [m]
+  double polygon_margin_;       ///< shrink of the soles [m]
+  double corridor_half_width_;  ///< over the sole's half-width inside the margin [-]
+  double pace_min_, pace_max_;  ///< saturation of the previous step's mean pace [-]
   MovedNominalTransfer fallback_;
   planning::PlannerData plan_;
   bool has_plan_ = false;  ///< this phase's solve found a plan

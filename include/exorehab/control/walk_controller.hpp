@@ -77,7 +77,7 @@ struct WalkControllerData {
   Eigen::VectorXd q_target, v_target, acceleration;
   Eigen::MatrixXd jacobian, com_jacobian;
   Eigen::VectorXd generalized;                                 ///< nv: M a + h
-  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian;  ///< rows of the feet on ground
+  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian;  ///< 6 rows per foot on the ground
   int contact_count = 0;
   Vector12 feedforward = Vector12::Zero();  ///< inverse-dynamics torques [N m]
   guide::PathPoint swing_point;             ///< P(sigma*), T(sigma*) of this tick

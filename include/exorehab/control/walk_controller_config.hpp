@@ -38,12 +38,24 @@ struct TaskGains {
   double posture_stiffness = 25.0, posture_damping = 10.0;
 };
 
+/// The planned transfer (OP with `double_support: planned`).
+struct PlannedTransferConfig {
+  /// Half-width of the corridor between the sole centres, as a share of the sole's half-width
+  /// inside the margin [-].
+  double corridor_half_width = 0.6;
+  /// Saturation of the previous step's mean pace (nominal / actual single-support duration),
+  /// which divides the transfer's nominal duration into its target duration [-].
+  double pace_min = 0.25;
+  double pace_max = 4.0;  ///< [-]
+};
+
 /// Configuration of the controller (all of it can come from configs/controller.yaml).
 struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
   DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
-  double period = 0.001;                                                    ///< control period [s]
+  PlannedTransferConfig planned_transfer;
+  double period = 0.001;                                     ///< control period [s]
   guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
   Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
   Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
@@ -56,8 +68,11 @@ struct WalkControllerConfig {
   double touch_down_wait = 0.03;    ///< SS ends this long after sigma* = L_max without it [s]
   double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
-  double planner_horizon = 5.0;     ///< T_max [s]
-  double tr_filter_time = 0.02;     ///< TR: low-pass time constant of tau'' [s]
+  /// In double support, the feedforward gives each foot at least this share of the weight, at
+  /// most 1 minus it [-].
+  double feedforward_min_load_share = 0.05;
+  double planner_horizon = 5.0;            ///< T_max [s]
+  double tr_filter_time = 0.02;            ///< TR: low-pass time constant of tau'' [s]
   double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
   double imu_orientation_filter_time = 0.02;  ///< estimator: complementary attitude filter [s]
 };
