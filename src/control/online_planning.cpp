@@ -45,29 +45,21 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
   return request;
 }
 
-void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState& state) noexcept {
-  const ReferenceStep& step = nominal_.steps[input.phase.step];
-  const double length = step.swing_path.length();
-  const double dt = period_;
-  const double omega = nominal_.omega;
-  const double remaining = std::max(length - state.path, 0.0);
-  const planning::PlanRequest plan_request = request(input, state, remaining);
+const planning::PlanResult& OnlinePlanningReference::solveTimed(
+    const planning::PlanRequest& request, PlanReport& plan) noexcept {
   const auto start = std::chrono::steady_clock::now();
-  const planning::PlanResult& result = planner_.solve(plan_request);
+  const planning::PlanResult& result = planner_.solve(request);
   const auto end = std::chrono::steady_clock::now();
-  PlanReport& plan = state.plan;
   plan.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
   plan.status = result.status;
   plan.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
   plan.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
-  if (hasPlan(result.status)) {
-    plan_age_ = 0.0;
-    plan.planned_time = result.time;
-    state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
-  } else {
-    plan_age_ += dt;  // keep following the previous plan
-    plan.planned_time = std::max(plan.planned_time - dt, 0.0);
-  }
+  return result;
+}
+
+void OnlinePlanningReference::followPlan(const ReferenceInput& input,
+                                         ReferenceState& state) const noexcept {
+  const ReferenceStep& step = nominal_.steps[input.phase.step];
   const Eigen::Vector3d& origin = input.support_origin;
   LipReference& lip = state.lip;
   if (!planner_.data().has_plan) {
@@ -77,17 +69,34 @@ void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState
     state.path_rate = input.target_velocity;
     lip.com = s.com.head<2>();
     lip.com_velocity = s.com_velocity.head<2>();
-    lip.dcm = lip.com + lip.com_velocity / omega;
+    lip.dcm = lip.com + lip.com_velocity / nominal_.omega;
     lip.cop = clampToPolygon(lip.dcm, placedSole(step.polygon, origin, polygon_margin_));
-  } else {
-    const planning::PlanSample sample = planner_.sample(plan_age_);
-    lip.com = Eigen::Vector2d(sample.x.com, sample.y.com) + origin.head<2>();
-    lip.com_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
-    lip.cop = Eigen::Vector2d(sample.x.cop, sample.y.cop) + origin.head<2>();
-    lip.dcm = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + origin.head<2>();
+    return;
   }
-  state.path = std::min(state.path + state.path_rate * dt, length);
-  state.step_time = step.swing_path.timeAt(state.path);
+  const planning::PlanSample sample = planner_.sample(plan_age_);
+  lip.com = Eigen::Vector2d(sample.x.com, sample.y.com) + origin.head<2>();
+  lip.com_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
+  lip.cop = Eigen::Vector2d(sample.x.cop, sample.y.cop) + origin.head<2>();
+  lip.dcm = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + origin.head<2>();
+}
+
+void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState& state) noexcept {
+  const guide::ArcLengthPath& path = nominal_.steps[input.phase.step].swing_path;
+  const double remaining = std::max(path.length() - state.path, 0.0);
+  const planning::PlanResult& result = solveTimed(request(input, state, remaining), state.plan);
+  if (hasPlan(result.status)) {
+    // sigma*' = (L_max - sigma*) / T_opt.
+    plan_age_ = 0.0;
+    state.plan.planned_time = result.time;
+    state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
+  } else {
+    // Keep following the previous plan (T_opt counts down) at the previous sigma*'.
+    plan_age_ += period_;
+    state.plan.planned_time = std::max(state.plan.planned_time - period_, 0.0);
+  }
+  followPlan(input, state);
+  state.path = std::min(state.path + state.path_rate * period_, path.length());
+  state.step_time = path.timeAt(state.path);
 }
 
 }  // namespace exorehab::control

@@ -55,7 +55,7 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
   if (phase.step >= static_cast<int>(nominal_.steps.size()) || finished) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
-    const Eigen::Vector2d shift = finalFeetShift(nominal_, input.feet);
+    const Eigen::Vector2d shift = finalFeetShift(nominal_, input.soles);
     lip.com += shift;
     lip.cop += shift;
   } else if (phase.step > 0) {
@@ -65,8 +65,8 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
     // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
     const double w =
         std::clamp(input.elapsed / std::max(phase_duration, kMinimumPhaseDuration), 0.0, 1.0);
-    const Eigen::Vector2d from = landingError(nominal_, input.feet, phase.step - 1);
-    const Eigen::Vector2d to = landingError(nominal_, input.feet, phase.step);
+    const Eigen::Vector2d from = landingError(nominal_, input.soles, phase.step - 1);
+    const Eigen::Vector2d to = landingError(nominal_, input.soles, phase.step);
     lip.com += (1.0 - w) * from + w * to;
     lip.cop += (1.0 - w) * from + w * to;
     if (w < 1.0) lip.com_velocity += (to - from) / std::max(phase_duration, kMinimumPhaseDuration);
@@ -91,8 +91,8 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
   const double half_width = 0.5 * (sole.y_max - sole.y_min) - polygon_margin_;
   const int to = static_cast<int>(input.phase.support);
   const int from = static_cast<int>(opposite(input.phase.support));
-  const Eigen::Vector2d a = input.feet[from].position.head<2>() + centre_offset;
-  const Eigen::Vector2d b = input.feet[to].position.head<2>() + centre_offset;
+  const Eigen::Vector2d a = input.soles[from].position.head<2>() + centre_offset;
+  const Eigen::Vector2d b = input.soles[to].position.head<2>() + centre_offset;
   Eigen::Vector2d axis = b - a;
   const double distance = axis.norm();
   axis = distance > kMinimumCorridorLength ? Eigen::Vector2d(axis / distance)
@@ -128,13 +128,13 @@ PlannedTransfer::Transfer PlannedTransfer::transferOf(const ReferenceInput& inpu
   // actually is; after the last step, the nominal final state relative to the actual feet.
   if (phase.step < static_cast<int>(nominal_.steps.size())) {
     const ReferenceStep& next = nominal_.steps[phase.step];
-    const Eigen::Vector2d sole = input.feet[static_cast<int>(next.support)].position.head<2>();
+    const Eigen::Vector2d sole = input.soles[static_cast<int>(next.support)].position.head<2>();
     transfer.goal_com = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
     transfer.goal_velocity = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
   } else {
     const WalkReference::SamplePoint at = nominal_.samplePoint(phase.end);
     transfer.goal_com =
-        nominal_.interpolate(nominal_.com, at) + finalFeetShift(nominal_, input.feet);
+        nominal_.interpolate(nominal_.com, at) + finalFeetShift(nominal_, input.soles);
     transfer.goal_velocity = nominal_.interpolate(nominal_.com_velocity, at);
   }
   // The nominal duration scaled by the previous step's mean pace.

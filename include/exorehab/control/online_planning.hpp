@@ -26,6 +26,13 @@ class OnlinePlanningReference final : public ReferenceStrategy {
   planning::PlanRequest request(const ReferenceInput& input, const ReferenceState& state,
                                 double remaining_path) const noexcept;
 
+  /// The planner's solve, timed; its status and band into `plan`.
+  const planning::PlanResult& solveTimed(const planning::PlanRequest& request,
+                                         PlanReport& plan) noexcept;
+  /// c*, c*', u*, xi* of the stored plan at its age, or the measured state before the step's
+  /// first plan (the patient's pace granted).
+  void followPlan(const ReferenceInput& input, ReferenceState& state) const noexcept;
+
   const WalkReference& nominal_;
   double period_;          ///< control period dt [s]
   double polygon_margin_;  ///< shrink of the sole for the planner [m]

@@ -59,8 +59,8 @@ struct ReferenceInput {
   double elapsed;               ///< time since the phase's actual start [s]
   double nominal_time;          ///< the nominal gait's clock (double support, standing) [s]
   const EstimatedState& estimate;
-  const std::array<FramePlacement, 2>& feet;  ///< the soles held on the ground, by Side
-  const SupportHull& feet_hull;               ///< both soles shrunk by the margin
+  const std::array<FramePlacement, 2>& soles;  ///< the soles held on the ground, by Side
+  const SupportHull& feet_hull;                ///< both soles shrunk by the margin
   const Eigen::Vector3d& support_origin;  ///< the support sole at take-off: the step's frame [m]
   double target_velocity;                 ///< v_t the strategy is asked to grant [rad/s]
   double patient_time;        ///< the pre-recorded pace's clock in the step [s]; NaN without one

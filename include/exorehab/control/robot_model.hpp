@@ -30,6 +30,10 @@ class RobotModel {
   virtual ~RobotModel() = default;
 
   static constexpr int kJointCount = 12;
+  static constexpr int kLegJointCount = 6;        ///< joints of one leg
+  static constexpr int kBaseCoordinateCount = 7;  ///< q: pelvis position (3), quaternion (4)
+  static constexpr int kBaseVelocityCount = 6;    ///< v: pelvis linear (3), angular (3)
+  static constexpr int kFrameRowCount = 6;  ///< rows of a frame Jacobian: linear (3), angular (3)
 
   /// Size of q (19) and of v (18).
   virtual int configurationSize() const noexcept = 0;

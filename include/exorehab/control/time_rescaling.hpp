@@ -19,6 +19,16 @@ class TimeRescalingReference final : public ReferenceStrategy {
   bool followsPatientClock() const noexcept override { return true; }
 
  private:
+  /// tau at the next tick, from sigma* = `path` [rad] advanced by v_t dt, or the patient's clock.
+  double nextClock(const ReferenceStep& step, const ReferenceInput& input,
+                   double path) const noexcept;
+  /// tau' = (tau_next - tau) / dt, and tau'' low-passed over filter_time_:
+  ///   tau'' += dt / (T + dt) ((tau'_next - tau') / dt - tau'').
+  void advanceClockRates(double next_clock) noexcept;
+  /// c*, c*', u*, xi* of the nominal gait at tau = clock_, moved to where the support sole is.
+  void replayNominal(const ReferenceStep& step, const Eigen::Vector3d& support_origin,
+                     LipReference& lip) const noexcept;
+
   const WalkReference& nominal_;
   double period_;                    ///< control period dt [s]
   double filter_time_;               ///< low-pass time constant of tau'' [s]

@@ -64,48 +64,76 @@ struct WalkControllerModel {
   int velocity_size = 0;           ///< nv of both robot models (18)
 };
 
+/// Contact wrenches: 6 per foot on the ground (force; torque, world-aligned at the sole frame)
+/// [N, N m], left foot first when both are on the ground.
+using ContactWrenches = Eigen::Matrix<double, 12, 1>;
+
+/// Jacobians of the soles on the ground, 6 rows per sole (left first), nv columns.
+using ContactJacobian = Eigen::Matrix<double, 12, Eigen::Dynamic>;
+
+/// The contact wrenches f that carry the floating-base rows of the inverse dynamics,
+///   A f = b,  A = J_c,base^T (6 x 6 per foot: the first 6 columns of `contact_jacobian`),
+///   b = (M a + h)_base,
+/// for `contact_count` feet on the ground: one foot, f = A^-1 b exactly; two, the least-norm
+/// solution weighted by the load shares, f = W A^T (A W A^T)^-1 b with W = diag(w 1_6,
+/// (1 - w) 1_6), w = `left_share` in (0, 1). The entries of absent feet are zero. No allocation.
+ContactWrenches splitContactWrench(const ContactJacobian& contact_jacobian, int contact_count,
+                                   const Eigen::Matrix<double, 6, 1>& base_effort,
+                                   double left_share) noexcept;
+
 /// What each tick writes: the controller's state and its working memory, sized once by the
 /// constructor (no tick resizes anything).
 struct WalkControllerData {
   /// Sizes every buffer for `velocity_size` (nv). Configuration time.
   explicit WalkControllerData(int velocity_size);
 
-  EstimatorData estimator;  ///< estimation's memory and the estimated state
-  StackOfTasks stack;
-  AdmittanceState admittance_x, admittance_y;
+  // Estimation and phases.
+  EstimatorData estimator;          ///< estimation's memory and the estimated state
+  int phase_index = 0;              ///< the current phase of the nominal timeline
+  double phase_start = 0.0;         ///< its actual start [s]
+  bool finished = false;            ///< the last phase is over: the robot stands
+  int steps_completed = 0;          ///< single supports ended
+  double path_end_time = -1.0;      ///< when sigma* reached L_max in this step [s]; < 0 not yet
+  double previous_step_pace = 1.0;  ///< nominal / actual duration of the last single support
+  std::vector<double> single_support_durations;  ///< per step, measured [s]
+  std::vector<double> end_of_step_com_errors;    ///< per step, CoM to the nominal goal [m]
 
-  Eigen::VectorXd q_target, v_target, acceleration;
-  Eigen::MatrixXd jacobian, com_jacobian;
-  Eigen::VectorXd generalized;                                 ///< nv: M a + h
-  Eigen::Matrix<double, 12, Eigen::Dynamic> contact_jacobian;  ///< 6 rows per foot on the ground
-  int contact_count = 0;
-  Vector12 feedforward = Vector12::Zero();  ///< inverse-dynamics torques [N m]
-  guide::PathPoint swing_point;             ///< P(sigma*), T(sigma*) of this tick
-  std::array<FramePlacement, 2> foot_reference{};
-  Vector12 torque = Vector12::Zero();
-  Vector12 posture = Vector12::Zero();
-
-  int phase_index = 0;
-  double phase_start = 0.0;    ///< actual start of the current phase [s]
-  double path_done_at = -1.0;  ///< when sigma* reached L_max in this step [s]
-  bool finished = false;
-  int steps_completed = 0;
-  double sigma = 0.0;               ///< the patient's progress along the swing path [rad]
-  double patient_clock = 0.0;       ///< nominal time of the pre-recorded pace [s]
-  double previous_step_pace = 1.0;  ///< nominal / actual duration of the previous single support
-  Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
-  SupportHull feet_hull;         ///< hull of both soles (shrunk by the margin), where u_d may go
-  ReferenceState reference;      ///< what the reference strategies wrote
+  // The patient's pace and the reference.
+  double patient_path = 0.0;     ///< sigma, the patient's progress, int v_t [rad]
+  double patient_clock = 0.0;    ///< nominal time of the pre-recorded pace in the step [s]
   double target_velocity = 0.0;  ///< v_t of this tick, saturated [rad/s]; 0 in double support
+  Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
+  std::array<FramePlacement, 2> held_soles{};  ///< where the contact task holds each sole
+  SupportHull feet_hull;     ///< hull of both soles (shrunk by the margin), where u_d may go
+  ReferenceState reference;  ///< what the reference strategies wrote
+  guide::PathPoint swing_set_point;  ///< P(sigma*), T(sigma*) at this tick's sigma*
+
+  // DCM admittance, eq. (4).
+  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();  ///< measured xi = c + c'/omega [m]
+  AdmittanceState admittance_x, admittance_y;
   /// The support sole in single support, the box around both soles in double support (world,
   /// unshrunk) [m]; u_d stays in the sole (single support) or the hull (double support).
   planning::SupportPolygon support_polygon;
-  Eigen::Vector2d dcm = Eigen::Vector2d::Zero();          ///< measured xi = c + c'/omega [m]
-  Eigen::Vector2d cop_command = Eigen::Vector2d::Zero();  ///< u_d of eq. (4) [m]
-  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();   ///< CoM of the targets q* [m]
-  double joint_error = 0.0;  ///< largest |q* - q| over the joints [rad]
-  std::vector<double> ss_durations;
-  std::vector<double> end_errors;
+  Eigen::Vector2d cop_command = Eigen::Vector2d::Zero();  ///< u_d [m]
+
+  // Stack of tasks and the kinematic integration of its targets.
+  StackOfTasks stack;
+  Eigen::VectorXd q_target;             ///< q* (19) [m, -, rad]
+  Eigen::VectorXd v_target;             ///< v* (18) [m/s, rad/s]
+  Eigen::VectorXd target_acceleration;  ///< v*' the stack solved for (18) [m/s^2, rad/s^2]
+  Eigen::MatrixXd frame_jacobian;       ///< 6 x nv scratch: a sole's or the pelvis's Jacobian
+  Eigen::MatrixXd com_jacobian;         ///< 3 x nv scratch
+  ContactJacobian contact_jacobian;     ///< the soles on the ground, 6 rows each
+  int contact_count = 0;                ///< soles on the ground in the contact task (1 or 2)
+  Vector12 posture_target = Vector12::Zero();  ///< the nominal joints at the nominal time [rad]
+  Eigen::Vector3d com_target = Eigen::Vector3d::Zero();  ///< CoM of the targets q* [m]
+
+  // Torques.
+  Eigen::VectorXd inverse_dynamics;                 ///< M a + h at the targets (nv) [N, N m]
+  Vector12 feedforward_torques = Vector12::Zero();  ///< inverse-dynamics torques [N m]
+  Vector12 joint_torques = Vector12::Zero();        ///< the tick's command [N m]
+  double joint_error = 0.0;                         ///< largest |q* - q| over the joints [rad]
+
   TickLog log;
 };
 
@@ -117,9 +145,9 @@ struct WalkControllerData {
 /// throws.
 class WalkController {
  public:
-  /// Throws std::invalid_argument on a reference without phases, a bad period or pace range,
-  /// bad admittance gains, a negative filter time, or two robot models that differ in size or
-  /// frames.
+  /// Throws std::invalid_argument on a reference without phases, a bad period, pace range or
+  /// planned-transfer setting, bad admittance gains, a negative filter time, or two robot
+  /// models that differ in size or frames.
   WalkController(const WalkControllerConfig& config, RobotModel& estimation_robot,
                  RobotModel& target_robot, const WalkReference& reference,
                  const Eigen::VectorXd& initial_q);
@@ -134,9 +162,13 @@ class WalkController {
   bool finished() const noexcept { return data_.finished; }
   int stepsCompleted() const noexcept { return data_.steps_completed; }
   /// Measured single-support durations so far [s] (fixed capacity: one per step).
-  const std::vector<double>& singleSupportDurations() const noexcept { return data_.ss_durations; }
+  const std::vector<double>& singleSupportDurations() const noexcept {
+    return data_.single_support_durations;
+  }
   /// CoM error to the nominal end-of-step state at each touch-down [m].
-  const std::vector<double>& endOfStepComErrors() const noexcept { return data_.end_errors; }
+  const std::vector<double>& endOfStepComErrors() const noexcept {
+    return data_.end_of_step_com_errors;
+  }
   const EstimatedState& estimate() const noexcept { return data_.estimator.state; }
   /// Target configuration of the kinematic integration (19) [m, -, rad].
   const Eigen::VectorXd& targetConfiguration() const noexcept { return data_.q_target; }
@@ -148,20 +180,53 @@ class WalkController {
   const WalkControllerData& data() const noexcept { return data_; }
 
  private:
-  void startPhase(int index, double now) noexcept;
+  /// The patient's pace of one single-support tick.
+  struct PatientPace {
+    double target_velocity = 0.0;  ///< v_t, saturated [rad/s]
+    double asked_velocity = 0.0;   ///< what the strategy is asked to grant [rad/s]
+    double clock = 0.0;            ///< pre-recorded pace's clock in the step [s]; NaN without one
+  };
+
+  // Phase machine (walk_controller.cpp).
+  bool inSingleSupport() const noexcept;
+  /// The nominal gait's time at `now` [s]: the step's take-off plus tau in single support, the
+  /// phase's nominal clock (scaled to its planned duration) in double support.
+  double nominalTime(double now) const noexcept;
   void updatePhase(double now) noexcept;
+  /// Whether the single support is over: sigma* at L_max and the swing sole loaded (or waited
+  /// for long enough), or the step stretched to its longest.
+  bool singleSupportDone(const ReferenceStep& step, double now, double elapsed) noexcept;
+  void recordStep(const ReferenceStep& step, double elapsed) noexcept;
+  void startPhase(int index, double now) noexcept;
+  /// Re-anchors the odometry and the targets on the sole `anchor` and holds both soles where
+  /// they are estimated (flat).
+  void anchorOn(Side anchor) noexcept;
+  // Pace and reference (walk_controller.cpp).
+  PatientPace patientPace(const ReferenceStep& step, const SensorReadings& sensors,
+                          double pace_ratio) noexcept;
+  void referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
+                              double now) noexcept;
+  void referenceDoubleSupport(double now) noexcept;
   /// What the reference strategies read at time `now` [s], asked for `target_velocity` v_t
   /// [rad/s] with the pre-recorded pace's clock `patient_time` [s] (NaN without one).
   ReferenceInput referenceInput(double now, double target_velocity,
                                 double patient_time) const noexcept;
-  /// The hull of both soles where they are held, shrunk by the margin.
+  /// The hull of both held soles, shrunk by the margin.
   SupportHull feetHull() const noexcept;
-  void fillTasks(double now) noexcept;
-  void computeTorques(const SensorReadings& sensors) noexcept;
-  void computeFeedforward() noexcept;
+  /// Eq. (4) per axis, then u_d kept in the support.
+  void commandCop() noexcept;
   /// The tick log, written from the state (never read back).
   void writeLog() noexcept;
-  double nominalTime(double now) const noexcept;
+  // Stack of tasks, feedforward and torques (walk_controller_tasks.cpp).
+  void integrateTargets(double now) noexcept;
+  void fillContactLevel(bool single, Side support) noexcept;
+  void fillComLevel() noexcept;
+  void fillPelvisLevel() noexcept;
+  void fillPostureLevel(double now) noexcept;
+  /// Share of the weight on the left foot in double support [-].
+  double leftLoadShare() const noexcept;
+  void computeFeedforward() noexcept;
+  void computeTorques(const SensorReadings& sensors) noexcept;
 
   const WalkControllerModel model_;
   WalkControllerData data_;
