@@ -1,0 +1,289 @@
+// The walk controller on the stub robot of stub_robot.hpp and the closed-form walk of
+// synthetic_walk.hpp, its plant a perfect follower of the targets (no simulator): the phase
+// machine's transitions (touch-down, the wait without one, the longest step), the continuity of
+// the reference across phase switches, the configuration checks, and ticks that allocate nothing
+// in every strategy.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "exorehab/control/walk_controller.hpp"
+#include "stub_robot.hpp"
+#include "synthetic_walk.hpp"
+
+namespace {
+
+using namespace exorehab::control;
+using exorehab::testing::StubRobot;
+using exorehab::testing::SyntheticWalk;
+namespace planning = exorehab::planning;
+
+/// How the stub plant's swing sole meets the ground.
+enum class Landing {
+  at_path_end,  ///< loaded from the tick after sigma* reaches L_max
+  never,        ///< never loaded (the controller must end the step by itself)
+};
+
+/// A controller on two stubs, and the loop of a plant that follows its targets.
+struct StubLoop {
+  WalkReference walk = exorehab::testing::makeSyntheticWalk();
+  StubRobot estimation_robot, target_robot;
+  WalkController controller;
+  Landing landing = Landing::at_path_end;
+  double time = 0.0;
+  std::vector<TickLog> logs;
+
+  static WalkControllerConfig configFor(Strategy strategy) {
+    WalkControllerConfig config;
+    config.strategy = strategy;
+    return config;
+  }
+  explicit StubLoop(const WalkControllerConfig& config)
+      : controller(config, estimation_robot, target_robot, walk,
+                   exorehab::testing::syntheticStart()) {}
+
+  /// The soles' vertical forces the plant reads: the weight on the support sole, shared in
+  /// double support; the swing sole loaded once sigma* is at L_max (Landing::at_path_end).
+  std::array<double, 2> soleForces() const {
+    const double weight = StubRobot::kMass * StubRobot::kGravity;
+    const TickLog& last = controller.log();
+    if (last.phase != PhaseKind::single_support || last.step < 0) return {weight / 2, weight / 2};
+    std::array<double, 2> force{};
+    force[static_cast<int>(last.support)] = weight;
+    const double length = walk.steps[last.step].swing_path.length();
+    if (landing == Landing::at_path_end && last.sigma_ref >= length * (1.0 - 1e-9)) {
+      force[static_cast<int>(opposite(last.support))] = weight / 2;
+    }
+    return force;
+  }
+  SensorReadings sensors() const {
+    return exorehab::testing::sensorsFollowingTargets(
+        controller.targetConfiguration(), controller.data().v_target, time, soleForces());
+  }
+  void run(double duration, double pace_ratio, bool keep_logs = true) {
+    const int ticks = static_cast<int>(std::lround(duration / SyntheticWalk::kPeriod));
+    for (int i = 0; i < ticks; ++i) {
+      controller.tick(sensors(), pace_ratio);
+      if (keep_logs) logs.push_back(controller.log());
+      time += SyntheticWalk::kPeriod;
+    }
+  }
+};
+
+/// Index of the first log whose phase or step differs from the one before, from `from`.
+std::vector<std::size_t> phaseSwitches(const std::vector<TickLog>& logs) {
+  std::vector<std::size_t> switches;
+  for (std::size_t i = 1; i < logs.size(); ++i) {
+    if (logs[i].phase != logs[i - 1].phase || logs[i].step != logs[i - 1].step) {
+      switches.push_back(i);
+    }
+  }
+  return switches;
+}
+
+// Double support, step 0, double support, step 1, final double support, then standing: each
+// single support ends at the touch-down that follows sigma* = L_max. TR at the nominal pace
+// takes the nominal durations; OP grants or overrides durations near them (shorter here: the
+// patient's v_t starts saturated at pace_min where the nominal swing is at rest).
+TEST(WalkControllerPhases, StepsFollowTheTimelineAndEndAtTouchDown) {
+  for (const Strategy strategy : {Strategy::time_rescaling, Strategy::online_planning}) {
+    StubLoop loop(StubLoop::configFor(strategy));
+    loop.run(2.3, 1.0);
+    const char* name = toString(strategy);
+    const std::vector<std::size_t> switches = phaseSwitches(loop.logs);
+    ASSERT_EQ(switches.size(), 4u) << name;
+    const std::vector<TickLog>& logs = loop.logs;
+    EXPECT_EQ(logs[switches[0]].step, 0) << name;
+    EXPECT_EQ(logs[switches[0]].support, Side::left) << name;
+    EXPECT_EQ(logs[switches[1]].phase, PhaseKind::double_support) << name;
+    EXPECT_EQ(logs[switches[2]].step, 1) << name;
+    EXPECT_EQ(logs[switches[2]].support, Side::right) << name;
+    EXPECT_EQ(logs[switches[3]].phase, PhaseKind::double_support) << name;
+    // The double supports keep their nominal duration (the moved nominal transfer).
+    EXPECT_NEAR(logs[switches[0]].time, SyntheticWalk::takeOff(0), 1.5e-3) << name;
+    EXPECT_NEAR(logs[switches[2]].time - logs[switches[1]].time, SyntheticWalk::kDoubleSupport,
+                1.5e-3)
+        << name;
+    EXPECT_EQ(loop.controller.stepsCompleted(), 2) << name;
+    ASSERT_EQ(loop.controller.singleSupportDurations().size(), 2u) << name;
+    for (const double d : loop.controller.singleSupportDurations()) {
+      if (strategy == Strategy::time_rescaling) {
+        EXPECT_NEAR(d, SyntheticWalk::kSingleSupport, 2.5e-3) << name;
+      } else {
+        EXPECT_GT(d, 0.8 * SyntheticWalk::kSingleSupport) << name;
+        EXPECT_LT(d, 1.1 * SyntheticWalk::kSingleSupport) << name;
+      }
+    }
+    EXPECT_TRUE(loop.controller.finished()) << name;
+    EXPECT_EQ(logs.back().status, TickStatus::finished) << name;
+    for (const TickLog& log : logs) ASSERT_TRUE(log.com_ref.allFinite() && log.dcm_ref.allFinite());
+  }
+}
+
+// Without a touch-down the single support ends touch_down_wait after sigma* = L_max; and a
+// patient too slow to finish ends it at max_step_extension x its nominal duration.
+TEST(WalkControllerPhases, WithoutTouchDownTheStepEndsAfterTheWaitOrTheLongestStep) {
+  WalkControllerConfig config = StubLoop::configFor(Strategy::time_rescaling);
+  {
+    StubLoop loop(config);
+    loop.landing = Landing::never;
+    loop.run(1.0, 1.0);
+    ASSERT_GE(loop.controller.singleSupportDurations().size(), 1u);
+    EXPECT_NEAR(loop.controller.singleSupportDurations()[0],
+                SyntheticWalk::kSingleSupport + config.touch_down_wait, 2.5e-3);
+  }
+  {
+    StubLoop loop(config);
+    loop.run(0.4 + config.max_step_extension * SyntheticWalk::kSingleSupport + 0.05, 0.1);
+    ASSERT_GE(loop.controller.singleSupportDurations().size(), 1u);
+    EXPECT_NEAR(loop.controller.singleSupportDurations()[0],
+                config.max_step_extension * SyntheticWalk::kSingleSupport, 2.5e-3);
+  }
+}
+
+/// Largest per-tick change of c* and xi* away from the phase switches [m].
+struct InPhaseSteps {
+  double com = 0.0, dcm = 0.0;
+};
+InPhaseSteps inPhaseSteps(const std::vector<TickLog>& logs,
+                          const std::vector<std::size_t>& switches) {
+  InPhaseSteps steps;
+  for (std::size_t i = 1; i < logs.size(); ++i) {
+    bool near_switch = false;
+    for (const std::size_t s : switches) near_switch = near_switch || (i >= s && i <= s + 1);
+    if (near_switch || logs[i].status == TickStatus::finished) continue;
+    steps.com = std::max(steps.com, (logs[i].com_ref - logs[i - 1].com_ref).norm());
+    steps.dcm = std::max(steps.dcm, (logs[i].dcm_ref - logs[i - 1].dcm_ref).norm());
+  }
+  return steps;
+}
+
+// Across the switches between steps (into and out of each single support), c* moves by no more
+// per tick than inside the phases, for both strategies. xi* steps where the transfer between the
+// steps starts (and, for TR, where it ends), by the rate of its blend of landing errors over
+// omega, |d_to - d_from| / (T_ds omega): the moved nominal transfer's velocity has that step by
+// design.
+// And the final transfer starts with a step of c* by half the difference of the last two landing
+// errors (its shift to the feet's midpoint is not blended in): a known discontinuity, pinned here
+// so that a change to it is seen.
+TEST(WalkControllerPhases, ReferenceAcrossPhaseSwitches) {
+  for (const Strategy strategy : {Strategy::time_rescaling, Strategy::online_planning}) {
+    StubLoop loop(StubLoop::configFor(strategy));
+    loop.run(2.0, 1.0);
+    const std::vector<TickLog>& logs = loop.logs;
+    const char* name = toString(strategy);
+    const std::vector<std::size_t> switches = phaseSwitches(logs);
+    ASSERT_EQ(switches.size(), 4u) << name;
+    const InPhaseSteps in_phase = inPhaseSteps(logs, switches);
+    EXPECT_LT(in_phase.com, 1e-3) << name << ": the nominal CoM moves < 0.3 mm per tick";
+    const auto jump = [&](std::size_t i, auto member) {
+      return (logs[i].*member - logs[i - 1].*member).norm();
+    };
+    // Landing errors: the right sole in step 0 (step 1's support), the left in step 1 (final).
+    const WalkReference& walk = loop.walk;
+    const auto& soles = loop.controller.data().held_soles;
+    const Eigen::Vector2d right_error =
+        (soles[static_cast<int>(Side::right)].position - walk.steps[1].support_sole).head<2>();
+    const Eigen::Vector2d left_error =
+        (soles[static_cast<int>(Side::left)].position - walk.final_soles[0]).head<2>();
+    EXPECT_GT(right_error.norm(), 1e-3) << name << ": the test needs a landing error";
+    const double blend_step = right_error.norm() / (SyntheticWalk::kDoubleSupport * walk.omega);
+    for (int k = 0; k < 3; ++k) {
+      const std::size_t s = switches[static_cast<std::size_t>(k)];
+      EXPECT_LT(jump(s, &TickLog::com_ref), 2.0 * in_phase.com + 1e-4)
+          << name << " at " << logs[s].time << " s";
+      // Into the transfer, xi* steps by the blend rate; out of it into the next step, for TR
+      // (which replays the nominal velocity) but not for OP, whose first plan starts from the
+      // measured state, which moved with the blend.
+      const bool steps = k == 1 || (k == 2 && strategy == Strategy::time_rescaling);
+      const double expected_dcm_step = steps ? blend_step : 0.0;
+      EXPECT_NEAR(jump(s, &TickLog::dcm_ref), expected_dcm_step, 2.0 * in_phase.dcm + 1e-4)
+          << name << " at " << logs[s].time << " s";
+    }
+    const std::size_t final_start = switches[3];
+    EXPECT_NEAR(jump(final_start, &TickLog::com_ref), 0.5 * (left_error - right_error).norm(),
+                2.0 * in_phase.com + 1e-4)
+        << name;
+  }
+}
+
+// The tick allocates nothing and never leaves its numbers finite-less, in every strategy:
+// TR, OP from the previous plan or from the estimate, OP with the planned transfer.
+TEST(WalkControllerTick, AllocatesNothingInEveryStrategy) {
+  std::vector<WalkControllerConfig> configs(4, StubLoop::configFor(Strategy::online_planning));
+  configs[0].strategy = Strategy::time_rescaling;
+  configs[2].planning_start = PlanningStart::estimated_state;
+  configs[3].double_support = DoubleSupportReference::planned;
+  for (const WalkControllerConfig& config : configs) {
+    StubLoop loop(config);
+    loop.run(0.1, 1.0, /*keep_logs=*/false);  // warm-up in the first double support
+    long allocations = 0;
+    {
+      exorehab::testing::CountAllocations count;
+      for (int i = 0; i < 2000; ++i) {
+        count.pause();
+        const SensorReadings sensors = loop.sensors();
+        count.resume();
+        const Vector12& torque = loop.controller.tick(sensors, 1.0);
+        count.pause();
+        ASSERT_TRUE(torque.allFinite());
+        loop.time += SyntheticWalk::kPeriod;
+        count.resume();
+      }
+      allocations = count.news() + count.mallocs();
+    }
+    EXPECT_EQ(allocations, 0) << toString(config.strategy);
+    EXPECT_GE(loop.controller.stepsCompleted(), 1) << "the window covers a single support";
+  }
+}
+
+// A NaN reading: the last safe torques are held and said so; the next good reading resumes.
+TEST(WalkControllerTick, InvalidSensorsHoldTheLastTorques) {
+  StubLoop loop(StubLoop::configFor(Strategy::online_planning));
+  loop.run(0.5, 1.0);
+  const Vector12 before = loop.controller.log().status == TickStatus::ok
+                              ? loop.controller.tick(loop.sensors(), 1.0)
+                              : Vector12::Zero();
+  SensorReadings broken = loop.sensors();
+  broken.sole[0].force.x() = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(loop.controller.tick(broken, 1.0), before);
+  EXPECT_EQ(loop.controller.log().status, TickStatus::held_invalid_sensors);
+  loop.controller.tick(loop.sensors(), 1.0);
+  EXPECT_EQ(loop.controller.log().status, TickStatus::ok);
+}
+
+// The configuration is checked when the controller is built.
+TEST(WalkControllerConfigChecks, RefusesBadSettings) {
+  const WalkReference walk = exorehab::testing::makeSyntheticWalk();
+  StubRobot a, b;
+  const Eigen::VectorXd start = exorehab::testing::syntheticStart();
+  const auto builds = [&](const WalkControllerConfig& config) {
+    try {
+      WalkController controller(config, a, b, walk, start);
+      return true;
+    } catch (const std::invalid_argument&) {
+      return false;
+    }
+  };
+  EXPECT_TRUE(builds(WalkControllerConfig{}));
+  WalkControllerConfig config;
+  config.planned_transfer.corridor_half_width = 0.0;
+  EXPECT_FALSE(builds(config));
+  config = {};
+  config.planned_transfer.pace_max = config.planned_transfer.pace_min;
+  EXPECT_FALSE(builds(config));
+  config = {};
+  config.feedforward_min_load_share = 0.6;
+  EXPECT_FALSE(builds(config));
+  config = {};
+  config.pace_min = 0.0;
+  EXPECT_FALSE(builds(config));
+  WalkReference empty = walk;
+  empty.phases.clear();
+  EXPECT_THROW(WalkController(WalkControllerConfig{}, a, b, empty, start), std::invalid_argument);
+}
+
+}  // namespace
