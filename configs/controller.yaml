@@ -1,4 +1,4 @@
-# Walking controller of exorehab (SYSTEM.md sections 4-6), read by `exorehab walk --config FILE`.
+# Walking controller of exorehab (docs/design.md), read by `exorehab walk --config FILE`.
 # One key per field of control::WalkControllerConfig (include/exorehab/control/walk_controller.hpp);
 # every key is optional and the values below are the built-in defaults (a test checks they agree).
 # Out-of-range values and unknown keys are refused, naming the key.

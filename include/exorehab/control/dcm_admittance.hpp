@@ -1,4 +1,5 @@
-// DCM admittance of the support leg (SYSTEM.md section 5, eq. (4)): the commanded CoP.
+// DCM admittance of the support leg (docs/design.md, "DCM admittance"; eq. (4)): the commanded
+// CoP.
 #pragma once
 
 namespace exorehab::control {

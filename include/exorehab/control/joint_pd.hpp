@@ -1,4 +1,4 @@
-// High-gain joint PD of the support leg (SYSTEM.md section 5, eq. (5)).
+// High-gain joint PD of the support leg (eq. (5); docs/design.md, "Stack of tasks").
 #pragma once
 
 #include <Eigen/Core>

@@ -1,4 +1,4 @@
-// Strict-priority stack of tasks (SYSTEM.md section 5): a hierarchy of least-squares
+// Strict-priority stack of tasks (docs/design.md, "Stack of tasks"): a hierarchy of least-squares
 // problems on the joint accelerations, floating base included, solved by null-space projection.
 #pragma once
 

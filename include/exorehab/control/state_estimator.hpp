@@ -1,4 +1,4 @@
-// State estimation from the sensors (SYSTEM.md section 5 and issue 4): base orientation from the
+// State estimation from the sensors (docs/design.md, "State estimation"): base orientation from the
 // IMU, base position and velocity by leg odometry from the support sole, CoM and its velocity
 // from the model, measured CoP from the sole force/torque sensors.
 #pragma once

@@ -22,7 +22,11 @@ Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
 /// The nominal transfer replayed on the nominal clock, moved to where the feet are: between two
 /// steps the landing error of the sole giving the weight is blended linearly into that of the
 /// sole taking it (with s(t) = (1 - w) d_from + w d_to, c* + s, c*' + s', u* + s is again a LIP
-/// trajectory, s'' = 0); the final transfer and standing follow the feet's midpoint.
+/// trajectory, s'' = 0); the final transfer and standing follow the feet's midpoint
+/// (docs/design.md, "Departures from the paper"). Two steps of the reference follow from it:
+/// c*' (and xi*) steps by (d_to - d_from) / T_ds where a transfer between steps starts and ends,
+/// and the final transfer starts with c* stepped by the difference between the feet's midpoint
+/// shift and the last support sole's landing error (tests/core/walk_controller_stub_test.cpp).
 class MovedNominalTransfer final : public ReferenceStrategy {
  public:
   explicit MovedNominalTransfer(const WalkReference& nominal) : nominal_(nominal) {}

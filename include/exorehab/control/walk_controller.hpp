@@ -1,5 +1,7 @@
-// The walking controller of SYSTEM.md sections 4-6 at 1 kHz: estimation -> phase machine ->
-// pace -> reference (TR or OP) -> DCM admittance -> stack of tasks -> joint PD and virtual guide.
+// The walking controller at 1 kHz (docs/design.md): state estimation -> phase machine -> the
+// patient's pace -> reference (time rescaling or online planning in single support, the moved
+// nominal or planned transfer in double support; reference_strategy.hpp) -> DCM admittance
+// (eq. (4)) -> stack of tasks -> joint PD (eq. (5)) and virtual guide (eq. (1)).
 #pragma once
 
 #include <Eigen/Core>

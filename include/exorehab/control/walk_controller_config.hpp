@@ -11,7 +11,7 @@ namespace exorehab::control {
 
 using Vector12 = Eigen::Matrix<double, 12, 1>;
 
-/// The reference strategy of SYSTEM.md section 6.
+/// The single-support reference strategy (docs/design.md, "Time rescaling", "Online planning").
 enum class Strategy {
   time_rescaling,   ///< TR: the nominal CoM replayed at the patient's pace
   online_planning,  ///< OP: Problem 1 re-solved every tick in single support
@@ -26,7 +26,7 @@ enum class PlanningStart {
 /// OP's reference in double support.
 enum class DoubleSupportReference {
   nominal,  ///< the nominal transfer, moved with the landing errors of both soles
-  planned,  ///< Problem 1 solved once at the phase start (SYSTEM.md section 6), else nominal
+  planned,  ///< Problem 1 solved once at the phase start (docs/design.md, "Double support")
 };
 
 /// Gains of the tasks of the stack (accelerations [1/s^2] and [1/s]).
