@@ -4,6 +4,23 @@
 #include <cmath>
 
 namespace exorehab::control {
+namespace {
+
+/// Shortest planned phase divided by [s]: guards the division by a phase's duration.
+constexpr double kMinimumPhaseDuration = 1e-6;
+/// Sole centres closer than this [m] give the corridor no direction: it is laid along x.
+constexpr double kMinimumCorridorLength = 1e-6;
+/// Halvings of [0, half-length] that place the corridor's ends (to below a nanometre).
+constexpr int kCorridorBisections = 30;
+/// A DCM's way shorter than this [m] has no direction: only the corridor is tried.
+constexpr double kMinimumWay = 1e-3;
+/// Room for the CoP past both ends of the DCM's way [m], tried in turn: the longer the
+/// rectangle, the narrower the hull lets it be.
+constexpr std::array<double, 3> kRectangleRooms = {0.05, 0.03, 0.015};
+/// A rectangle narrower than this half-width [m] leaves the CoP no room across the way.
+constexpr double kMinimumRectangleHalfWidth = 0.01;
+
+}  // namespace
 
 Eigen::Vector2d landingError(const WalkReference& nominal,
                              const std::array<FramePlacement, 2>& feet, int step) noexcept {
@@ -29,22 +46,16 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
   const bool finished = input.finished;
   LipReference& lip = state.lip;
   // Nominal double support replayed (TR, or OP without a plan), or standing at the end.
-  double weight = 0.0;
-  const double t = input.nominal_time;
-  const int k = nominal_.sampleIndex(t, weight);
-  const int k1 = std::min(k + 1, static_cast<int>(nominal_.com.cols()) - 1);
-  const double scale = finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, 1e-6);
-  lip.com = (1 - weight) * nominal_.com.col(k) + weight * nominal_.com.col(k1);
-  lip.com_velocity = scale * ((1 - weight) * nominal_.com_velocity.col(k) +
-                              weight * nominal_.com_velocity.col(k1));
-  lip.cop =
-      finished
-          ? lip.com
-          : Eigen::Vector2d((1 - weight) * nominal_.cop.col(k) + weight * nominal_.cop.col(k1));
+  const WalkReference::SamplePoint at = nominal_.samplePoint(input.nominal_time);
+  const double scale =
+      finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, kMinimumPhaseDuration);
+  lip.com = nominal_.interpolate(nominal_.com, at);
+  lip.com_velocity = scale * nominal_.interpolate(nominal_.com_velocity, at);
+  lip.cop = finished ? lip.com : nominal_.interpolate(nominal_.cop, at);
   if (phase.step >= static_cast<int>(nominal_.steps.size()) || finished) {
     // Final transfer and standing: relative to where the feet actually are, not where the
     // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
-    const Eigen::Vector2d shift = finalFeetShift(nominal_, input.feet);
+    const Eigen::Vector2d shift = finalFeetShift(nominal_, input.soles);
     lip.com += shift;
     lip.cop += shift;
   } else if (phase.step > 0) {
@@ -52,12 +63,13 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
     // soles, so the transfer is too. The landing error of the sole giving the weight is blended
     // into that of the sole taking it, linearly over the phase: with s(t) = (1 - w) d_from +
     // w d_to, c* + s, c*' + s', u* + s is again a LIP trajectory (s'' = 0).
-    const double w = std::clamp(input.elapsed / std::max(phase_duration, 1e-6), 0.0, 1.0);
-    const Eigen::Vector2d from = landingError(nominal_, input.feet, phase.step - 1);
-    const Eigen::Vector2d to = landingError(nominal_, input.feet, phase.step);
+    const double w =
+        std::clamp(input.elapsed / std::max(phase_duration, kMinimumPhaseDuration), 0.0, 1.0);
+    const Eigen::Vector2d from = landingError(nominal_, input.soles, phase.step - 1);
+    const Eigen::Vector2d to = landingError(nominal_, input.soles, phase.step);
     lip.com += (1.0 - w) * from + w * to;
     lip.cop += (1.0 - w) * from + w * to;
-    if (w < 1.0) lip.com_velocity += (to - from) / std::max(phase_duration, 1e-6);
+    if (w < 1.0) lip.com_velocity += (to - from) / std::max(phase_duration, kMinimumPhaseDuration);
   }
   lip.dcm = lip.com + lip.com_velocity / omega;
 }
@@ -66,6 +78,9 @@ PlannedTransfer::PlannedTransfer(const WalkControllerConfig& config, const WalkR
     : nominal_(nominal),
       planner_model_{nominal.omega, config.planner_horizon},
       polygon_margin_(config.polygon_margin),
+      corridor_half_width_(config.planned_transfer.corridor_half_width),
+      pace_min_(config.planned_transfer.pace_min),
+      pace_max_(config.planned_transfer.pace_max),
       fallback_(nominal) {}
 
 void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
@@ -76,17 +91,18 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
   const double half_width = 0.5 * (sole.y_max - sole.y_min) - polygon_margin_;
   const int to = static_cast<int>(input.phase.support);
   const int from = static_cast<int>(opposite(input.phase.support));
-  const Eigen::Vector2d a = input.feet[from].position.head<2>() + centre_offset;
-  const Eigen::Vector2d b = input.feet[to].position.head<2>() + centre_offset;
+  const Eigen::Vector2d a = input.soles[from].position.head<2>() + centre_offset;
+  const Eigen::Vector2d b = input.soles[to].position.head<2>() + centre_offset;
   Eigen::Vector2d axis = b - a;
   const double distance = axis.norm();
-  axis = distance > 1e-6 ? Eigen::Vector2d(axis / distance) : Eigen::Vector2d::UnitX();
+  axis = distance > kMinimumCorridorLength ? Eigen::Vector2d(axis / distance)
+                                           : Eigen::Vector2d::UnitX();
   corridor_rotation_.col(0) = axis;
   corridor_rotation_.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
   corridor_origin_ = 0.5 * (a + b);
   // Half-width r of the corridor between the sole centres, and how far e it reaches past each
   // centre while its corners (+-e along the axis, +-r across) stay inside that sole.
-  const double r = 0.6 * half_width;
+  const double r = corridor_half_width_ * half_width;
   const auto inside = [&](double e) {
     for (const double side : {-1.0, 1.0}) {
       const Eigen::Vector2d corner = e * axis + side * r * corridor_rotation_.col(1);
@@ -95,7 +111,7 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
     return true;
   };
   double e_in = 0.0, e_out = half_length;
-  for (int i = 0; i < 30; ++i) {
+  for (int i = 0; i < kCorridorBisections; ++i) {
     const double mid = 0.5 * (e_in + e_out);
     (inside(mid) ? e_in : e_out) = mid;
   }
@@ -112,18 +128,18 @@ PlannedTransfer::Transfer PlannedTransfer::transferOf(const ReferenceInput& inpu
   // actually is; after the last step, the nominal final state relative to the actual feet.
   if (phase.step < static_cast<int>(nominal_.steps.size())) {
     const ReferenceStep& next = nominal_.steps[phase.step];
-    const Eigen::Vector2d sole = input.feet[static_cast<int>(next.support)].position.head<2>();
+    const Eigen::Vector2d sole = input.soles[static_cast<int>(next.support)].position.head<2>();
     transfer.goal_com = Eigen::Vector2d(next.start.x.position, next.start.y.position) + sole;
     transfer.goal_velocity = Eigen::Vector2d(next.start.x.velocity, next.start.y.velocity);
   } else {
-    double weight = 0.0;
-    const int k = nominal_.sampleIndex(phase.end, weight);
-    transfer.goal_com = nominal_.com.col(k) + finalFeetShift(nominal_, input.feet);
-    transfer.goal_velocity = nominal_.com_velocity.col(k);
+    const WalkReference::SamplePoint at = nominal_.samplePoint(phase.end);
+    transfer.goal_com =
+        nominal_.interpolate(nominal_.com, at) + finalFeetShift(nominal_, input.soles);
+    transfer.goal_velocity = nominal_.interpolate(nominal_.com_velocity, at);
   }
   // The nominal duration scaled by the previous step's mean pace.
   transfer.target_time =
-      (phase.end - phase.start) / std::clamp(input.previous_step_pace, 0.25, 4.0);
+      (phase.end - phase.start) / std::clamp(input.previous_step_pace, pace_min_, pace_max_);
   return transfer;
 }
 
@@ -144,9 +160,7 @@ planning::PlanStatus PlannedTransfer::solveIn(const Eigen::Matrix2d& rotation,
   request.polygon = polygon;
   request.target_time = transfer.target_time;
   const planning::PlanStatus result = planning::solve(planner_model_, request, plan_);
-  const bool planned =
-      result == planning::PlanStatus::granted || result == planning::PlanStatus::overridden;
-  if (planned) {
+  if (hasPlan(result)) {
     plan_rotation_ = rotation;
     plan_origin_ = origin;
   }
@@ -164,24 +178,22 @@ planning::PlanStatus PlannedTransfer::solve(const ReferenceInput& input,
   const Eigen::Vector2d dcm_start = transfer.start_com + transfer.start_velocity / omega;
   const Eigen::Vector2d dcm_goal = transfer.goal_com + transfer.goal_velocity / omega;
   const Eigen::Vector2d way = dcm_goal - dcm_start;
-  if (way.norm() > 1e-3) {
+  if (way.norm() > kMinimumWay) {
     const Eigen::Vector2d axis = way.normalized();
     Eigen::Matrix2d rotation;
     rotation.col(0) = axis;
     rotation.col(1) = Eigen::Vector2d(-axis.y(), axis.x());
     const Eigen::Vector2d origin = 0.5 * (dcm_start + dcm_goal);
     const double half = 0.5 * way.norm();
-    for (const double room : {0.05, 0.03, 0.015}) {
+    for (const double room : kRectangleRooms) {
       const double width =
           widestRectangleHalfWidth(input.feet_hull, origin, axis, half + room, half + room);
-      if (width < 0.01) continue;
+      if (width < kMinimumRectangleHalfWidth) continue;
       status = solveIn(rotation, origin, {-half - room, half + room, -width, width}, transfer);
-      if (status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden) {
-        break;
-      }
+      if (hasPlan(status)) break;
     }
   }
-  if (status != planning::PlanStatus::granted && status != planning::PlanStatus::overridden) {
+  if (!hasPlan(status)) {
     status = solveIn(corridor_rotation_, corridor_origin_, corridor_polygon_, transfer);
   }
   return status;
@@ -194,7 +206,7 @@ void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& st
   // Once per phase: an infeasible start replays the nominal transfer.
   const Transfer transfer = transferOf(input);
   const planning::PlanStatus status = solve(input, transfer);
-  has_plan_ = status == planning::PlanStatus::granted || status == planning::PlanStatus::overridden;
+  has_plan_ = hasPlan(status);
   if (has_plan_) state.phase_duration = plan_.result.time;
   state.plan.status = status;
   state.plan.target_time = transfer.target_time;
