@@ -11,9 +11,12 @@ strategy: op              # reference strategy: op (online planning) | tr (time 
 planning_start: previous  # LIP state OP plans from each tick: previous (the previous plan
                           # evaluated one tick later) | estimated (the estimated CoM state)
 double_support: nominal   # OP's double support: nominal (the nominal transfer, moved with the
-                          # landing errors of both soles: walked 42 of 42 robustness walks) |
-                          # planned (Problem 1 once at the phase start, in a rectangle of the
-                          # soles' hull along the DCM's way, else nominal: walked 39 of 42)
+                          # landing errors of both soles) | planned (Problem 1 once at the phase
+                          # start, in a rectangle of the soles' hull along the DCM's way, else
+                          # nominal); README compares them
+target_time: path_speed   # OP's target duration T_t: path_speed ((L_max - sigma*) / v_t, the
+                          # paper's) | nominal_profile (the rest of the nominal speed profile
+                          # scaled by the patient's ratio v_t / s')
 planned_transfer:         # the planned double support (double_support: planned)
   corridor_half_width: 0.6  # corridor between the sole centres, the last rectangle tried: its
                           # half-width over the sole's half-width inside the margin [-]; the
@@ -34,7 +37,7 @@ support_stiffness: 20000  # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
 support_damping: 400      # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
 
 admittance_x:             # DCM admittance (4), forward axis
-  kp: 4.0                 # proportional gain [1/s]: 4 walked 11 of 12 OP variants, 2 walked 8
+  kp: 4.0                 # proportional gain [1/s]
   ki: 10.0                # integral gain [1/s^2]
   kd: 0.0                 # derivative gain [s]; with `published`, kd < 1/omega is required
   integral_leak: 1.0      # leak rate of the integral of (xi* - xi) [1/s]
@@ -75,8 +78,8 @@ feedforward_min_load_share: 0.05  # in double support the feedforward's weight s
                           # ground is never left without load in the split
 planner_horizon: 5.0      # T_max, longest step duration OP searches [s]
 tr_filter_time: 0.02      # TR: low-pass time constant of the nominal clock's acceleration [s]
-com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM velocity [s]; 0 = raw.
-                          # 0.01 walked 14 of 14 OP robustness walks at 3x the sensor noise, 0 11
+com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM velocity [s]; 0 = raw
+                          # (README's sensor-noise table measures both)
 imu_orientation_filter_time: 0.02  # estimator: complementary attitude filter (gyroscope + IMU
-                          # attitude) time constant [s]; 0 = the IMU attitude as it is. 0.02
-                          # walked 13 of 14 OP robustness walks at 5x the sensor noise, 0 6
+                          # attitude) time constant [s]; 0 = the IMU attitude as it is
+                          # (README's sensor-noise table measures both)

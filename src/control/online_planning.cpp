@@ -13,11 +13,13 @@ OnlinePlanningReference::OnlinePlanningReference(const WalkControllerConfig& con
       period_(config.period),
       polygon_margin_(config.polygon_margin),
       planning_start_(config.planning_start),
+      target_time_(config.target_time),
       planner_(planning::PlannerModel{nominal.omega, config.planner_horizon}) {}
 
 void OnlinePlanningReference::startPhase(const ReferenceInput& /*input*/,
                                          ReferenceState& /*state*/) noexcept {
   plan_age_ = 0.0;
+  granted_ratio_ = 1.0;
   planner_.reset();
 }
 
@@ -58,7 +60,7 @@ const planning::PlanResult& OnlinePlanningReference::solveTimed(
 }
 
 void OnlinePlanningReference::followPlan(const ReferenceInput& input,
-                                         ReferenceState& state) const noexcept {
+                                         ReferenceState& state) noexcept {
   const ReferenceStep& step = nominal_.steps[input.phase.step];
   const Eigen::Vector3d& origin = input.support_origin;
   LipReference& lip = state.lip;
@@ -67,6 +69,7 @@ void OnlinePlanningReference::followPlan(const ReferenceInput& input,
     // reference on the measured state, so that the admittance does not fight the start.
     const EstimatedState& s = input.estimate;
     state.path_rate = input.target_velocity;
+    granted_ratio_ = input.pace_ratio;
     lip.com = s.com.head<2>();
     lip.com_velocity = s.com_velocity.head<2>();
     lip.dcm = lip.com + lip.com_velocity / nominal_.omega;
@@ -85,18 +88,33 @@ void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState
   const double remaining = std::max(path.length() - state.path, 0.0);
   const planning::PlanResult& result = solveTimed(request(input, state, remaining), state.plan);
   if (hasPlan(result.status)) {
-    // sigma*' = (L_max - sigma*) / T_opt.
     plan_age_ = 0.0;
     state.plan.planned_time = result.time;
+    // sigma*' = (L_max - sigma*) / T_opt, or r_g = (T - tau*) / T_opt.
     state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
+    granted_ratio_ =
+        result.time > 0.0 ? std::max(path.duration() - state.step_time, 0.0) / result.time : 0.0;
   } else {
-    // Keep following the previous plan (T_opt counts down) at the previous sigma*'.
+    // Keep following the previous plan (T_opt counts down) at the previous rate.
     plan_age_ += period_;
     state.plan.planned_time = std::max(state.plan.planned_time - period_, 0.0);
   }
   followPlan(input, state);
-  state.path = std::min(state.path + state.path_rate * period_, path.length());
-  state.step_time = path.timeAt(state.path);
+  advance(path, state);
+}
+
+void OnlinePlanningReference::advance(const guide::ArcLengthPath& path,
+                                      ReferenceState& state) const noexcept {
+  if (target_time_ == TargetTime::path_speed) {
+    state.path = std::min(state.path + state.path_rate * period_, path.length());
+    state.step_time = path.timeAt(state.path);
+    return;
+  }
+  // tau*' = r_g, sigma* = s(tau*).
+  const double previous = state.path;
+  state.step_time = std::min(state.step_time + granted_ratio_ * period_, path.duration());
+  state.path = path.arcLength(state.step_time);
+  state.path_rate = (state.path - previous) / period_;
 }
 
 }  // namespace exorehab::control

@@ -1,5 +1,7 @@
 #include "exorehab/control/state_estimator.hpp"
 
+#include "exorehab/control/joint_names.hpp"
+
 #include <stdexcept>
 #include <string>
 
@@ -7,15 +9,14 @@ namespace exorehab::control {
 
 EstimatorModel makeEstimatorModel(RobotModel& model, const Eigen::VectorXd& q) {
   EstimatorModel e;
-  const char* names[2] = {"left", "right"};
   model.update(q, Eigen::VectorXd::Zero(model.velocitySize()));
   for (int s = 0; s < 2; ++s) {
-    const std::string side = names[s];
-    e.sole_frame[s] = model.frameId(side + "_sole");
-    const int ft = model.frameId(side + "_ft");
+    const std::string sole = sideName(static_cast<std::size_t>(s), "sole");
+    const std::string sensor = sideName(static_cast<std::size_t>(s), "ft");
+    e.sole_frame[s] = model.frameId(sole);
+    const int ft = model.frameId(sensor);
     if (e.sole_frame[s] < 0 || ft < 0) {
-      throw std::invalid_argument("estimator: the model needs frames " + side + "_sole and " +
-                                  side + "_ft");
+      throw std::invalid_argument("estimator: the model needs frames " + sole + " and " + sensor);
     }
     e.sensor_height =
         (model.framePlacement(ft).position - model.framePlacement(e.sole_frame[s]).position).norm();

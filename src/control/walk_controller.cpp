@@ -26,6 +26,10 @@ constexpr int kSoleCorners = 4;
 /// sigma* counts as at L_max within this share of it (a sum of rate x dt may stop a rounding
 /// short).
 constexpr double kPathEndTolerance = 1e-9;
+/// The nominal target time measures the patient's ratio r = v_t / s' only where the nominal path
+/// speed s' is at least this share of its mean: near take-off and touch-down s' -> 0 and the
+/// quotient is the noise of the measured leg over nothing.
+constexpr double kRatioMeasurableSpeedShare = 0.5;
 /// What the patient's pace is when there is no pre-recorded one.
 constexpr double kNoPatientClock = std::numeric_limits<double>::quiet_NaN();
 
@@ -229,6 +233,7 @@ void WalkController::startPhase(int index, double now) noexcept {
   data_.patient_path = 0.0;
   data_.path_end_time = -1.0;
   data_.patient_clock = 0.0;
+  data_.patient_ratio = 1.0;  // nominal until the path moves fast enough to measure it
   data_.support_origin = data_.estimator.anchor;
   data_.reference.path = 0.0;
   data_.reference.path_rate = 0.0;
@@ -302,6 +307,25 @@ WalkController::PatientPace WalkController::patientPace(const ReferenceStep& ste
   return pace;
 }
 
+double WalkController::targetDuration(const guide::ArcLengthPath& path,
+                                      double asked_velocity) noexcept {
+  if (asked_velocity <= 0.0) return 0.0;
+  if (model_.config.target_time == TargetTime::path_speed) {
+    // T_t = (L_max - sigma*) / v_t.
+    return std::max(path.length() - data_.reference.path, 0.0) / asked_velocity;
+  }
+  // T_t = (T - tau*) / r, r = v_t / s'(tau*), tau* = s^-1(sigma*) (of the previous tick). Near
+  // the path's rest points s' -> 0 and the ratio cannot be measured: the last one is held.
+  const double tau = data_.swing_set_point.time;
+  const double nominal_speed = path.speed(tau);
+  const double mean_speed = path.length() / path.duration();
+  if (nominal_speed >= kRatioMeasurableSpeedShare * mean_speed) {
+    data_.patient_ratio =
+        std::clamp(asked_velocity / nominal_speed, model_.config.pace_min, model_.config.pace_max);
+  }
+  return std::max(path.duration() - tau, 0.0) / data_.patient_ratio;
+}
+
 void WalkController::referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
                                             double now) noexcept {
   const ReferenceStep& step =
@@ -314,10 +338,7 @@ void WalkController::referenceSingleSupport(const SensorReadings& sensors, doubl
           ? path.arcLength(std::min(pace.clock, path.duration()))
           : std::min(data_.patient_path + pace.target_velocity * model_.config.period,
                      path.length());
-  // T_t = (L_max - sigma*) / v_t.
-  const double remaining = std::max(path.length() - data_.reference.path, 0.0);
-  data_.reference.plan.target_time =
-      pace.asked_velocity > 0.0 ? remaining / pace.asked_velocity : 0.0;
+  data_.reference.plan.target_time = targetDuration(path, pace.asked_velocity);
   single_support_reference_->update(referenceInput(now, pace.asked_velocity, pace.clock),
                                     data_.reference);
   // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
@@ -345,6 +366,7 @@ ReferenceInput WalkController::referenceInput(double now, double target_velocity
           .feet_hull = data_.feet_hull,
           .support_origin = data_.support_origin,
           .target_velocity = target_velocity,
+          .pace_ratio = data_.patient_ratio,
           .patient_time = patient_time,
           .previous_step_pace = data_.previous_step_pace};
 }

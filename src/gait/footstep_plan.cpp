@@ -6,10 +6,12 @@
 #include <stdexcept>
 #include <string>
 
+#include "exorehab/control/joint_names.hpp"
+
 namespace exorehab::gait {
 
 const char* toString(SupportSide side) noexcept {
-  return side == SupportSide::left ? "left" : "right";
+  return control::kSideNames[side == SupportSide::left ? 0 : 1].data();  // NUL-terminated
 }
 
 const GaitPhase& FootstepPlan::phaseAt(double time) const noexcept {

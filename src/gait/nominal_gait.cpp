@@ -6,8 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "exorehab/control/joint_names.hpp"
 #include "exorehab/gait/whole_body_ik.hpp"
-#include "exorehab/model/joint_names.hpp"
 
 namespace exorehab::gait {
 namespace {
@@ -68,7 +68,8 @@ std::string formatTime(double t) {
 const std::vector<std::string>& jointNames() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> out;
-    for (std::size_t k = 0; k < model::kModelJointCount; ++k) out.push_back(model::jointName(k));
+    for (std::size_t k = 0; k < control::kModelJointCount; ++k)
+      out.push_back(control::jointName(k));
     return out;
   }();
   return names;

@@ -92,6 +92,8 @@ void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
               *target = parsePlanningStart(word);
             } else if constexpr (std::is_same_v<T, control::DoubleSupportReference>) {
               *target = parseDoubleSupportReference(word);
+            } else if constexpr (std::is_same_v<T, control::TargetTime>) {
+              *target = parseTargetTime(word);
             } else {
               *target = parseDerivativeConvention(word);
             }
@@ -139,8 +141,9 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"strategy", &c.strategy, 0.0, 0.0, false, ""});
   t.push_back({"planning_start", &c.planning_start, 0.0, 0.0, false, ""});
   t.push_back({"double_support", &c.double_support, 0.0, 0.0, false, ""});
-  t.push_back({"planned_transfer.corridor_half_width", &c.planned_transfer.corridor_half_width,
-               0.0, 1.0, true, "-"});
+  t.push_back({"target_time", &c.target_time, 0.0, 0.0, false, ""});
+  t.push_back({"planned_transfer.corridor_half_width", &c.planned_transfer.corridor_half_width, 0.0,
+               1.0, true, "-"});
   t.push_back({"planned_transfer.pace_min", &c.planned_transfer.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"planned_transfer.pace_max", &c.planned_transfer.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
@@ -301,6 +304,17 @@ control::DoubleSupportReference parseDoubleSupportReference(std::string_view tex
 
 const char* toString(control::DoubleSupportReference reference) noexcept {
   return reference == control::DoubleSupportReference::planned ? "planned" : "nominal";
+}
+
+control::TargetTime parseTargetTime(std::string_view text) {
+  if (text == "path_speed") return control::TargetTime::path_speed;
+  if (text == "nominal_profile") return control::TargetTime::nominal_profile;
+  throw std::invalid_argument("target time must be 'path_speed' or 'nominal_profile', got '" +
+                              std::string(text) + "'");
+}
+
+const char* toString(control::TargetTime target_time) noexcept {
+  return target_time == control::TargetTime::nominal_profile ? "nominal_profile" : "path_speed";
 }
 
 control::DerivativeConvention parseDerivativeConvention(std::string_view text) {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "exorehab/common/yaml_tree.hpp"
-#include "exorehab/model/joint_names.hpp"
+#include "exorehab/control/joint_names.hpp"
 
 namespace exorehab::io {
 namespace {
@@ -106,7 +106,7 @@ Enum word(std::string_view key, const YAML::Node& node, const std::array<Enum, N
 /// The message for `key`, under patient.torque_limit, that names no leg joint.
 std::string unknownJointMessage(const std::string& key) {
   std::string joints;
-  for (const std::string_view name : model::kLegJointNames) {
+  for (const std::string_view name : control::kLegJointNames) {
     joints += std::string(joints.empty() ? "" : ", ") + std::string(name);
   }
   return "simulator configuration: unknown joint in '" + key + "': expected a number or a map of " +

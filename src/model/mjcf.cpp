@@ -8,7 +8,7 @@
 #include <stdexcept>
 
 #include "exorehab/common/atomic_file.hpp"
-#include "exorehab/model/joint_names.hpp"
+#include "exorehab/control/joint_names.hpp"
 #include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/standing_posture.hpp"
 
@@ -40,7 +40,7 @@ std::string vec(double x, double y, double z) {
 /// their y; axial vectors (joint axes) flip their x and z, so that a joint angle means the same
 /// anatomical motion on both legs.
 struct Side {
-  std::string_view prefix;  // "left" or "right" (kSideNames)
+  std::string_view prefix;  // "left" or "right" (control::kSideNames)
   double sign;              // +1 left, -1 right
 
   Eigen::Vector3d position(const Eigen::Vector3d& p) const { return {p.x(), sign * p.y(), p.z()}; }
@@ -124,7 +124,7 @@ class MjcfWriter {
         &p_.joints.knee,        &p_.joints.ankle_flexion, &p_.joints.ankle_inversion};
     const JointParameters& j = *joints[static_cast<std::size_t>(index)];
     const std::string name =
-        side.name("_") + std::string(kLegJointNames[static_cast<std::size_t>(index)]);
+        side.name("_") + std::string(control::kLegJointNames[static_cast<std::size_t>(index)]);
     line(depth, "<joint name=\"" + name + "\" type=\"hinge\" axis=\"" +
                     vec(side.axis(kLeftAxes[static_cast<std::size_t>(index)])) +
                     "\" limited=\"true\" range=\"" + num(j.lower_deg * kDegToRad) + " " +
@@ -253,8 +253,8 @@ class MjcfWriter {
                 vec(0, 0, shoulder + 0.16) + "\"/>");
     line(3, "</body>");
 
-    leg(3, Side{kSideNames[0], 1.0});
-    leg(3, Side{kSideNames[1], -1.0});
+    leg(3, Side{control::kSideNames[0], 1.0});
+    leg(3, Side{control::kSideNames[1], -1.0});
     line(2, "</body>");
     line(1, "</worldbody>");
   }
@@ -262,7 +262,8 @@ class MjcfWriter {
   /// f(name, index within the leg) for every actuated joint, in model order.
   template <typename F>
   void forEachJoint(F&& f) {
-    for (std::size_t k = 0; k < kModelJointCount; ++k) f(jointName(k), k % kLegJointNames.size());
+    for (std::size_t k = 0; k < control::kModelJointCount; ++k)
+      f(control::jointName(k), k % control::kLegJointNames.size());
   }
 
   void actuators() {
@@ -290,7 +291,7 @@ class MjcfWriter {
     line(2, "<framequat name=\"imu_quat\" objtype=\"site\" objname=\"imu\"/>");
     line(2, "<gyro name=\"imu_gyro\" site=\"imu\"/>");
     line(2, "<accelerometer name=\"imu_accel\" site=\"imu\"/>");
-    for (const std::string_view side : kSideNames) {
+    for (const std::string_view side : control::kSideNames) {
       const std::string s(side);
       line(2, "<force name=\"" + s + "_ft_force\" site=\"" + s + "_ft\"/>");
       line(2, "<torque name=\"" + s + "_ft_torque\" site=\"" + s + "_ft\"/>");

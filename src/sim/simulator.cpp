@@ -8,7 +8,7 @@
 #include <string>
 #include <utility>
 
-#include "exorehab/model/joint_names.hpp"
+#include "exorehab/control/joint_names.hpp"
 
 namespace exorehab::sim {
 
@@ -134,13 +134,13 @@ Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr comp
   pelvis_body_ = requireId(m, mjOBJ_BODY, "pelvis");
   floor_geom_ = requireId(m, mjOBJ_GEOM, "floor");
   for (int s = 0; s < 2; ++s) {
-    const std::string side(model::kSideNames[static_cast<std::size_t>(s)]);
+    const std::string side(control::kSideNames[static_cast<std::size_t>(s)]);
     sole_geom_[s] = requireId(m, mjOBJ_GEOM, side + "_sole_plate");
     sole_site_[s] = requireId(m, mjOBJ_SITE, side + "_sole");
     force_sensor_[s] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, side + "_ft_force")];
     torque_sensor_[s] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, side + "_ft_torque")];
     for (int j = 0; j < 6; ++j) {
-      const std::string joint = model::jointName(static_cast<std::size_t>(6 * s + j));
+      const std::string joint = control::jointName(static_cast<std::size_t>(6 * s + j));
       joint_pos_sensor_[6 * s + j] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, joint + "_pos")];
       joint_vel_sensor_[6 * s + j] = m->sensor_adr[requireId(m, mjOBJ_SENSOR, joint + "_vel")];
     }

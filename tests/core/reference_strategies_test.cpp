@@ -55,7 +55,8 @@ struct Scene {
     hull = convexHull(corners.data(), 8);
   }
   const ReferencePhase& phase() const { return walk.phases[phase_index]; }
-  ReferenceInput input(double elapsed, double v_t, double patient_time) const {
+  ReferenceInput input(double elapsed, double v_t, double patient_time,
+                       double pace_ratio = 1.0) const {
     const ReferencePhase& p = phase();
     return {.phase = p,
             .finished = false,
@@ -66,6 +67,7 @@ struct Scene {
             .feet_hull = hull,
             .support_origin = origin,
             .target_velocity = v_t,
+            .pace_ratio = pace_ratio,
             .patient_time = patient_time,
             .previous_step_pace = previous_step_pace};
   }
@@ -133,6 +135,43 @@ TEST(OnlinePlanning, GrantsAFeasibleRequestAndReachesTheGoalInsideTheSole) {
   const Eigen::Vector2d goal(step.goal.x.position, step.goal.y.position);
   EXPECT_LT((state.lip.com - (goal + scene.origin.head<2>())).norm(), 2e-3);
   EXPECT_NEAR(state.path, step.swing_path.length(), 1e-6);
+}
+
+// OP with target_time: nominal_profile from the nominal take-off state at ratio 1: T_t = T - tau*
+// is feasible every tick, so it is granted with r_g = 1, and sigma* follows the nominal speed
+// profile itself, sigma* = s(t) (the path's own arc length at the elapsed time), not a uniform
+// rate; the plan still ends at the step's goal inside the sole.
+TEST(OnlinePlanning, NominalProfileTargetKeepsTheNominalSpeedProfile) {
+  Scene scene;
+  scene.config.target_time = TargetTime::nominal_profile;
+  const ReferenceStep& step = scene.walk.steps[0];
+  scene.origin = step.support_sole;
+  scene.nominalAt(step.take_off);
+  OnlinePlanningReference reference(scene.config, scene.walk);
+  ReferenceState state;
+  reference.startPhase(scene.input(0.0, 0.0, kNaN), state);
+  const exorehab::guide::ArcLengthPath& path = step.swing_path;
+  const double dt = scene.config.period;
+  const planning::SupportPolygon sole =
+      placedSole(step.polygon, scene.origin, scene.config.polygon_margin);
+  const int ticks = static_cast<int>(std::lround(path.duration() / dt));
+  double largest_uniform_gap = 0.0;  // how far a uniform rate would be from the profile [rad]
+  for (int i = 0; i < ticks; ++i) {
+    state.plan.target_time = path.duration() - state.step_time;  // as the controller, r = 1
+    reference.update(scene.input(i * dt, path.speed(state.step_time), kNaN, 1.0), state);
+    ASSERT_EQ(state.plan.status, planning::PlanStatus::granted) << "tick " << i;
+    const double t = (i + 1) * dt;
+    ASSERT_NEAR(state.step_time, t, 1e-6) << "tick " << i;
+    ASSERT_NEAR(state.path, path.arcLength(t), 1e-6) << "tick " << i;
+    ASSERT_LT((clampToPolygon(state.lip.cop, sole) - state.lip.cop).norm(), 1e-9) << "tick " << i;
+    largest_uniform_gap =
+        std::max(largest_uniform_gap, std::abs(state.path - path.length() * t / path.duration()));
+  }
+  // A uniform rate would miss s(t) by 10^4 times the tolerance above: the test tells them apart.
+  EXPECT_GT(largest_uniform_gap, 0.01) << "the test's path must not be uniform in time";
+  const Eigen::Vector2d goal(step.goal.x.position, step.goal.y.position);
+  EXPECT_LT((state.lip.com - (goal + scene.origin.head<2>())).norm(), 2e-3);
+  EXPECT_NEAR(state.path, path.length(), 1e-6);
 }
 
 // A state the sole cannot bring to the goal: no plan, so the patient's pace is granted and the

@@ -72,6 +72,10 @@ WalkControllerConfig perturbed() {
             *target = *target == control::DoubleSupportReference::nominal
                           ? control::DoubleSupportReference::planned
                           : control::DoubleSupportReference::nominal;
+          } else if constexpr (std::is_same_v<T, control::TargetTime>) {
+            *target = *target == control::TargetTime::path_speed
+                          ? control::TargetTime::nominal_profile
+                          : control::TargetTime::path_speed;
           } else {
             *target = *target == control::DerivativeConvention::hrp4
                           ? control::DerivativeConvention::published

@@ -53,7 +53,7 @@ const std::vector<std::string>& jointNames() {
   static const std::vector<std::string> names = [] {
     std::vector<std::string> n;
     for (const char* side : {"left_", "right_"}) {
-      for (auto joint : exorehab::model::kLegJointNames) n.push_back(side + std::string(joint));
+      for (auto joint : exorehab::control::kLegJointNames) n.push_back(side + std::string(joint));
     }
     return n;
   }();

@@ -8,10 +8,15 @@
 namespace exorehab::control {
 
 /// OP in single support: every tick asks the planner for the duration nearest to the patient's
-/// T_t = (L_max - sigma*) / v_t that the LIP can realise inside the support sole, grants
-/// sigma*' = (L_max - sigma*) / T_opt and follows the plan's c*, c*', u*, xi*. A tick without a
-/// feasible plan keeps following the previous one; before the step's first plan, the reference
-/// is the measured state (so that the admittance does not fight the start).
+/// T_t that the LIP can realise inside the support sole and follows the plan's c*, c*', u*, xi*.
+/// The granted progress depends on config.target_time:
+/// - path_speed (the paper): sigma*' = (L_max - sigma*) / T_opt, a uniform rate to the path's end;
+/// - nominal_profile: the nominal clock tau* advanced at the granted ratio
+///   r_g = (T - tau*) / T_opt, sigma* = s(tau*), so that the swing keeps the nominal speed
+///   profile, scaled, and reaches L_max at T_opt.
+/// A tick without a feasible plan keeps following the previous one at the previous rate; before
+/// the step's first plan, the reference is the measured state (so that the admittance does not
+/// fight the start) and the patient's pace is granted.
 class OnlinePlanningReference final : public ReferenceStrategy {
  public:
   OnlinePlanningReference(const WalkControllerConfig& config, const WalkReference& nominal);
@@ -31,14 +36,19 @@ class OnlinePlanningReference final : public ReferenceStrategy {
                                          PlanReport& plan) noexcept;
   /// c*, c*', u*, xi* of the stored plan at its age, or the measured state before the step's
   /// first plan (the patient's pace granted).
-  void followPlan(const ReferenceInput& input, ReferenceState& state) const noexcept;
+  void followPlan(const ReferenceInput& input, ReferenceState& state) noexcept;
+  /// sigma*, sigma*' and tau* one period on, at the granted rate (path_speed) or ratio
+  /// (nominal_profile).
+  void advance(const guide::ArcLengthPath& path, ReferenceState& state) const noexcept;
 
   const WalkReference& nominal_;
   double period_;          ///< control period dt [s]
   double polygon_margin_;  ///< shrink of the sole for the planner [m]
   PlanningStart planning_start_;
+  TargetTime target_time_;
   planning::OnlinePlanner planner_;
   double plan_age_ = 0.0;  ///< time since the stored plan was solved [s]
+  double granted_ratio_ = 1.0;  ///< r_g, tau*'s rate under nominal_profile [-]
 };
 
 }  // namespace exorehab::control

@@ -5,6 +5,8 @@
 #include <Eigen/Geometry>
 #include <array>
 
+#include "exorehab/control/joint_names.hpp"
+
 namespace exorehab::control {
 
 /// Index of a leg in per-leg arrays.
@@ -15,9 +17,9 @@ constexpr Side opposite(Side side) noexcept {
   return side == Side::left ? Side::right : Side::left;
 }
 
-/// Lower-case name ("left", "right").
+/// Lower-case name ("left", "right"), from the model's name table.
 constexpr const char* toString(Side side) noexcept {
-  return side == Side::left ? "left" : "right";
+  return kSideNames[side == Side::left ? 0 : 1].data();  // literals: NUL-terminated
 }
 
 /// 6-axis force/torque sensor between a foot and its sole, in the sensor's frame (x forward,

@@ -103,6 +103,7 @@ struct WalkControllerData {
   // The patient's pace and the reference.
   double patient_path = 0.0;     ///< sigma, the patient's progress, int v_t [rad]
   double patient_clock = 0.0;    ///< nominal time of the pre-recorded pace in the step [s]
+  double patient_ratio = 1.0;    ///< r = v_t / s'(tau*), held where s' is too low to measure it [-]
   double target_velocity = 0.0;  ///< v_t of this tick, saturated [rad/s]; 0 in double support
   Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
   std::array<FramePlacement, 2> held_soles{};  ///< where the contact task holds each sole
@@ -206,6 +207,9 @@ class WalkController {
   // Pace and reference (walk_controller.cpp).
   PatientPace patientPace(const ReferenceStep& step, const SensorReadings& sensors,
                           double pace_ratio) noexcept;
+  /// T_t of Problem 1 [s] from the pace the strategy is asked to grant [rad/s], by
+  /// config.target_time (path_speed or nominal_profile; updates data_.patient_ratio).
+  double targetDuration(const guide::ArcLengthPath& path, double asked_velocity) noexcept;
   void referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
                               double now) noexcept;
   void referenceDoubleSupport(double now) noexcept;

@@ -29,6 +29,17 @@ enum class DoubleSupportReference {
   planned,  ///< Problem 1 solved once at the phase start (docs/design.md, "Double support")
 };
 
+/// How OP turns the patient's pace v_t into the target duration T_t of Problem 1
+/// (docs/design.md, "Online planning").
+enum class TargetTime {
+  /// T_t = (L_max - sigma*) / v_t: the patient keeps today's path speed to the step's end (the
+  /// paper's choice).
+  path_speed,
+  /// T_t = (T - s^-1(sigma*)) / r, r = v_t / s'(s^-1(sigma*)): the rest of the nominal speed
+  /// profile (which falls to rest at touch-down), scaled by the patient's pace ratio r.
+  nominal_profile,
+};
+
 /// Gains of the tasks of the stack (accelerations [1/s^2] and [1/s]).
 struct TaskGains {
   double foot_stiffness = 400.0, foot_damping = 40.0;
@@ -54,6 +65,7 @@ struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
   DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
+  TargetTime target_time = TargetTime::path_speed;                          ///< OP only
   PlannedTransferConfig planned_transfer;
   double period = 0.001;                                     ///< control period [s]
   guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg

@@ -5,7 +5,7 @@
 //     kp: 2.0   # [1/s]
 // sets the dotted key "admittance_x.kp". A file need not list every key: absent keys keep their
 // current value. Joint vectors take a list (6 swing-leg joints, or 12 joints: left leg then right
-// leg, each in model::kLegJointNames order) or one number for every joint.
+// leg, each in control::kLegJointNames order) or one number for every joint.
 // Configuration time only: allocates and throws std::invalid_argument naming the key.
 #pragma once
 
@@ -24,7 +24,7 @@ struct ControllerParameterEntry {
   std::string key;  ///< e.g. "admittance_x.kp"
   std::variant<double*, guide::Vector6*, control::Vector12*, bool*, control::Strategy*,
                control::PlanningStart*, control::DerivativeConvention*,
-               control::DoubleSupportReference*>
+               control::DoubleSupportReference*, control::TargetTime*>
       value;
   double lower = 0.0;            ///< admissible minimum
   double upper = 0.0;            ///< admissible maximum (inclusive)
@@ -71,6 +71,10 @@ const char* toString(control::PlanningStart start) noexcept;
 control::DoubleSupportReference parseDoubleSupportReference(std::string_view text);
 /// "nominal" / "planned".
 const char* toString(control::DoubleSupportReference reference) noexcept;
+/// "path_speed" / "nominal_profile"; throws std::invalid_argument otherwise.
+control::TargetTime parseTargetTime(std::string_view text);
+/// "path_speed" / "nominal_profile".
+const char* toString(control::TargetTime target_time) noexcept;
 /// "published" / "hrp4"; throws std::invalid_argument otherwise.
 control::DerivativeConvention parseDerivativeConvention(std::string_view text);
 /// "published" / "hrp4".

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-#include "exorehab/model/joint_names.hpp"  // kLegJointNames, formerly declared here
+#include "exorehab/control/joint_names.hpp"
 #include "exorehab/model/model_parameters.hpp"
 
 namespace exorehab::model {

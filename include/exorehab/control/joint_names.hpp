@@ -1,6 +1,7 @@
 // The names of the legs and of the actuated joints, in model order (docs/design.md, "The
-// plant"): the one table the MJCF generator, the simulator, the gait and the configuration
-// readers name joints from. A joint of the model is "<side>_<leg joint>", e.g. "left_knee".
+// plant"): the one table the MJCF generator, the simulator, the gait, the state estimator and
+// the configuration readers name joints and frames from. A joint of the model is "<side>_<leg
+// joint>", e.g. "left_knee".
 #pragma once
 
 #include <array>
@@ -8,7 +9,7 @@
 #include <string>
 #include <string_view>
 
-namespace exorehab::model {
+namespace exorehab::control {
 
 /// The legs, in model order (left first): prefixes of the per-leg names of the model.
 inline constexpr std::array<std::string_view, 2> kSideNames{"left", "right"};
@@ -31,4 +32,4 @@ inline std::string jointName(std::size_t index) {
   return sideName(index / kLegJointNames.size(), kLegJointNames[index % kLegJointNames.size()]);
 }
 
-}  // namespace exorehab::model
+}  // namespace exorehab::control
