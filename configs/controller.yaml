@@ -14,7 +14,7 @@ double_support: nominal   # OP's double support: nominal (the nominal transfer, 
                           # landing errors of both soles) | planned (Problem 1 once at the phase
                           # start, in a rectangle of the soles' hull along the DCM's way, else
                           # nominal); README compares them
-target_time: path_speed   # OP's target duration T_t: path_speed ((L_max - sigma*) / v_t, the
+target_time: nominal_profile  # OP's target duration T_t: path_speed ((L_max - sigma*) / v_t, the
                           # paper's) | nominal_profile (the rest of the nominal speed profile
                           # scaled by the patient's ratio v_t / s')
 planned_transfer:         # the planned double support (double_support: planned)
@@ -27,6 +27,9 @@ planned_transfer:         # the planned double support (double_support: planned)
                           # 1 / max_step_extension, the slowest a single support can end
   pace_max: 4.0           # [-]; above pace_max (3.0): an override may grant a step faster than
                           # the fastest v_t
+take_off:                 # when a double support before a step may end
+  max_wait: 0.3           # longest wait past its planned duration for the DCM [s]; 0: none
+  dcm_tolerance: 0.03     # the step starts once |xi - xi*| is this small [m]
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 
 guide:                    # virtual guide of the swing leg, eq. (1)
@@ -64,12 +67,25 @@ tasks:                    # task-space feedback of the stack of tasks (SoT1, SoT
   posture_stiffness: 25   # posture (standing configuration / nominal gait) [1/s^2]
   posture_damping: 10     # [1/s]
 
+foot_force:               # foot force control (docs/design.md): moves the soles' holds so that
+                          # the measured forces follow the commanded ones
+  enabled: false          # true: on in double support (leaks back to zero in single support)
+  force_difference_admittance: 0.0001  # K_f: rate of the soles' height difference per newton of
+                          # error in the difference of their normal forces [m/(N s)]
+  cop_admittance: 0.002   # K_c: tilt rate of a sole per newton-metre of error of its CoP [rad/(N m s)]
+  leak_time: 0.1          # time constant that brings both offsets back to zero [s]
+  max_height_difference: 0.02  # largest height difference commanded [m]
+  max_tilt: 0.08          # largest tilt of a sole [rad]
+
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
 polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
 touch_down_force: 60      # vertical sole force that counts as touch-down [N]
 touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
                           # touch-down [s]
+landing_wait: 0.0         # a double support that starts before the swing sole carries
+                          # touch_down_force holds its transfer's clock until it does, at most
+                          # this long [s]; 0: the clock runs from the phase start
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD

@@ -144,12 +144,14 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
     return data_.joint_torques;  // last safe torques
   }
   updatePhase(now);
+  waitForLanding();
   if (inSingleSupport()) {
     referenceSingleSupport(sensors, pace_ratio, now);
   } else {
     referenceDoubleSupport(now);
   }
   commandCop();
+  controlFootForces();
   integrateTargets(now);
   computeTorques(sensors);
   writeLog();
@@ -179,13 +181,39 @@ void WalkController::updatePhase(double now) noexcept {
   const double elapsed = now - data_.phase_start;
   const bool done = phase.kind == PhaseKind::single_support
                         ? singleSupportDone(model_.reference.steps[phase.step], now, elapsed)
-                        : elapsed >= data_.reference.phase_duration;
+                        : doubleSupportDone(elapsed);
   if (!done) return;
   if (data_.phase_index + 1 >= static_cast<int>(model_.reference.phases.size())) {
     data_.finished = true;
     return;
   }
   startPhase(data_.phase_index + 1, now);
+}
+
+void WalkController::waitForLanding() noexcept {
+  if (!data_.awaiting_landing || inSingleSupport()) return;
+  const WalkControllerConfig& config = model_.config;
+  const double force = data_.estimator.state.normal_force[static_cast<int>(data_.landing_side)];
+  if (force > config.touch_down_force || data_.landing_waited >= config.landing_wait) {
+    data_.awaiting_landing = false;
+    return;
+  }
+  data_.phase_start += config.period;
+  data_.landing_waited += config.period;
+}
+
+bool WalkController::doubleSupportDone(double elapsed) const noexcept {
+  const double duration = data_.reference.phase_duration;
+  if (elapsed < duration) return false;
+  const TakeOffConfig& take_off = model_.config.take_off;
+  const bool before_step = data_.phase_index + 1 < static_cast<int>(model_.reference.phases.size());
+  if (!before_step || elapsed >= duration + take_off.max_wait) return true;
+  return (measuredDcm() - data_.reference.lip.dcm).norm() <= take_off.dcm_tolerance;
+}
+
+Eigen::Vector2d WalkController::measuredDcm() const noexcept {
+  const EstimatedState& s = data_.estimator.state;
+  return s.com.head<2>() + s.com_velocity.head<2>() / model_.reference.omega;
 }
 
 bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
@@ -224,6 +252,10 @@ void WalkController::startPhase(int index, double now) noexcept {
   const bool take_off = phase.kind == PhaseKind::single_support;
   anchorOn(take_off || index == 0 ? phase.support : data_.estimator.anchor_side);
   if (!take_off) {
+    const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];
+    data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
+    data_.landing_side = opposite(previous.support);
+    data_.landing_waited = 0.0;
     data_.feet_hull = feetHull();
     double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
                                           data_.reference);
@@ -350,6 +382,13 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
   data_.target_velocity = 0.0;
   double_support_reference_->update(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
   data_.reference.plan.solve_us = 0.0;
+  if (now - data_.phase_start > data_.reference.phase_duration && !data_.finished) {
+    // Waiting for the take-off: hold the DCM reference where the transfer ended (u* = xi*,
+    // c*' = omega (xi* - c*)), a LIP state that stays put, instead of a frozen moving one.
+    LipReference& lip = data_.reference.lip;
+    lip.cop = lip.dcm;
+    lip.com_velocity = model_.reference.omega * (lip.dcm - lip.com);
+  }
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
   data_.support_polygon = boundingBox(placedSole(sole, data_.held_soles[0].position, 0.0),
                                       placedSole(sole, data_.held_soles[1].position, 0.0));
@@ -388,11 +427,10 @@ SupportHull WalkController::feetHull() const noexcept {
 
 void WalkController::commandCop() noexcept {
   const WalkControllerConfig& config = model_.config;
-  const EstimatedState& s = data_.estimator.state;
   const double omega = model_.reference.omega;
   const double dt = config.period;
   const LipReference& lip = data_.reference.lip;
-  data_.dcm = s.com.head<2>() + s.com_velocity.head<2>() / omega;
+  data_.dcm = measuredDcm();
   const Eigen::Vector2d cop(commandedCop(config.admittance_x, omega, lip.cop.x(), lip.dcm.x(),
                                          data_.dcm.x(), dt, data_.admittance_x),
                             commandedCop(config.admittance_y, omega, lip.cop.y(), lip.dcm.y(),
@@ -425,6 +463,7 @@ void WalkController::writeLog() noexcept {
   log.com_ref = reference.lip.com;
   log.com_target = data_.com_target;
   log.joint_error = data_.joint_error;
+  log.sole_force = s.normal_force;
   log.cop = s.cop;
   log.cop_cmd = data_.cop_command;
   log.cop_ref = reference.lip.cop;

@@ -96,9 +96,13 @@ void WalkController::fillContactLevel(bool single, Side support) noexcept {
     data_.contact_jacobian.middleRows<kFrameRows>(kFrameRows * data_.contact_count++) =
         data_.frame_jacobian;
     const FramePlacement current = target_robot_.framePlacement(frame);
+    const FramePlacement hold =
+        model_.config.foot_force.enabled
+            ? adjustedSole(data_.held_soles[side], static_cast<Side>(side), data_.foot_force)
+            : data_.held_soles[side];
     Eigen::Matrix<double, kFrameRows, 1> error;
-    error.head<3>() = data_.held_soles[side].position - current.position;
-    error.tail<3>() = rotationError(data_.held_soles[side].rotation, current.rotation);
+    error.head<3>() = hold.position - current.position;
+    error.tail<3>() = rotationError(hold.rotation, current.rotation);
     Eigen::Matrix<double, kFrameRows, 1> velocity;
     velocity.noalias() = data_.frame_jacobian * data_.v_target;
     contacts.matrix.block(row, 0, kFrameRows, nv) = data_.frame_jacobian;
@@ -115,6 +119,20 @@ void WalkController::fillContactLevel(bool single, Side support) noexcept {
     contacts.target[row + i] = g.swing_stiffness * (point.position[i] - q) +
                                g.swing_damping * (point.tangent[i] * data_.reference.path_rate - v);
   }
+}
+
+void WalkController::controlFootForces() noexcept {
+  const FootForceControlConfig& config = model_.config.foot_force;
+  if (!config.enabled) return;
+  const bool single = inSingleSupport();
+  const FootForceInput input{.double_support = !single,
+                             .soles = data_.held_soles,
+                             .sole = model_.reference.sole_polygon,
+                             .estimate = data_.estimator.state,
+                             .left_share = single ? kEvenShare : leftLoadShare(),
+                             .cop_command = data_.cop_command,
+                             .margin = model_.config.polygon_margin};
+  updateFootForceControl(config, model_.config.period, input, data_.foot_force);
 }
 
 void WalkController::fillComLevel() noexcept {

@@ -146,6 +146,8 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
                1.0, true, "-"});
   t.push_back({"planned_transfer.pace_min", &c.planned_transfer.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"planned_transfer.pace_max", &c.planned_transfer.pace_max, 0.0, 20.0, true, "-"});
+  t.push_back({"take_off.max_wait", &c.take_off.max_wait, 0.0, 5.0, false, "s"});
+  t.push_back({"take_off.dcm_tolerance", &c.take_off.dcm_tolerance, 0.0, 1.0, true, "m"});
   t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
   t.push_back({"guide.stiffness", &c.guide.stiffness, 0.0, 1e5, false, "N m/rad"});
   t.push_back({"guide.damping", &c.guide.damping, 0.0, 1e4, true, "N m s/rad"});
@@ -163,11 +165,21 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"tasks.pelvis_damping", &c.tasks.pelvis_damping, 0.0, 1e4, false, "1/s"});
   t.push_back({"tasks.posture_stiffness", &c.tasks.posture_stiffness, 0.0, 1e5, false, "1/s^2"});
   t.push_back({"tasks.posture_damping", &c.tasks.posture_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"foot_force.enabled", &c.foot_force.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"foot_force.force_difference_admittance", &c.foot_force.force_difference_admittance,
+               0.0, 0.1, false, "m/(N s)"});
+  t.push_back(
+      {"foot_force.cop_admittance", &c.foot_force.cop_admittance, 0.0, 1.0, false, "rad/(N m s)"});
+  t.push_back({"foot_force.leak_time", &c.foot_force.leak_time, 0.0, 10.0, true, "s"});
+  t.push_back({"foot_force.max_height_difference", &c.foot_force.max_height_difference, 0.0, 0.1,
+               false, "m"});
+  t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"polygon_margin", &c.polygon_margin, 0.0, 0.05, false, "m"});
   t.push_back({"touch_down_force", &c.touch_down_force, 0.0, 5000.0, false, "N"});
   t.push_back({"touch_down_wait", &c.touch_down_wait, 0.0, 1.0, false, "s"});
+  t.push_back({"landing_wait", &c.landing_wait, 0.0, 2.0, false, "s"});
   t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});
   t.push_back({"feedforward", &c.feedforward, 0.0, 0.0, false, ""});
   t.push_back({"feedforward_min_load_share", &c.feedforward_min_load_share, 0.0, 0.5, false, "-"});

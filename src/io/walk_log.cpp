@@ -31,15 +31,21 @@ Json numbers(const std::vector<double>& values) {
 
 const std::vector<std::string_view>& walkLogColumns() {
   static const std::vector<std::string_view> columns{
-      "time",          "phase",         "support",        "step",          "sigma",
-      "sigma_ref",     "v_t",           "sigma_ref_rate", "T_t",           "T_opt",
-      "band_min",      "band_max",      "com_x",          "com_y",         "com_vx",
-      "com_vy",        "xi_x",          "xi_y",           "xi_ref_x",      "xi_ref_y",
-      "com_ref_x",     "com_ref_y",     "cop_x",          "cop_y",         "u_d_x",
-      "u_d_y",         "u_ref_x",       "u_ref_y",        "polygon_x_min", "polygon_x_max",
-      "polygon_y_min", "polygon_y_max", "planner_status", "solve_us",      "tick_us",
-      "help_force",    "fallen",        "tick_status",    "joint_error",   "com_truth_x",
-      "com_truth_y",   "patient_torque"};
+      "time",          "phase",          "support",
+      "step",          "sigma",          "sigma_ref",
+      "v_t",           "sigma_ref_rate", "T_t",
+      "T_opt",         "band_min",       "band_max",
+      "com_x",         "com_y",          "com_vx",
+      "com_vy",        "xi_x",           "xi_y",
+      "xi_ref_x",      "xi_ref_y",       "com_ref_x",
+      "com_ref_y",     "cop_x",          "cop_y",
+      "u_d_x",         "u_d_y",          "u_ref_x",
+      "u_ref_y",       "polygon_x_min",  "polygon_x_max",
+      "polygon_y_min", "polygon_y_max",  "planner_status",
+      "solve_us",      "tick_us",        "help_force",
+      "fallen",        "tick_status",    "joint_error",
+      "com_truth_x",   "com_truth_y",    "patient_torque",
+      "force_left",    "force_right"};
   return columns;
 }
 
@@ -107,7 +113,9 @@ void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
   num(log.joint_error);
   num(row.com_truth.x());
   num(row.com_truth.y());
-  appendNumber(line, row.patient_torque);
+  num(row.patient_torque);
+  num(log.sole_force[0]);
+  appendNumber(line, log.sole_force[1]);
   line += '\n';
   out << line;
 }

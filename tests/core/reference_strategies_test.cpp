@@ -104,10 +104,12 @@ TEST(TimeRescaling, AtTheNominalPaceReplaysTheNominalReference) {
   }
 }
 
-// OP from the nominal take-off state with the nominal pace: T_t = T_nominal is feasible, so it
-// is granted, sigma*' = v_t, and the plan leads from the state to the step's goal inside the sole.
+// OP (the paper's path_speed target) from the nominal take-off state with the nominal pace:
+// T_t = T_nominal is feasible, so it is granted, sigma*' = v_t, and the plan leads from the state
+// to the step's goal inside the sole.
 TEST(OnlinePlanning, GrantsAFeasibleRequestAndReachesTheGoalInsideTheSole) {
   Scene scene;
+  scene.config.target_time = TargetTime::path_speed;  // the paper's T_t and sigma*'
   const ReferenceStep& step = scene.walk.steps[0];
   scene.origin = step.support_sole;
   scene.nominalAt(step.take_off);
@@ -178,6 +180,7 @@ TEST(OnlinePlanning, NominalProfileTargetKeepsTheNominalSpeedProfile) {
 // reference is the measured state (its CoP the DCM clamped into the sole).
 TEST(OnlinePlanning, WithoutAPlanGrantsThePaceAndHoldsTheMeasuredState) {
   Scene scene;
+  scene.config.target_time = TargetTime::path_speed;  // the paper's T_t and sigma*'
   const ReferenceStep& step = scene.walk.steps[0];
   scene.origin = step.support_sole;
   scene.nominalAt(step.take_off);

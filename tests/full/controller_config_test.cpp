@@ -114,7 +114,12 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::PlannedTransferConfig), 3 * sizeof(double))
       << "PlannedTransferConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 608u)
+  EXPECT_EQ(sizeof(control::TakeOffConfig), 2 * sizeof(double))
+      << "TakeOffConfig changed: update io/controller_config.cpp and configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::FootForceControlConfig), 6 * sizeof(double))
+      << "FootForceControlConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
+  EXPECT_EQ(sizeof(WalkControllerConfig), 688u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

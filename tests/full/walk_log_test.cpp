@@ -67,6 +67,7 @@ sim::TickRow fakeRow(int k) {
   log.solve_us = 1.5 + b;
   log.status = control::TickStatus::held_invalid_sensors;
   log.joint_error = 1e-5 * b;
+  log.sole_force = {300.0 + b, 400.0 - b};
   row.tick_us = 41.25 + b;
   row.fallen = true;
   row.help_force = 7.5 + b;
@@ -201,6 +202,8 @@ TEST(WalkLog, RowRoundTrips) {
       {"com_truth_x", row.com_truth.x()},
       {"com_truth_y", row.com_truth.y()},
       {"patient_torque", row.patient_torque},
+      {"force_left", log.sole_force[0]},
+      {"force_right", log.sole_force[1]},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;

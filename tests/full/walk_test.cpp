@@ -50,9 +50,10 @@ TEST(Walk, SlowPaceWithOnlinePlanningCompletes) {
   }
 }
 
-// The patient pushes the leg at 1.3x for the first 0.4 s of every step: faster than the LIP can
-// follow from the nominal states, so OP overrides to the shortest feasible steps and walks.
-TEST(Walk, FastPaceWithOnlinePlanningIsOverriddenAndCompletes) {
+// The patient pushes the leg at 1.3x for the first 0.4 s of every step. With the nominal-profile
+// target time the shorter step it asks for is feasible: OP grants it (nearly no overridden tick,
+// where the paper's target time overrode more than 1000) and walks in shorter steps.
+TEST(Walk, FastPaceWithOnlinePlanningIsGrantedAndCompletes) {
   const sim::WalkResult r = walk(control::Strategy::online_planning, "square:1.3,400");
   EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
                            << " s after " << r.steps_completed << " steps";
@@ -62,10 +63,10 @@ TEST(Walk, FastPaceWithOnlinePlanningIsOverriddenAndCompletes) {
     overridden += row.log.phase == control::PhaseKind::single_support &&
                   row.log.planner_status == planning::PlanStatus::overridden;
   }
-  EXPECT_GT(overridden, 1000) << "the patient's pace was not overridden";
-  // Shorter steps than the nominal ~0.85 s, and than the nominal-pace walk's.
+  EXPECT_LT(overridden, 500) << "a feasible faster pace was fought (5 % of the ticks)";
+  // Shorter steps than the nominal 0.9 s (the nominal-pace walk's last 0.91-0.93 s).
   for (std::size_t i = 1; i + 1 < r.single_support_durations.size(); ++i) {
-    EXPECT_LT(r.single_support_durations[i], 0.8);
+    EXPECT_LT(r.single_support_durations[i], 0.85);
   }
 }
 

@@ -47,6 +47,11 @@ for name in ("op", "tr"):
     effort = s["strategies"][name]["classes"]["effort"]
     assert sum(c["walks"] for c in effort.values()) == 20, effort
 assert s["timing"]["walks_run"] == 40, s["timing"]
+# The balance threshold: OP completes 20 of these 20 walks with the shipped controller YAML
+# (TR 15); fewer than 19 is a regression of the controller, not noise (the walks are
+# deterministic for the spec's seed).
+op = s["strategies"]["op"]["overall"]["completed"]
+assert op >= 19, f"OP completed {op} of 20 smoke walks (threshold 19)"
 PY
 
 # Shards 0/3, 1/3, 2/3, then merge: the same results as one run.

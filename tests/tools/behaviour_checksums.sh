@@ -3,6 +3,9 @@
 # map write, with every timing figure removed (those change from run to run; nothing else does,
 # the walks being deterministic for a seed). Run it before and after a change to the controller
 # and compare with tests/tools/behaviour_checksums.txt: a refactoring must leave every line equal.
+# That file holds the shipped defaults' checksums; behaviour_checksums_paper_settings.txt holds
+# those of the controller YAML with the paper's `target_time: path_speed` and no take-off wait
+# (`take_off.max_wait: 0`), recorded before the walk controller was restructured and still equal.
 #
 #   tests/tools/behaviour_checksums.sh [EXOREHAB_BIN] > checksums.txt
 #
@@ -16,6 +19,9 @@ here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
 source_dir=$(cd "$here/../.." && pwd)
 bin=${1:-${EXOREHAB_BIN:-$source_dir/build/exorehab}}
 bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
+# Columns the log gained after the baseline was recorded (state the controller already had, now
+# written out): left out of the log's checksum so that the baseline still applies.
+added_columns="force_left force_right"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 max_jobs=2  # the machine's two cores are shared: never more than two walks at a time
@@ -91,7 +97,7 @@ for pid in "${pids[@]}"; do wait "$pid"; done
 for i in "${!walks[@]}"; do
   name=${walks[$i]%%|*}
   printf '%-40s log.csv      %s\n' "walk $name" \
-    "$(csv_md5_without "$work/walk-$i/log.csv" solve_us tick_us)"
+    "$(csv_md5_without "$work/walk-$i/log.csv" solve_us tick_us $added_columns)"
   printf '%-40s summary.json %s  %s\n' "walk $name" "$(summary_md5 "$work/walk-$i/summary.json")" \
     "$(summary_outcome "$work/walk-$i/summary.json")"
 done

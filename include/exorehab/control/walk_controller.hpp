@@ -48,6 +48,7 @@ struct TickLog {
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
   Eigen::Vector3d com_target = Eigen::Vector3d::Zero();  ///< CoM of the integrated targets [m]
   double joint_error = 0.0;                              ///< largest |q* - q| over the joints [rad]
+  std::array<double, 2> sole_force{};                    ///< measured normal forces, by Side [N]
   Eigen::Vector2d cop = Eigen::Vector2d::Zero();         ///< measured [m]
   Eigen::Vector2d cop_cmd = Eigen::Vector2d::Zero();     ///< u_d [m]
   Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();     ///< u* [m]
@@ -93,6 +94,9 @@ struct WalkControllerData {
   EstimatorData estimator;          ///< estimation's memory and the estimated state
   int phase_index = 0;              ///< the current phase of the nominal timeline
   double phase_start = 0.0;         ///< its actual start [s]
+  bool awaiting_landing = false;    ///< the transfer's clock waits for the landing sole
+  Side landing_side = Side::left;   ///< the sole that ended the last single support
+  double landing_waited = 0.0;      ///< how long the clock has waited [s]
   bool finished = false;            ///< the last phase is over: the robot stands
   int steps_completed = 0;          ///< single supports ended
   double path_end_time = -1.0;      ///< when sigma* reached L_max in this step [s]; < 0 not yet
@@ -107,6 +111,7 @@ struct WalkControllerData {
   double target_velocity = 0.0;  ///< v_t of this tick, saturated [rad/s]; 0 in double support
   Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
   std::array<FramePlacement, 2> held_soles{};  ///< where the contact task holds each sole
+  FootForceState foot_force;                   ///< the foot force control's offsets of those holds
   SupportHull feet_hull;     ///< hull of both soles (shrunk by the margin), where u_d may go
   ReferenceState reference;  ///< what the reference strategies wrote
   guide::PathPoint swing_set_point;  ///< P(sigma*), T(sigma*) at this tick's sigma*
@@ -210,6 +215,16 @@ class WalkController {
   /// T_t of Problem 1 [s] from the pace the strategy is asked to grant [rad/s], by
   /// config.target_time (path_speed or nominal_profile; updates data_.patient_ratio).
   double targetDuration(const guide::ArcLengthPath& path, double asked_velocity) noexcept;
+  /// Holds the transfer's clock (phase_start moves with time) while the sole that just landed
+  /// carries less than touch_down_force, for at most landing_wait.
+  void waitForLanding() noexcept;
+  /// A double support is over after its planned duration, and before a step only once
+  /// |xi - xi*| <= take_off.dcm_tolerance or take_off.max_wait more has passed.
+  bool doubleSupportDone(double elapsed) const noexcept;
+  /// xi = c + c' / omega of the estimate [m].
+  Eigen::Vector2d measuredDcm() const noexcept;
+  /// The foot force control's offsets of the held soles (config.foot_force), after u_d.
+  void controlFootForces() noexcept;
   void referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
                               double now) noexcept;
   void referenceDoubleSupport(double now) noexcept;

@@ -5,6 +5,7 @@
 #include <Eigen/Core>
 
 #include "exorehab/control/dcm_admittance.hpp"
+#include "exorehab/control/foot_force_control.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 
 namespace exorehab::control {
@@ -60,24 +61,37 @@ struct PlannedTransferConfig {
   double pace_max = 4.0;  ///< [-]
 };
 
+/// The take-off condition of a single support (docs/design.md, "Double support"): a double
+/// support before a step lasts its planned duration and then, while the measured DCM is further
+/// than `dcm_tolerance` from the reference's, at most `max_wait` more, holding the DCM reference.
+struct TakeOffConfig {
+  double max_wait = 0.3;        ///< longest wait past the planned duration [s]; 0: none
+  double dcm_tolerance = 0.03;  ///< |xi - xi*| at which the step may start [m]
+};
+
 /// Configuration of the controller (all of it can come from configs/controller.yaml).
 struct WalkControllerConfig {
   Strategy strategy = Strategy::online_planning;
   PlanningStart planning_start = PlanningStart::previous_plan;
   DoubleSupportReference double_support = DoubleSupportReference::nominal;  ///< OP only
-  TargetTime target_time = TargetTime::path_speed;                          ///< OP only
+  TargetTime target_time = TargetTime::nominal_profile;                     ///< OP only
   PlannedTransferConfig planned_transfer;
+  TakeOffConfig take_off;
   double period = 0.001;                                     ///< control period [s]
   guide::VirtualGuideGains guide;                            ///< eq. (1) on the swing leg
   Vector12 support_stiffness = Vector12::Constant(20000.0);  ///< Kp_sp of eq. (5) [N m/rad]
   Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
   AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
   TaskGains tasks;
-  double pace_min = 0.25;           ///< saturation of v_t, fraction of the step's nominal speed [-]
-  double pace_max = 3.0;            ///< [-]
-  double polygon_margin = 0.01;     ///< shrink of the sole for the planner and u_d [m]
-  double touch_down_force = 60.0;   ///< sole force that counts as touch-down [N]
-  double touch_down_wait = 0.03;    ///< SS ends this long after sigma* = L_max without it [s]
+  FootForceControlConfig foot_force;  ///< force difference control and foot damping
+  double pace_min = 0.25;          ///< saturation of v_t, fraction of the step's nominal speed [-]
+  double pace_max = 3.0;           ///< [-]
+  double polygon_margin = 0.01;    ///< shrink of the sole for the planner and u_d [m]
+  double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
+  double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
+  /// A double support that starts before the swing sole carries touch_down_force holds its
+  /// transfer's clock until it does, at most this long [s]; 0: the clock runs from the start.
+  double landing_wait = 0.0;
   double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
   /// In double support, the feedforward gives each foot at least this share of the weight, at

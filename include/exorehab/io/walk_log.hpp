@@ -17,7 +17,8 @@
 //   help_force [N] (practitioner, horizontal); fallen (0|1); then tick_status
 //   (ok|held_invalid_sensors|finished); joint_error [rad] (largest |q* - q|); com_truth_x,
 //   com_truth_y [m] (the simulator's CoM, never seen by the controller); patient_torque [N m]
-//   (largest joint torque of the simulated patient, 0 without one).
+//   (largest joint torque of the simulated patient, 0 without one); force_left, force_right [N]
+//   (each sole's measured normal force, as the controller reads it).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once

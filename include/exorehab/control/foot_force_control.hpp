@@ -1,0 +1,70 @@
+// Foot force control (docs/design.md, "Foot force control"): the position-controlled legs are
+// told where to hold each sole; these two admittances move those holds by a few millimetres and
+// milliradians so that the measured forces follow the commanded ones, as force difference
+// control and foot damping do on position-controlled humanoids (Kajita et al. 2010).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "exorehab/control/robot_model.hpp"
+#include "exorehab/control/state_estimator.hpp"
+#include "exorehab/lip/support_polygon.hpp"
+
+namespace exorehab::control {
+
+/// Gains and limits of the foot force control (configs/controller.yaml, `foot_force`).
+struct FootForceControlConfig {
+  bool enabled = false;
+  /// K_f of the force difference control [m/(N s)]: how fast the soles' height difference moves
+  /// per newton of error in the left-right difference of their normal forces.
+  double force_difference_admittance = 1e-4;
+  /// K_c of the foot damping [rad/(N m s)]: how fast a sole tilts per newton-metre of error of
+  /// its measured CoP torque.
+  double cop_admittance = 0.002;
+  /// T_l, the time constant of the leak that brings both offsets back to zero [s].
+  double leak_time = 0.1;
+  /// The largest height difference it may command [m] and the largest tilt of a sole [rad].
+  double max_height_difference = 0.02;
+  double max_tilt = 0.08;
+};
+
+/// What the foot force control holds between ticks: the offsets it adds to the held soles.
+struct FootForceState {
+  double height_difference = 0.0;  ///< dz = z_left - z_right added to the holds [m]
+  /// Tilt of each sole's hold about its own x (roll) and y (pitch) axes [rad], by Side.
+  std::array<Eigen::Vector2d, 2> tilt{Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+};
+
+/// What one tick of the foot force control reads (world frame).
+struct FootForceInput {
+  bool double_support;                         ///< both soles held on the ground
+  const std::array<FramePlacement, 2>& soles;  ///< the holds, by Side
+  const lip::SupportPolygon& sole;             ///< the sole's rectangle in its frame [m]
+  const EstimatedState& estimate;              ///< its normal_force and sole_cop per sole
+  double left_share;                           ///< s_L, the left sole's share of the weight [-]
+  const Eigen::Vector2d& cop_command;          ///< u_d [m]
+  double margin;                               ///< shrink of the soles for the CoP targets [m]
+};
+
+/// One control period dt [s] of both admittances; in single support only the leaks act.
+/// With F_i the measured normal forces, F = F_L + F_R:
+///
+///   dz'     = -K_f [ (2 s_L - 1) F - (F_L - F_R) ] - dz / T_l                (force difference)
+///   theta_i' = K_c F_i R_i^T (p_i* - p_i) x (pitch: +x, roll: -y) - theta_i / T_l   (damping)
+///
+/// where p_i is sole i's measured CoP and p_i* = u_d clamped into sole i (shrunk by the margin):
+/// a sole asked for more load goes down, a sole asked to move its CoP toward its toes pitches
+/// them down. In double support the height difference acts even on a sole that carries nothing yet
+/// (the one that just landed is pushed to its share); a sole the estimate does not count as
+/// loaded keeps only the leak of its tilt (its CoP is not measured). Both offsets are
+/// saturated at the configured limits. Allocation-free, O(1).
+void updateFootForceControl(const FootForceControlConfig& config, double period,
+                            const FootForceInput& input, FootForceState& state) noexcept;
+
+/// The hold of sole `side` moved by the state: raised by +-dz / 2 (left +, right -) and tilted by
+/// its (roll, pitch) about its own axes. O(1).
+FramePlacement adjustedSole(const FramePlacement& held, Side side,
+                            const FootForceState& state) noexcept;
+
+}  // namespace exorehab::control

@@ -1,0 +1,90 @@
+#!/usr/bin/python3
+"""The push margin: the largest pelvis push a nominal walk survives, per strategy and direction.
+
+Usage:  /usr/bin/python3 scripts/push_margin.py [--exorehab BIN] [--config CONTROLLER.yaml]
+                                                [--step 3] [--phase 0.5] [--duration 0.1]
+                                                [--max 800] [--resolution 5] [--jobs 2]
+
+For each strategy (op, tr) and direction (forward, backward, left, right), bisects the force
+magnitude [N] of one `exorehab walk --step-push STEP,PHASE,DURATION,FX,FY` (10 steps, default
+patient, noise and seed) between 0 and --max until the bracket is narrower than --resolution,
+and prints the largest force at which the walk still completed. A walk that completes at --max
+is reported as ">= MAX"; one that falls without a push as "falls unpushed".
+
+Exit status: 0 on success, 2 on a usage error (no exorehab binary, a walk that errors).
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from concurrent.futures import ThreadPoolExecutor
+
+DIRECTIONS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
+              "right": (0.0, -1.0)}
+STRATEGIES = ("op", "tr")
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def completes(args, strategy, direction, force):
+    """Whether the 10-step walk with this push completes."""
+    fx, fy = (force * c for c in DIRECTIONS[direction])
+    with tempfile.TemporaryDirectory() as out:
+        command = [args.exorehab, "walk", "--strategy", strategy, "--steps", "10", "-o", out,
+                   "--step-push", f"{args.step},{args.phase},{args.duration},{fx},{fy}"]
+        if args.config:
+            command += ["--config", args.config]
+        done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                              text=True)
+        if done.returncode not in (0, 1):  # 1: the walk fell
+            sys.exit(f"push_margin: {' '.join(command)} failed: {done.stderr.strip()}")
+        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
+            return json.load(f)["outcome"] == "completed"
+
+
+def margin(args, strategy, direction):
+    """Largest surviving force [N], bisected (a string for the table)."""
+    if not completes(args, strategy, direction, 0.0):
+        return "falls unpushed"
+    if completes(args, strategy, direction, args.max):
+        return f">= {args.max:g}"
+    low, high = 0.0, args.max
+    while high - low > args.resolution:
+        middle = 0.5 * (low + high)
+        if completes(args, strategy, direction, middle):
+            low = middle
+        else:
+            high = middle
+    return f"{low:.0f}"
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--exorehab", default=os.path.join(HERE, "..", "build", "exorehab"))
+    parser.add_argument("--config", help="controller YAML (default: the built-in defaults)")
+    parser.add_argument("--step", type=int, default=3)
+    parser.add_argument("--phase", type=float, default=0.5)
+    parser.add_argument("--duration", type=float, default=0.1, help="[s]")
+    parser.add_argument("--max", type=float, default=800.0, help="[N]")
+    parser.add_argument("--resolution", type=float, default=5.0, help="[N]")
+    parser.add_argument("--jobs", type=int, default=2)
+    args = parser.parse_args()
+    if not os.access(args.exorehab, os.X_OK):
+        print(f"push_margin: no exorehab binary at {args.exorehab} (give --exorehab)",
+              file=sys.stderr)
+        return 2
+    cells = [(s, d) for s in STRATEGIES for d in DIRECTIONS]
+    with ThreadPoolExecutor(max_workers=max(args.jobs, 1)) as pool:
+        results = list(pool.map(lambda cell: margin(args, *cell), cells))
+    print(f"largest {args.duration * 1000:.0f} ms pelvis push survived at phase {args.phase} of "
+          f"step {args.step} [N]")
+    print("strategy | " + " | ".join(DIRECTIONS))
+    for i, strategy in enumerate(STRATEGIES):
+        row = results[i * len(DIRECTIONS):(i + 1) * len(DIRECTIONS)]
+        print(f"{strategy} | " + " | ".join(row))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
