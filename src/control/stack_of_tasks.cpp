@@ -36,18 +36,22 @@ StackOfTasks::StackOfTasks(int variables, std::initializer_list<int> rows_per_le
   projector_.setIdentity(variables, variables);
 }
 
+bool StackOfTasks::levelsFinite() const noexcept {
+  for (int k = 0; k < levels_; ++k) {
+    const TaskLevel& l = level_[static_cast<std::size_t>(k)];
+    if (!l.matrix.allFinite() || !l.target.allFinite()) return false;
+  }
+  return true;
+}
+
 StackStatus StackOfTasks::solve() noexcept {
   const int n = variables_;
   solution_.setZero(n);
   projector_.setIdentity(n, n);
-  for (int k = 0; k < levels_; ++k) {
-    const TaskLevel& l = level_[static_cast<std::size_t>(k)];
-    if (!l.matrix.allFinite() || !l.target.allFinite()) {
-      solution_.setZero(n);
-      return StackStatus::invalid;
-    }
+  if (!levelsFinite()) {
+    solution_.setZero(n);
+    return StackStatus::invalid;
   }
-  using Gram = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
   int free_dimension = n;  // rank of N_{k-1}: n minus the directions removed so far
   bool identity = true;    // N_{k-1} = I (nothing removed yet): M_k = A_k, no product
   for (int k = 0; k < levels_; ++k) {
@@ -74,50 +78,56 @@ StackStatus StackOfTasks::solve() noexcept {
       // Coefficient-wise (lazy) products: at these sizes they beat Eigen's blocked GEMM.
       projected.noalias() = l.matrix.lazyProduct(projector_);  // M_k = A_k N_{k-1}
     }
-    Gram gram;
+    TaskGram gram;
     gram.noalias() = projected.lazyProduct(projected.transpose());
-    // Fast path: when every singular value of M is above the damping threshold, which the
-    // bound lambda_min(M M^T) >= 1 / trace((M M^T)^-1) = 1 / ||L^-1||_F^2 certifies from the
-    // Cholesky factor M M^T = L L^T, the level is an ordinary least-norm step. With
-    // W = L^-1 M: x += W^T L^-1 e, N -= W^T W (the projector onto range(M^T)).
-    {
-      const Eigen::LLT<Gram> factor(gram);
-      if (factor.info() == Eigen::Success) {
-        Gram inverse_factor = Gram::Identity(rows, rows);
-        factor.matrixL().solveInPlace(inverse_factor);  // L^-1
-        const double trace_inverse = inverse_factor.squaredNorm();
-        if (trace_inverse > 0.0 && 1.0 / trace_inverse >= damping_start * damping_start) {
-          TaskMatrix whitened;
-          whitened.noalias() =
-              inverse_factor.triangularView<Eigen::Lower>() * projected;  // W = L^-1 M
-          TaskVector whitened_error;
-          whitened_error.noalias() = inverse_factor.triangularView<Eigen::Lower>() * error;
-          solution_.noalias() += whitened.transpose() * whitened_error;
-          projector_.noalias() -= whitened.transpose().lazyProduct(whitened);
-          free_dimension -= rows;
-          identity = false;
-          continue;
-        }
-      }
-    }
-    // General path: M = U S V^T from the eigen-decomposition of M M^T = U S^2 U^T,
-    // v_i = M^T u_i / s_i, with damping below the threshold and removal of every direction used.
-    const Eigen::SelfAdjointEigenSolver<Gram> eigen(gram);
-    for (int i = 0; i < rows; ++i) {
-      const double sigma = std::sqrt(std::max(eigen.eigenvalues()[i], 0.0));
-      if (sigma < removal) continue;
-      VariableVector direction = projected.transpose() * eigen.eigenvectors().col(i);
-      direction /= sigma;  // v_i, unit, in the range of N_{k-1}
-      removeDirection(direction, sigma, eigen.eigenvectors().col(i).dot(error), damping_start);
-      --free_dimension;
-    }
     identity = false;
+    if (whitenedLevel(projected, gram, error, damping_start)) {
+      free_dimension -= rows;
+      continue;
+    }
+    free_dimension -= dampedLevel(projected, gram, error, removal, damping_start);
   }
   for (int k = 0; k < levels_; ++k) {
     TaskLevel& l = level_[static_cast<std::size_t>(k)];
     l.residual = (l.matrix * solution_ - l.target).norm();
   }
   return StackStatus::solved;
+}
+
+bool StackOfTasks::whitenedLevel(const TaskMatrix& projected, const TaskGram& gram,
+                                 const TaskVector& error, double damping_start) noexcept {
+  const Eigen::LLT<TaskGram> factor(gram);
+  if (factor.info() != Eigen::Success) return false;
+  const int rows = static_cast<int>(gram.rows());
+  TaskGram inverse_factor = TaskGram::Identity(rows, rows);
+  factor.matrixL().solveInPlace(inverse_factor);  // L^-1
+  const double trace_inverse = inverse_factor.squaredNorm();
+  if (!(trace_inverse > 0.0 && 1.0 / trace_inverse >= damping_start * damping_start)) {
+    return false;
+  }
+  TaskMatrix whitened;
+  whitened.noalias() = inverse_factor.triangularView<Eigen::Lower>() * projected;  // W = L^-1 M
+  TaskVector whitened_error;
+  whitened_error.noalias() = inverse_factor.triangularView<Eigen::Lower>() * error;
+  solution_.noalias() += whitened.transpose() * whitened_error;
+  projector_.noalias() -= whitened.transpose().lazyProduct(whitened);
+  return true;
+}
+
+int StackOfTasks::dampedLevel(const TaskMatrix& projected, const TaskGram& gram,
+                              const TaskVector& error, double removal,
+                              double damping_start) noexcept {
+  const Eigen::SelfAdjointEigenSolver<TaskGram> eigen(gram);
+  int removed = 0;
+  for (int i = 0; i < static_cast<int>(gram.rows()); ++i) {
+    const double sigma = std::sqrt(std::max(eigen.eigenvalues()[i], 0.0));
+    if (sigma < removal) continue;
+    VariableVector direction = projected.transpose() * eigen.eigenvectors().col(i);
+    direction /= sigma;  // v_i, unit, in the range of N_{k-1}
+    removeDirection(direction, sigma, eigen.eigenvectors().col(i).dot(error), damping_start);
+    ++removed;
+  }
+  return removed;
 }
 
 void StackOfTasks::removeDirection(const VariableVector& direction, double sigma,

@@ -22,6 +22,9 @@ using TaskVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskRows, 1>;
 using VariableVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxTaskVariables, 1>;
 using ProjectorMatrix =
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskVariables, kMaxTaskVariables>;
+/// M M^T of a level's projected matrix (rows x rows).
+using TaskGram =
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxTaskRows, kMaxTaskRows>;
 
 /// One level: minimise || A x - b ||^2 without disturbing the levels above.
 struct TaskLevel {
@@ -70,6 +73,18 @@ class StackOfTasks {
   /// x += v gain(sigma) (u^T e), N -= v v^T: one singular direction, damped below the threshold.
   void removeDirection(const VariableVector& direction, double sigma, double projected_error,
                        double damping_start) noexcept;
+  /// Whether every level's matrix and target are finite.
+  bool levelsFinite() const noexcept;
+  /// The fast path of a level: when 1 / ||L^-1||_F^2 (a lower bound of lambda_min(M M^T), from
+  /// the Cholesky factor M M^T = L L^T) is at least the damping threshold squared, the level is
+  /// an ordinary least-norm step with W = L^-1 M: x += W^T L^-1 e, N -= W^T W. Returns false
+  /// (and changes nothing) when it does not apply.
+  bool whitenedLevel(const TaskMatrix& projected, const TaskGram& gram, const TaskVector& error,
+                     double damping_start) noexcept;
+  /// The general path: M = U S V^T from M M^T = U S^2 U^T, v_i = M^T u_i / s_i, every direction
+  /// above `removal` removed with damping below `damping_start`. Returns how many it removed.
+  int dampedLevel(const TaskMatrix& projected, const TaskGram& gram, const TaskVector& error,
+                  double removal, double damping_start) noexcept;
   /// A level with more rows than free directions, solved on an orthonormal basis of range(N).
   /// Returns the number of directions it removed.
   int smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error, int free_dimension,
