@@ -90,10 +90,14 @@ void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState
   if (hasPlan(result.status)) {
     plan_age_ = 0.0;
     state.plan.planned_time = result.time;
-    // sigma*' = (L_max - sigma*) / T_opt, or r_g = (T - tau*) / T_opt.
-    state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
-    granted_ratio_ =
-        result.time > 0.0 ? std::max(path.duration() - state.step_time, 0.0) / result.time : 0.0;
+    if (target_time_ == TargetTime::path_speed) {
+      // sigma*' = (L_max - sigma*) / T_opt.
+      state.path_rate = result.time > 0.0 ? remaining / result.time : 0.0;
+    } else {
+      // r_g = (T - tau*) / T_opt; advance() derives sigma*' from it.
+      granted_ratio_ =
+          result.time > 0.0 ? std::max(path.duration() - state.step_time, 0.0) / result.time : 0.0;
+    }
   } else {
     // Keep following the previous plan (T_opt counts down) at the previous rate.
     plan_age_ += period_;

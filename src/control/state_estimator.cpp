@@ -1,9 +1,9 @@
 #include "exorehab/control/state_estimator.hpp"
 
-#include "exorehab/control/joint_names.hpp"
-
 #include <stdexcept>
 #include <string>
+
+#include "exorehab/control/joint_names.hpp"
 
 namespace exorehab::control {
 

@@ -8,6 +8,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include "exorehab/control/joint_names.hpp"
+
 namespace exorehab::control {
 
 const char* toString(Strategy strategy) noexcept {
@@ -66,11 +68,13 @@ void validateConfiguration(const WalkControllerConfig& config, const WalkReferen
 /// std::invalid_argument.
 void validateRobots(const RobotModel& estimation_robot, const RobotModel& target_robot,
                     const EstimatorModel& estimator) {
-  if (target_robot.configurationSize() != estimation_robot.configurationSize() ||
-      target_robot.velocitySize() != estimation_robot.velocitySize() ||
-      target_robot.frameId("left_sole") != estimator.sole_frame[0] ||
-      target_robot.frameId("right_sole") != estimator.sole_frame[1] ||
-      target_robot.frameId("pelvis") != estimator.pelvis_frame) {
+  bool same = target_robot.configurationSize() == estimation_robot.configurationSize() &&
+              target_robot.velocitySize() == estimation_robot.velocitySize() &&
+              target_robot.frameId("pelvis") == estimator.pelvis_frame;
+  for (std::size_t side = 0; side < kSideNames.size(); ++side) {
+    same = same && target_robot.frameId(sideName(side, "sole")) == estimator.sole_frame[side];
+  }
+  if (!same) {
     throw std::invalid_argument(
         "walk controller: the estimation and target robot models must describe the same robot");
   }
@@ -193,7 +197,10 @@ void WalkController::updatePhase(double now) noexcept {
 void WalkController::waitForLanding() noexcept {
   if (!data_.awaiting_landing || inSingleSupport()) return;
   const WalkControllerConfig& config = model_.config;
-  const double force = data_.estimator.state.normal_force[static_cast<int>(data_.landing_side)];
+  // The sole that landed is the previous single support's swing sole (awaiting_landing is only
+  // set in a double support that follows one).
+  const Side landing = opposite(model_.reference.phases[data_.phase_index - 1].support);
+  const double force = data_.estimator.state.normal_force[static_cast<int>(landing)];
   if (force > config.touch_down_force || data_.landing_waited >= config.landing_wait) {
     data_.awaiting_landing = false;
     return;
@@ -254,7 +261,6 @@ void WalkController::startPhase(int index, double now) noexcept {
   if (!take_off) {
     const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];
     data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
-    data_.landing_side = opposite(previous.support);
     data_.landing_waited = 0.0;
     data_.feet_hull = feetHull();
     double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),

@@ -95,7 +95,6 @@ struct WalkControllerData {
   int phase_index = 0;              ///< the current phase of the nominal timeline
   double phase_start = 0.0;         ///< its actual start [s]
   bool awaiting_landing = false;    ///< the transfer's clock waits for the landing sole
-  Side landing_side = Side::left;   ///< the sole that ended the last single support
   double landing_waited = 0.0;      ///< how long the clock has waited [s]
   bool finished = false;            ///< the last phase is over: the robot stands
   int steps_completed = 0;          ///< single supports ended
