@@ -86,6 +86,8 @@ touch_down_wait: 0.03     # single support ends this long after sigma* = L_max w
 landing_wait: 0.0         # a double support that starts before the swing sole carries
                           # touch_down_force holds its transfer's clock until it does, at most
                           # this long [s]; 0: the clock runs from the phase start
+com_height_from_support: false  # the CoM height target above the support sole's estimated
+                          # height (the odometry's anchor), not above the ground at the start
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD

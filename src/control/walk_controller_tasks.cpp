@@ -151,7 +151,10 @@ void WalkController::fillComLevel() noexcept {
   const Eigen::Vector2d lip = omega * omega * (reference.com - data_.cop_command);
   com.target.head<2>() = lip + g.com_stiffness * (reference.com - c.head<2>()) +
                          g.com_damping * (reference.com_velocity - cd.head<2>());
-  com.target[2] = g.com_stiffness * (model_.reference.com_height - c.z()) - g.com_damping * cd.z();
+  // The height above the support sole's estimate (the anchor), or above the start's ground.
+  const double ground = model_.config.com_height_from_support ? data_.estimator.anchor.z() : 0.0;
+  com.target[2] =
+      g.com_stiffness * (ground + model_.reference.com_height - c.z()) - g.com_damping * cd.z();
 }
 
 void WalkController::fillPelvisLevel() noexcept {

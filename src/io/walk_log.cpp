@@ -45,7 +45,8 @@ const std::vector<std::string_view>& walkLogColumns() {
       "solve_us",      "tick_us",        "help_force",
       "fallen",        "tick_status",    "joint_error",
       "com_truth_x",   "com_truth_y",    "patient_torque",
-      "force_left",    "force_right"};
+      "force_left",    "force_right",    "sole_left_z",
+      "sole_right_z"};
   return columns;
 }
 
@@ -115,7 +116,9 @@ void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
   num(row.com_truth.y());
   num(row.patient_torque);
   num(log.sole_force[0]);
-  appendNumber(line, log.sole_force[1]);
+  num(log.sole_force[1]);
+  num(row.sole_truth[0].z());
+  appendNumber(line, row.sole_truth[1].z());
   line += '\n';
   out << line;
 }

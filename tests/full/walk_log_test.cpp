@@ -73,6 +73,7 @@ sim::TickRow fakeRow(int k) {
   row.help_force = 7.5 + b;
   row.patient_torque = 12.25 + b;
   row.com_truth = {b + 0.25, -(b + 0.26), 0.9};
+  row.sole_truth = {Eigen::Vector3d(0.1, 0.1, 0.0125 + b), Eigen::Vector3d(0.2, -0.1, 0.07 - b)};
   return row;
 }
 
@@ -204,6 +205,8 @@ TEST(WalkLog, RowRoundTrips) {
       {"patient_torque", row.patient_torque},
       {"force_left", log.sole_force[0]},
       {"force_right", log.sole_force[1]},
+      {"sole_left_z", row.sole_truth[0].z()},
+      {"sole_right_z", row.sole_truth[1].z()},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;

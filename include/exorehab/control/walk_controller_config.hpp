@@ -92,6 +92,10 @@ struct WalkControllerConfig {
   /// A double support that starts before the swing sole carries touch_down_force holds its
   /// transfer's clock until it does, at most this long [s]; 0: the clock runs from the start.
   double landing_wait = 0.0;
+  /// The CoM height target is the gait's height above the support sole's estimated height (the
+  /// odometry's anchor) rather than above the ground at the start: the leg odometry's vertical
+  /// drift then moves the whole target, not the legs' geometry and the swing sole's landing.
+  bool com_height_from_support = false;
   double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
   /// In double support, the feedforward gives each foot at least this share of the weight, at

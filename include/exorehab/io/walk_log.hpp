@@ -18,7 +18,8 @@
 //   (ok|held_invalid_sensors|finished); joint_error [rad] (largest |q* - q|); com_truth_x,
 //   com_truth_y [m] (the simulator's CoM, never seen by the controller); patient_torque [N m]
 //   (largest joint torque of the simulated patient, 0 without one); force_left, force_right [N]
-//   (each sole's measured normal force, as the controller reads it).
+//   (each sole's measured normal force, as the controller reads it); sole_left_z, sole_right_z
+//   [m] (the simulator's sole frame heights, never seen by the controller: the landing).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
