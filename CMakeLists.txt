@@ -17,6 +17,10 @@ option(EXOREHAB_BUILD_TESTS "Build the unit tests" ON)
 option(EXOREHAB_BUILD_BENCH "Build the benchmarks (needs Ipopt, Google Benchmark)" ON)
 option(EXOREHAB_BUILD_APPS "Build the exorehab command (needs CLI11, nlohmann-json, yaml-cpp, MuJoCo)" ON)
 option(EXOREHAB_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(EXOREHAB_BUILD_PYTHON
+  "Build the Python module exorehab when pybind11 is found (pybind11-dev, python3-dev)" ON)
+set(EXOREHAB_PYTHON /usr/bin/python3 CACHE FILEPATH
+  "The Python the module is built for and its tests run with (Debian's, with numpy)")
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
@@ -84,6 +88,17 @@ if(EXOREHAB_BUILD_APPS)
     target_compile_definitions(exorehab PRIVATE EXOREHAB_HAVE_IPOPT=1)
   endif()
   exorehab_set_warnings(exorehab)
+endif()
+
+# The Python module (bindings/python): built when pybind11 is there, for EXOREHAB_PYTHON.
+if(EXOREHAB_BUILD_PYTHON AND TARGET exorehab_full)
+  set(PYTHON_EXECUTABLE ${EXOREHAB_PYTHON})
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(bindings/python)
+  else()
+    message(STATUS "pybind11 not found (Debian: pybind11-dev): the Python module is not built")
+  endif()
 endif()
 
 if(EXOREHAB_BUILD_TESTS)

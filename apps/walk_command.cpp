@@ -98,36 +98,13 @@ void runWalkCommand(const WalkOptions& options) {
   setup.keep_log = true;
   checkOutputDirectory(options.output);
 
-  io::WalkRunInfo info;
-  info.strategy = control::toString(setup.controller.strategy);
-  info.planning_start = io::toString(setup.controller.planning_start);
-  info.pace = options.pace;
-  info.seed = setup.simulator.noise.seed;
-  info.help_force_cap =
-      setup.simulator.practitioner.enabled ? setup.simulator.practitioner.force_cap : 0.0;
-  info.patient_mass = setup.controller_model.patient.mass;
-  info.patient_height = setup.controller_model.patient.height;
-  info.plant_mass = setup.plant_model.patient.mass;
-  info.plant_height = setup.plant_model.patient.height;
+  const io::WalkRunInfo info = io::walkRunInfo(setup, options.pace);
 
   // 2. The walk (its own configuration errors throw before the first tick).
   const sim::WalkResult result = sim::runWalk(setup);
 
-  // 3. Outputs: a stale summary goes first, so a summary always belongs to the log next to it;
-  //    the new summary is written last.
-  const std::filesystem::path dir(options.output);
-  std::filesystem::create_directories(dir);
-  std::filesystem::remove(dir / "summary.json");
-  io::writeFileAtomically((dir / "controller.yaml").string(), [&setup](std::ostream& out) {
-    out << "# controller configuration of this run (exorehab walk)\n"
-        << io::controllerConfigToYaml(setup.controller);
-  });
-  io::writeFileAtomically((dir / "simulator.yaml").string(), [&setup](std::ostream& out) {
-    out << "# simulator configuration of this run (exorehab walk)\n"
-        << io::simulatorConfigToYaml(setup.simulator);
-  });
-  io::writeWalkLogFile(result, (dir / "log.csv").string());
-  io::writeWalkSummaryFile(io::walkSummaryJson(result, info), (dir / "summary.json").string());
+  // 3. Outputs (summary.json last).
+  io::writeWalkRun(options.output, setup, result, info);
   printSummary(result, info, options.output);
 }
 

@@ -11,6 +11,7 @@ packages=(
   coinor-libipopt-dev      # comparison baseline of `exorehab bench plan`
   libmujoco-dev libmujoco-samples libqhull-dev  # mujocoConfig.cmake names libqhull_r headers
   python3-matplotlib python3-numpy
+  pybind11-dev python3-dev python3-pytest  # the Python module (bindings/python) and its tests
   clang libclang-rt-14-dev # libFuzzer target
   slurm-wlm munge          # tests/scripts/slurm_campaign.sh: a private Slurm cluster (scripts/slurm)
 )

@@ -38,3 +38,12 @@ if(TARGET exorehab_baseline AND TARGET ipopt_baseline_test)
   target_link_libraries(ipopt_baseline_test PRIVATE exorehab_baseline)
   target_compile_definitions(ipopt_baseline_test PRIVATE EXOREHAB_HAVE_IPOPT=1)
 endif()
+
+# The Python module's tests (tests/python, pytest) and its examples (examples/python), against
+# the built module and the exorehab command they are compared with.
+if(TARGET exorehab_python AND TARGET exorehab)
+  add_test(NAME python_module
+    COMMAND ${EXOREHAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES ENVIRONMENT
+    "PYTHONPATH=$<TARGET_FILE_DIR:exorehab_python>;EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()

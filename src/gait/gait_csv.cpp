@@ -8,6 +8,22 @@
 
 namespace exorehab::gait {
 
+GaitSample gaitSample(const NominalGait& gait, int k) {
+  GaitSample sample;
+  sample.time = gait.sampleTime(k);
+  const GaitPhase& phase = gait.footsteps().phaseAt(sample.time);
+  sample.single_support = phase.kind == PhaseKind::single_support;
+  sample.support = phase.support;
+  sample.step = phase.step;
+  sample.com = gait.plannedCom(sample.time);
+  sample.cop = gait.com().sample(sample.time).cop;
+  const FeetState feet = gait.feet(sample.time);
+  sample.left_foot = feet.left.position;
+  sample.right_foot = feet.right.position;
+  sample.joints = gait.configurations().col(k).tail<12>();
+  return sample;
+}
+
 void writeGaitCsv(const NominalGait& gait, std::ostream& out) {
   out << "time,phase,support,step,com_x,com_y,com_z,cop_x,cop_y,left_foot_x,left_foot_y,"
          "left_foot_z,right_foot_x,right_foot_y,right_foot_z";
@@ -19,21 +35,15 @@ void writeGaitCsv(const NominalGait& gait, std::ostream& out) {
     out << line;
   };
   for (int k = 0; k < gait.sampleCount(); ++k) {
-    const double t = gait.sampleTime(k);
-    const GaitPhase& phase = gait.footsteps().phaseAt(t);
-    const bool single = phase.kind == PhaseKind::single_support;
-    std::snprintf(line, sizeof line, "%.6f", t);
-    out << line << ',' << (single ? "ss" : "ds") << ','
-        << (single ? toString(phase.support) : "both") << ',' << phase.step;
-    const Eigen::Vector3d com = gait.plannedCom(t);
-    const Eigen::Vector2d cop = gait.com().sample(t).cop;
-    const FeetState feet = gait.feet(t);
-    for (int i = 0; i < 3; ++i) number(com(i));
-    for (int i = 0; i < 2; ++i) number(cop(i));
-    for (int i = 0; i < 3; ++i) number(feet.left.position(i));
-    for (int i = 0; i < 3; ++i) number(feet.right.position(i));
-    const auto joints = gait.configurations().col(k).tail<12>();
-    for (int j = 0; j < 12; ++j) number(joints(j));
+    const GaitSample sample = gaitSample(gait, k);
+    std::snprintf(line, sizeof line, "%.6f", sample.time);
+    out << line << ',' << (sample.single_support ? "ss" : "ds") << ','
+        << (sample.single_support ? toString(sample.support) : "both") << ',' << sample.step;
+    for (int i = 0; i < 3; ++i) number(sample.com(i));
+    for (int i = 0; i < 2; ++i) number(sample.cop(i));
+    for (int i = 0; i < 3; ++i) number(sample.left_foot(i));
+    for (int i = 0; i < 3; ++i) number(sample.right_foot(i));
+    for (int j = 0; j < 12; ++j) number(sample.joints(j));
     out << '\n';
   }
 }

@@ -59,63 +59,67 @@ void writeWalkLogHeader(std::ostream& out) {
   out << line;
 }
 
-void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
+WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   const control::TickLog& log = row.log;
-  std::string line;
-  line.reserve(512);
-  const auto num = [&line](double value) {
-    appendNumber(line, value);
-    line += ',';
+  WalkLogCells cells{};
+  std::size_t i = 0;
+  const auto num = [&cells, &i](double value) { cells[i++] = {WalkLogCell::Kind::number, value}; };
+  const auto whole = [&cells, &i](long value) {
+    cells[i++] = {WalkLogCell::Kind::integer, 0.0, value};
   };
-  const auto word = [&line](const char* text) {
-    line += text;
-    line += ',';
+  const auto word = [&cells, &i](const char* text) {
+    cells[i++] = {WalkLogCell::Kind::word, 0.0, 0, text};
   };
   num(log.time);
   word(control::toString(log.phase));
   word(control::toString(log.support));
-  line += std::to_string(log.step);
-  line += ',';
-  num(log.sigma);
-  num(log.sigma_ref);
-  num(log.target_velocity);
-  num(log.granted_velocity);
-  num(log.target_time);
-  num(log.planned_time);
-  num(log.band_min);
-  num(log.band_max);
-  num(log.com.x());
-  num(log.com.y());
-  num(log.com_velocity.x());
-  num(log.com_velocity.y());
-  num(log.dcm.x());
-  num(log.dcm.y());
-  num(log.dcm_ref.x());
-  num(log.dcm_ref.y());
-  num(log.com_ref.x());
-  num(log.com_ref.y());
-  num(log.cop.x());
-  num(log.cop.y());
-  num(log.cop_cmd.x());
-  num(log.cop_cmd.y());
-  num(log.cop_ref.x());
-  num(log.cop_ref.y());
-  num(log.polygon.x_min);
-  num(log.polygon.x_max);
-  num(log.polygon.y_min);
-  num(log.polygon.y_max);
+  whole(log.step);
+  for (double v : {log.sigma, log.sigma_ref, log.target_velocity, log.granted_velocity,
+                   log.target_time, log.planned_time, log.band_min, log.band_max}) {
+    num(v);
+  }
+  for (const Eigen::Vector2d* v : {&log.com, &log.com_velocity, &log.dcm, &log.dcm_ref,
+                                   &log.com_ref, &log.cop, &log.cop_cmd, &log.cop_ref}) {
+    num(v->x());
+    num(v->y());
+  }
+  for (double v : {log.polygon.x_min, log.polygon.x_max, log.polygon.y_min, log.polygon.y_max}) {
+    num(v);
+  }
   word(planning::toString(log.planner_status));
   num(log.solve_us);
   num(row.tick_us);
   num(row.help_force);
-  word(row.fallen ? "1" : "0");
+  whole(row.fallen ? 1 : 0);
   word(toString(log.status));
   num(log.joint_error);
   num(row.com_truth.x());
   num(row.com_truth.y());
   num(row.patient_torque);
   num(log.sole_force[0]);
-  appendNumber(line, log.sole_force[1]);
+  num(log.sole_force[1]);
+  return cells;
+}
+
+void writeWalkLogRow(std::ostream& out, const sim::TickRow& row) {
+  std::string line;
+  line.reserve(512);
+  bool first = true;
+  for (const WalkLogCell& cell : walkLogCells(row)) {
+    if (!first) line += ',';
+    first = false;
+    switch (cell.kind) {
+      case WalkLogCell::Kind::number:
+        appendNumber(line, cell.number);
+        break;
+      case WalkLogCell::Kind::integer:
+        line += std::to_string(cell.integer);
+        break;
+      case WalkLogCell::Kind::word:
+        line += cell.word;
+        break;
+    }
+  }
   line += '\n';
   out << line;
 }

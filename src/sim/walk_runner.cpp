@@ -266,115 +266,170 @@ std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
   return prepared;
 }
 
-namespace {
+struct SteppedWalk::State {
+  State(std::shared_ptr<const PreparedWalk> prepared_walk, const WalkSetup& walk_setup)
+      : prepared(std::move(prepared_walk)),
+        setup(walk_setup),
+        belief(copyModel(*prepared->belief)),
+        belief_targets(copyModel(*prepared->belief)),
+        simulator(setup.plant_model, copyModel(*prepared->plant), setup.simulator),
+        config(periodic(setup.controller, setup.simulator.control_period)),
+        controller(config, belief, belief_targets, prepared->reference, prepared->start),
+        limit(setup.time_limit_factor * prepared->reference.duration() + setup.settle_time),
+        capacity(static_cast<std::size_t>(limit / config.period) + kSpareTicks),
+        simulated_patient(setup.simulator.patient, setup.simulator.control_period,
+                          setup.simulator.noise.seed),
+        figures(capacity),
+        push_started(setup.step_pushes.size(), -1.0) {
+    // Both start at rest in the gait's first configuration (its CoM over the ankles), the
+    // plant's pelvis height adjusted to its own legs.
+    simulator.reset(simulator.placedOnGround(prepared->start), Eigen::VectorXd::Zero(18));
+    result.steps_planned = static_cast<int>(prepared->reference.steps.size());
+    tick_us.reserve(capacity);
+    if (setup.keep_log) result.rows.reserve(capacity);
+    wall_start = std::chrono::steady_clock::now();
+  }
 
-// The walk of `setup` on `prepared`, which the caller knows to match it.
-WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
-  // Configuration: every object built (and every error thrown) before the first tick.
+  static control::WalkControllerConfig periodic(control::WalkControllerConfig config,
+                                                double period) {
+    config.period = period;
+    return config;
+  }
+
+  /// Ticks reserved beyond the time limit's count (rounding of limit / period).
+  static constexpr std::size_t kSpareTicks = 16;
+
+  std::shared_ptr<const PreparedWalk> prepared;
+  WalkSetup setup;
   // The controller's model of the robot, evaluated at the estimate and at its targets.
-  model::MujocoRobotModel belief(copyModel(*prepared.belief));
-  model::MujocoRobotModel belief_targets(copyModel(*prepared.belief));
-  const control::WalkReference& reference = prepared.reference;
-  // Both start at rest in the gait's first configuration (its CoM over the ankles), the plant's
-  // pelvis height adjusted to its own legs.
-  const Eigen::VectorXd& start = prepared.start;
-  Simulator simulator(setup.plant_model, copyModel(*prepared.plant), setup.simulator);
-  simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
-  control::WalkControllerConfig config = setup.controller;
-  config.period = setup.simulator.control_period;
-  control::WalkController controller(config, belief, belief_targets, reference, start);
-
+  model::MujocoRobotModel belief;
+  model::MujocoRobotModel belief_targets;
+  Simulator simulator;
+  control::WalkControllerConfig config;
+  control::WalkController controller;
+  double limit;  ///< [s]
+  std::size_t capacity;
+  // The simulated patient (pace `patient:...`) on the swing leg; its random walk is seeded from
+  // the sensor-noise seed.
+  SimulatedPatient simulated_patient;
+  WalkFigures figures;
+  std::vector<double> push_started;
+  std::vector<double> tick_us;
   WalkResult result;
-  result.steps_planned = static_cast<int>(reference.steps.size());
-  const double limit = setup.time_limit_factor * reference.duration() + setup.settle_time;
-  const auto wall_start = std::chrono::steady_clock::now();
-  std::vector<double> ticks;
-  ticks.reserve(static_cast<std::size_t>(limit / config.period) + 16);
-  if (setup.keep_log) result.rows.reserve(ticks.capacity());
+  std::chrono::steady_clock::time_point wall_start;
   double step_start = 0.0;
   int last_step = -1;
   double finished_at = -1.0;
-  // The simulated patient (pace `patient:...`) on the swing leg; its random walk is seeded from
-  // the sensor-noise seed.
+  bool ended = false;
+  double pace = 1.0;
+  control::Vector12 exoskeleton_torque = control::Vector12::Zero();
+  control::Vector12 patient_torque = control::Vector12::Zero();
+  TickRow last_row;
+};
+
+SteppedWalk::SteppedWalk(std::shared_ptr<const PreparedWalk> prepared, const WalkSetup& setup)
+    : state_(std::make_unique<State>(std::move(prepared), setup)) {}
+
+SteppedWalk::~SteppedWalk() = default;
+
+bool SteppedWalk::running() const noexcept {
+  return !state_->ended && state_->simulator.time() < state_->limit;
+}
+
+void SteppedWalk::tick(const TickCommand& command) {
+  State& s = *state_;
+  const control::WalkReference& reference = s.prepared->reference;
+  const WalkSetup& setup = s.setup;
+  Simulator& simulator = s.simulator;
+  const control::SensorReadings& sensors = simulator.sensors();
+  const double in_step = sensors.time - s.step_start;
+  s.pace = command.pace_ratio ? *command.pace_ratio : setup.pace.ratioAt(in_step);
+  const auto t0 = std::chrono::steady_clock::now();
+  const control::Vector12& torque = s.controller.tick(sensors, s.pace);
+  const auto t1 = std::chrono::steady_clock::now();
+  const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
+  s.tick_us.push_back(tick_us);
+  const control::TickLog& log = s.controller.log();
   const bool patient = setup.pace.kind == PaceProfile::Kind::patient;
-  SimulatedPatient simulated_patient(setup.simulator.patient, setup.simulator.control_period,
-                                     setup.simulator.noise.seed);
-  WalkFigures figures(ticks.capacity());
-  std::vector<double> push_started(setup.step_pushes.size(), -1.0);
-  while (simulator.time() < limit) {
-    const control::SensorReadings& sensors = simulator.sensors();
-    const double in_step = sensors.time - step_start;
-    const double pace = setup.pace.ratioAt(in_step);
-    const auto t0 = std::chrono::steady_clock::now();
-    const control::Vector12& torque = controller.tick(sensors, pace);
-    const auto t1 = std::chrono::steady_clock::now();
-    const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
-    ticks.push_back(tick_us);
-    const control::TickLog& log = controller.log();
-    if (log.step != last_step && log.step >= 0) {
-      step_start = sensors.time;
-      if (patient) {
-        const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
-        const std::vector<double>& ratios = setup.pace.step_ratios;
-        simulated_patient.startStep(step.swing_path, control::opposite(step.support),
+  if (log.step != s.last_step && log.step >= 0) {
+    s.step_start = sensors.time;
+    if (patient) {
+      const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
+      const std::vector<double>& ratios = setup.pace.step_ratios;
+      s.simulated_patient.startStep(step.swing_path, control::opposite(step.support),
                                     ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
-      }
-    }
-    last_step = log.step;
-    const bool driving =
-        patient && log.phase == control::PhaseKind::single_support && log.step >= 0;
-    const TruthState& leg = simulator.truth();
-    simulated_patient.tick(leg.q.segment<12>(7), leg.v.segment<12>(6), driving);
-    simulator.setPatientTorques(simulated_patient.torques());
-    figures.add(log);
-    simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - step_start,
-                                         setup.gait.timing.single_support, sensors.time,
-                                         push_started));
-    if (log.phase == control::PhaseKind::single_support) {
-      result.max_reference_cop_outside =
-          std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
-    }
-    simulator.setExoskeletonTorques(torque);
-    if (setup.simulator.practitioner.mode == PractitionerMode::nominal_path) {
-      // The practitioner guides the pelvis along its nominal path (at the nominal clock).
-      double weight = 0.0;
-      const int k = reference.sampleIndex(std::min(sensors.time, reference.duration()), weight);
-      simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
-    }
-    simulator.step();
-    const double help = simulator.truth().practitioner_force.head<2>().norm();
-    result.max_help_force = std::max(result.max_help_force, help);
-    if (setup.keep_log) {
-      const TruthState& truth = simulator.truth();
-      result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help,
-                             simulated_patient.largestTorque(), truth.sole_position,
-                             truth.sole_contact, truth.com});
-    }
-    if (simulator.fallReason() != FallReason::none) {
-      result.fall = simulator.fallReason();
-      result.fall_time = simulator.time();
-      break;
-    }
-    if (controller.finished()) {
-      if (finished_at < 0.0) finished_at = simulator.time();
-      if (simulator.time() - finished_at >= setup.settle_time) break;
     }
   }
+  s.last_step = log.step;
+  const bool driving = patient && log.phase == control::PhaseKind::single_support && log.step >= 0;
+  const TruthState& leg = simulator.truth();
+  s.simulated_patient.tick(leg.q.segment<12>(7), leg.v.segment<12>(6), driving);
+  s.patient_torque =
+      command.patient_torque ? *command.patient_torque : s.simulated_patient.torques();
+  const double largest_patient_torque = command.patient_torque
+                                            ? command.patient_torque->cwiseAbs().maxCoeff()
+                                            : s.simulated_patient.largestTorque();
+  simulator.setPatientTorques(s.patient_torque);
+  s.figures.add(log);
+  simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - s.step_start,
+                                       setup.gait.timing.single_support, sensors.time,
+                                       s.push_started));
+  if (log.phase == control::PhaseKind::single_support) {
+    s.result.max_reference_cop_outside =
+        std::max(s.result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
+  }
+  s.exoskeleton_torque = torque;
+  simulator.setExoskeletonTorques(torque);
+  if (setup.simulator.practitioner.mode == PractitionerMode::nominal_path) {
+    // The practitioner guides the pelvis along its nominal path (at the nominal clock).
+    double weight = 0.0;
+    const int k = reference.sampleIndex(std::min(sensors.time, reference.duration()), weight);
+    simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
+  }
+  simulator.step();
+  const double help = simulator.truth().practitioner_force.head<2>().norm();
+  s.result.max_help_force = std::max(s.result.max_help_force, help);
+  const TruthState& truth = simulator.truth();
+  s.last_row = {log,
+                tick_us,
+                simulator.fallReason() != FallReason::none,
+                help,
+                largest_patient_torque,
+                truth.sole_position,
+                truth.sole_contact,
+                truth.com};
+  if (setup.keep_log) s.result.rows.push_back(s.last_row);
+  if (simulator.fallReason() != FallReason::none) {
+    s.result.fall = simulator.fallReason();
+    s.result.fall_time = simulator.time();
+    s.ended = true;
+    return;
+  }
+  if (s.controller.finished()) {
+    if (s.finished_at < 0.0) s.finished_at = simulator.time();
+    if (simulator.time() - s.finished_at >= setup.settle_time) s.ended = true;
+  }
+}
+
+WalkResult SteppedWalk::result() const {
+  const State& s = *state_;
+  WalkResult result = s.result;
+  WalkFigures figures = s.figures;
   figures.writeTo(result);
-  for (const double started : push_started) {
+  for (const double started : s.push_started) {
     if (started >= 0.0 && result.push_time < 0.0) result.push_time = started;
   }
-  result.simulated_time = simulator.time();
+  result.simulated_time = s.simulator.time();
   result.wall_time =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
-  result.steps_completed = controller.stepsCompleted();
-  result.single_support_durations = controller.singleSupportDurations();
-  result.end_of_step_com_errors = controller.endOfStepComErrors();
-  const bool still = simulator.truth().com_velocity.head<2>().norm() < setup.still_velocity;
-  result.completed = result.fall == FallReason::none && controller.finished() &&
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
+  result.steps_completed = s.controller.stepsCompleted();
+  result.single_support_durations = s.controller.singleSupportDurations();
+  result.end_of_step_com_errors = s.controller.endOfStepComErrors();
+  const bool still = s.simulator.truth().com_velocity.head<2>().norm() < s.setup.still_velocity;
+  result.completed = result.fall == FallReason::none && s.controller.finished() &&
                      result.steps_completed == result.steps_planned && still;
-  if (!ticks.empty()) {
-    std::vector<double> sorted = ticks;
+  if (!s.tick_us.empty()) {
+    std::vector<double> sorted = s.tick_us;
     std::sort(sorted.begin(), sorted.end());
     double sum = 0.0;
     for (const double t : sorted) sum += t;
@@ -384,6 +439,54 @@ WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup)
     result.tick_max_us = sorted.back();
   }
   return result;
+}
+
+WalkResult SteppedWalk::finish() {
+  std::vector<TickRow> rows = std::move(state_->result.rows);
+  state_->result.rows.clear();
+  WalkResult result = this->result();
+  result.rows = std::move(rows);
+  state_->ended = true;
+  return result;
+}
+
+const Simulator& SteppedWalk::simulator() const noexcept {
+  return state_->simulator;
+}
+const control::WalkController& SteppedWalk::controller() const noexcept {
+  return state_->controller;
+}
+const TickRow& SteppedWalk::lastRow() const noexcept {
+  return state_->last_row;
+}
+const Eigen::Matrix<double, 12, 1>& SteppedWalk::exoskeletonTorques() const noexcept {
+  return state_->exoskeleton_torque;
+}
+const Eigen::Matrix<double, 12, 1>& SteppedWalk::patientTorques() const noexcept {
+  return state_->patient_torque;
+}
+double SteppedWalk::lastPaceRatio() const noexcept {
+  return state_->pace;
+}
+long SteppedWalk::ticks() const noexcept {
+  return static_cast<long>(state_->tick_us.size());
+}
+const WalkSetup& SteppedWalk::setup() const noexcept {
+  return state_->setup;
+}
+const PreparedWalk& SteppedWalk::prepared() const noexcept {
+  return *state_->prepared;
+}
+
+namespace {
+
+// The walk of `setup` on `prepared`, which the caller knows to match it: a SteppedWalk run to
+// its end with no command. `prepared` outlives the walk (the caller holds it).
+WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup) {
+  SteppedWalk walk(
+      std::shared_ptr<const PreparedWalk>(std::shared_ptr<const PreparedWalk>(), &prepared), setup);
+  while (walk.running()) walk.tick();
+  return walk.finish();
 }
 
 }  // namespace

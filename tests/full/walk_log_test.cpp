@@ -143,6 +143,7 @@ TEST(WalkLog, HeaderHasTheIssuesColumnsInOrder) {
   ASSERT_GE(names.size(), expected.size());
   for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(names[i], expected[i]) << i;
   EXPECT_EQ(names.size(), walkLogColumns().size());
+  EXPECT_EQ(names.size(), kWalkLogColumnCount);
 }
 
 // Every field written reads back to the same value (numbers bit-exact) under its column's name.

@@ -23,6 +23,8 @@
 // Not on the real-time path: allocates and throws.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <iosfwd>
@@ -41,6 +43,26 @@ using Json = nlohmann::ordered_json;
 
 /// Column names of log.csv, in order.
 const std::vector<std::string_view>& walkLogColumns();
+
+/// Number of columns of log.csv.
+inline constexpr std::size_t kWalkLogColumnCount = 44;
+
+/// One cell of a log.csv row: a number, a whole number (step, fallen) or a word (phase, support,
+/// planner_status, tick_status; a static string).
+struct WalkLogCell {
+  enum class Kind { number, integer, word };
+  Kind kind = Kind::number;
+  double number = 0.0;
+  long integer = 0;
+  const char* word = "";
+};
+
+/// The cells of one row, in the order of walkLogColumns().
+using WalkLogCells = std::array<WalkLogCell, kWalkLogColumnCount>;
+
+/// The cells of `row` (what writeWalkLogRow() writes, and the Python module's log arrays).
+/// No allocation.
+WalkLogCells walkLogCells(const sim::TickRow& row) noexcept;
 
 /// The header line of log.csv (with its newline).
 void writeWalkLogHeader(std::ostream& out);

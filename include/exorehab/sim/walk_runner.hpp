@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -138,6 +139,60 @@ WalkResult runWalk(const WalkSetup& setup);
 /// Runs the walk of `setup` on its prepared patient (`prepared.matches(setup)`, else
 /// std::invalid_argument): the same result as runWalk(setup), without the set-up cost.
 WalkResult runWalk(const PreparedWalk& prepared, const WalkSetup& setup);
+
+/// What the caller imposes on one tick of a SteppedWalk; each part unset leaves the set-up's.
+struct TickCommand {
+  /// The patient's pace ratio to the nominal path speed for this tick [-] (finite: a
+  /// pre-recorded pace; NaN: eq. (2) reads v_t from the swing leg); unset: setup.pace.
+  std::optional<double> pace_ratio;
+  /// The patient's muscle torques tau_u on the 12 joints for this tick [N m], left leg first,
+  /// in place of the simulated patient's (which then still runs, its torques unused).
+  std::optional<Eigen::Matrix<double, 12, 1>> patient_torque;
+};
+
+/// One walk advanced tick by tick by its caller (the Python module's reset()/step()); runWalk()
+/// is this loop with no command. Each tick(): the sensors -> the controller (with the pace
+/// ratio) -> the simulated patient, step pushes, practitioner -> one plant step of the control
+/// period -> the fall and end checks. Construction builds every object (configuration time,
+/// throws); tick() runs the real-time loop body plus the log row when setup.keep_log. Not
+/// copyable or movable: the controller keeps references to the models it owns.
+class SteppedWalk {
+ public:
+  /// A walk of `setup` on `prepared` (`prepared->matches(setup)`, which the caller checks), at
+  /// time 0, standing in the gait's first configuration.
+  SteppedWalk(std::shared_ptr<const PreparedWalk> prepared, const WalkSetup& setup);
+  ~SteppedWalk();
+  SteppedWalk(const SteppedWalk&) = delete;
+  SteppedWalk& operator=(const SteppedWalk&) = delete;
+
+  /// Whether the walk goes on: no fall, not settled after the last step, and before the time
+  /// limit (time_limit_factor x the nominal duration + settle_time).
+  bool running() const noexcept;
+  /// One control tick (only while running()).
+  void tick(const TickCommand& command = {});
+  /// The figures of the walk so far (rows included when keep_log); the walk may go on.
+  WalkResult result() const;
+  /// The same, the rows moved out (no copy); the walk ends (running() is false after it).
+  WalkResult finish();
+
+  const Simulator& simulator() const noexcept;
+  const control::WalkController& controller() const noexcept;
+  /// The last tick's row (what log.csv writes); default before the first tick.
+  const TickRow& lastRow() const noexcept;
+  /// Exoskeleton torques of the last tick [N m]; patient torques applied in it [N m].
+  const Eigen::Matrix<double, 12, 1>& exoskeletonTorques() const noexcept;
+  const Eigen::Matrix<double, 12, 1>& patientTorques() const noexcept;
+  /// The pace ratio given to the controller at the last tick [-] (NaN: eq. 2).
+  double lastPaceRatio() const noexcept;
+  /// Ticks run so far.
+  long ticks() const noexcept;
+  const WalkSetup& setup() const noexcept;
+  const PreparedWalk& prepared() const noexcept;
+
+ private:
+  struct State;
+  std::unique_ptr<State> state_;
+};
 
 /// Distance of p outside the polygon (0 inside) [m].
 double distanceOutside(const Eigen::Vector2d& p, const planning::SupportPolygon& polygon) noexcept;
