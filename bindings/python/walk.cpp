@@ -202,6 +202,7 @@ py::dict Simulation::observation() const {
   const sim::TruthState& truth = walk_->simulator().truth();
   py::dict d;
   d["time"] = sensors.time;
+  d["tick_time"] = log.time;
   d["phase"] = control::toString(log.phase);
   d["support"] = control::toString(log.support);
   d["step"] = log.step;
@@ -255,7 +256,8 @@ py::dict Simulation::observation() const {
 
 constexpr const char* kObservationDoc =
     "The observation (a dict): time [s] (of the next tick's sensors); the last tick's controller "
-    "log: phase, support, step, sigma [rad], sigma_ref [rad] (sigma*), v_t [rad/s], "
+    "log: tick_time [s] (its sensors' time), phase, support, step, sigma [rad], sigma_ref [rad] "
+    "(sigma*), v_t [rad/s], "
     "sigma_ref_rate [rad/s] (granted), T_t, T_opt [s], band [rad/s], com [m], com_velocity "
     "[m/s], dcm, dcm_ref, com_ref, cop (measured), u_d (commanded), u_ref (u*) [m], polygon "
     "[xmin, xmax, ymin, ymax] [m], planner_status, tick_status; the sensors the controller reads: "
