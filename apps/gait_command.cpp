@@ -3,11 +3,9 @@
 // the options below, then each --set key=value in order; the model from configs/model.yaml
 // (or --model-config) with --mass/--height.
 #include <cstdio>
-#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 

@@ -10,27 +10,15 @@
 // configs/gait.yaml (or --gait-config), --steps; configs/controller.yaml (or --config),
 // --strategy, --planning-start; configs/simulator.yaml (or --sim-config), --help-force, --seed,
 // --noiseless. RUN_DIR/simulator.yaml records the simulator configuration used.
-#include <unistd.h>
-
 #include <algorithm>
-#include <cmath>
-#include <cstdint>
 #include <cstdio>
-#include <filesystem>
-#include <iostream>
 #include <memory>
 #include <numeric>
-#include <optional>
-#include <stdexcept>
 #include <string>
 #include <vector>
 
-#include "cli_common.hpp"
 #include "command_registry.hpp"
-#include "exorehab/gait/gait_parameters.hpp"
-#include "exorehab/io/controller_config.hpp"
-#include "exorehab/io/model_config.hpp"
-#include "exorehab/io/simulator_config.hpp"
+#include "exorehab/io/run_setup.hpp"
 #include "exorehab/io/walk_log.hpp"
 #include "exorehab/sim/walk_runner.hpp"
 #include "walk_setup_options.hpp"

@@ -290,6 +290,9 @@ struct SteppedWalk::State {
     wall_start = std::chrono::steady_clock::now();
   }
 
+  double applyPatient(const control::TickLog& log, double sensor_time, const TickCommand& command);
+  void record(const control::TickLog& log, double tick_time_us, double largest_patient_torque);
+
   static control::WalkControllerConfig periodic(control::WalkControllerConfig config,
                                                 double period) {
     config.period = period;
@@ -336,6 +339,60 @@ bool SteppedWalk::running() const noexcept {
   return !state_->ended && state_->simulator.time() < state_->limit;
 }
 
+// The patient's side of a tick, after the controller's: a new step starts the simulated
+// patient's clock, who then acts (or not) on the swing leg; the command's torques, when given,
+// replace theirs on the plant. Returns the largest |tau_u| applied [N m].
+double SteppedWalk::State::applyPatient(const control::TickLog& log, double sensor_time,
+                                        const TickCommand& command) {
+  const bool patient = setup.pace.kind == PaceProfile::Kind::patient;
+  if (log.step != last_step && log.step >= 0) {
+    step_start = sensor_time;
+    if (patient) {
+      const control::ReferenceStep& step =
+          prepared->reference.steps[static_cast<std::size_t>(log.step)];
+      const std::vector<double>& ratios = setup.pace.step_ratios;
+      simulated_patient.startStep(step.swing_path, control::opposite(step.support),
+                                  ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
+    }
+  }
+  last_step = log.step;
+  const bool driving = patient && log.phase == control::PhaseKind::single_support && log.step >= 0;
+  const TruthState& leg = simulator.truth();
+  simulated_patient.tick(leg.q.segment<12>(7), leg.v.segment<12>(6), driving);
+  patient_torque = command.patient_torque ? *command.patient_torque : simulated_patient.torques();
+  simulator.setPatientTorques(patient_torque);
+  return command.patient_torque ? command.patient_torque->cwiseAbs().maxCoeff()
+                                : simulated_patient.largestTorque();
+}
+
+// After the plant's step: the tick's row, then the end of the walk (a fall, or settled for
+// settle_time after the last step).
+void SteppedWalk::State::record(const control::TickLog& log, double tick_time_us,
+                                double largest_patient_torque) {
+  const double help = simulator.truth().practitioner_force.head<2>().norm();
+  result.max_help_force = std::max(result.max_help_force, help);
+  const TruthState& truth = simulator.truth();
+  last_row = {log,
+              tick_time_us,
+              simulator.fallReason() != FallReason::none,
+              help,
+              largest_patient_torque,
+              truth.sole_position,
+              truth.sole_contact,
+              truth.com};
+  if (setup.keep_log) result.rows.push_back(last_row);
+  if (simulator.fallReason() != FallReason::none) {
+    result.fall = simulator.fallReason();
+    result.fall_time = simulator.time();
+    ended = true;
+    return;
+  }
+  if (controller.finished()) {
+    if (finished_at < 0.0) finished_at = simulator.time();
+    if (simulator.time() - finished_at >= setup.settle_time) ended = true;
+  }
+}
+
 void SteppedWalk::tick(const TickCommand& command) {
   State& s = *state_;
   const control::WalkReference& reference = s.prepared->reference;
@@ -350,26 +407,7 @@ void SteppedWalk::tick(const TickCommand& command) {
   const double tick_us = std::chrono::duration<double, std::micro>(t1 - t0).count();
   s.tick_us.push_back(tick_us);
   const control::TickLog& log = s.controller.log();
-  const bool patient = setup.pace.kind == PaceProfile::Kind::patient;
-  if (log.step != s.last_step && log.step >= 0) {
-    s.step_start = sensors.time;
-    if (patient) {
-      const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
-      const std::vector<double>& ratios = setup.pace.step_ratios;
-      s.simulated_patient.startStep(step.swing_path, control::opposite(step.support),
-                                    ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
-    }
-  }
-  s.last_step = log.step;
-  const bool driving = patient && log.phase == control::PhaseKind::single_support && log.step >= 0;
-  const TruthState& leg = simulator.truth();
-  s.simulated_patient.tick(leg.q.segment<12>(7), leg.v.segment<12>(6), driving);
-  s.patient_torque =
-      command.patient_torque ? *command.patient_torque : s.simulated_patient.torques();
-  const double largest_patient_torque = command.patient_torque
-                                            ? command.patient_torque->cwiseAbs().maxCoeff()
-                                            : s.simulated_patient.largestTorque();
-  simulator.setPatientTorques(s.patient_torque);
+  const double largest_patient_torque = s.applyPatient(log, sensors.time, command);
   s.figures.add(log);
   simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - s.step_start,
                                        setup.gait.timing.single_support, sensors.time,
@@ -387,28 +425,7 @@ void SteppedWalk::tick(const TickCommand& command) {
     simulator.setPractitionerTarget(reference.pelvis.col(k), Eigen::Vector3d::Zero());
   }
   simulator.step();
-  const double help = simulator.truth().practitioner_force.head<2>().norm();
-  s.result.max_help_force = std::max(s.result.max_help_force, help);
-  const TruthState& truth = simulator.truth();
-  s.last_row = {log,
-                tick_us,
-                simulator.fallReason() != FallReason::none,
-                help,
-                largest_patient_torque,
-                truth.sole_position,
-                truth.sole_contact,
-                truth.com};
-  if (setup.keep_log) s.result.rows.push_back(s.last_row);
-  if (simulator.fallReason() != FallReason::none) {
-    s.result.fall = simulator.fallReason();
-    s.result.fall_time = simulator.time();
-    s.ended = true;
-    return;
-  }
-  if (s.controller.finished()) {
-    if (s.finished_at < 0.0) s.finished_at = simulator.time();
-    if (simulator.time() - s.finished_at >= setup.settle_time) s.ended = true;
-  }
+  s.record(log, tick_us, largest_patient_torque);
 }
 
 WalkResult SteppedWalk::result() const {
