@@ -45,5 +45,5 @@ if(TARGET exorehab_python AND TARGET exorehab)
   add_test(NAME python_module
     COMMAND ${EXOREHAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
-    "PYTHONPATH=$<TARGET_FILE_DIR:exorehab_python>;EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+    "PYTHONPATH=$<TARGET_FILE_DIR:exorehab_python>;PYTHONDONTWRITEBYTECODE=1;EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

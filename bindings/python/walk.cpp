@@ -120,7 +120,9 @@ replaces, for that tick, the pace of `pace` (pace_ratio: ratio to the nominal pa
 NaN: eq. (2) reads v_t from the swing leg) and/or the simulated patient's muscle torques
 (patient_torques: 12 joint torques [N m], left leg first, Simulation.joint_names). With no
 action a step does what `exorehab walk` does, bit for bit. There is no reward: the task is the
-caller's to define from the observation. Arguments: those of exorehab.walk() (no output).)";
+caller's to define from the observation. Arguments: those of exorehab.walk() (no output).
+Simulation.joint_names: the 12 joints of joint_position, patient_torques, ..., left leg first;
+Simulation.observation_keys: what the observation dict holds, with units.)";
 
 // A stepped walk and what it is built from; reset() builds a new walk on the same patient.
 class Simulation {
@@ -254,6 +256,19 @@ py::dict Simulation::observation() const {
   return d;
 }
 
+std::vector<std::string> logColumnNames() {
+  std::vector<std::string> names;
+  for (std::string_view c : io::walkLogColumns()) names.emplace_back(c);
+  return names;
+}
+
+std::vector<std::string> jointNames() {
+  std::vector<std::string> names;
+  for (std::size_t j = 0; j < control::kModelJointCount; ++j)
+    names.push_back(control::jointName(j));
+  return names;
+}
+
 constexpr const char* kObservationDoc =
     "The observation (a dict): time [s] (of the next tick's sensors); the last tick's controller "
     "log: tick_time [s] (its sensors' time), phase, support, step, sigma [rad], sigma_ref [rad] "
@@ -272,7 +287,10 @@ constexpr const char* kObservationDoc =
 }  // namespace
 
 void defineWalk(py::module_& m) {
-  py::class_<WalkRun>(m, "WalkRun", "A walk's result (exorehab.walk, Simulation.result).")
+  py::class_<WalkRun> walk_run(m, "WalkRun",
+                               "A walk's result (exorehab.walk, Simulation.result). "
+                               "WalkRun.columns: log.csv's column names, in order.");
+  walk_run
       .def_property_readonly(
           "summary",
           [](const WalkRun& r) { return toPython(io::walkSummaryJson(r.result, r.info)); },
@@ -288,14 +306,6 @@ void defineWalk(py::module_& m) {
           "log_records", [](const WalkRun& r) { return logRecords(r.result.rows); },
           "The log as one numpy structured array (one record per tick, fields named as the "
           "columns).")
-      .def_property_readonly_static(
-          "columns",
-          [](const py::object&) {
-            std::vector<std::string> names;
-            for (std::string_view c : io::walkLogColumns()) names.emplace_back(c);
-            return names;
-          },
-          "log.csv's column names, in order")
       .def_property_readonly(
           "outcome", [](const WalkRun& r) { return io::walkOutcome(r.result); },
           "'completed', 'fell' or 'incomplete'")
@@ -314,7 +324,8 @@ void defineWalk(py::module_& m) {
   m.def("walk", &runWalk, kWalkDoc, py::arg("strategy"), py::arg("pace") = "nominal", py::kw_only(),
         py::arg("output") = py::none());
 
-  py::class_<Simulation>(m, "Simulation", kSimulationDoc)
+  py::class_<Simulation> simulation(m, "Simulation", kSimulationDoc);
+  simulation
       .def(py::init<const std::string&, const std::string&, const py::kwargs&>(),
            py::arg("strategy"), py::arg("pace") = "nominal",
            "Builds the walk (models, nominal gait: about 0.5 s) at time 0, ready to step.")
@@ -330,20 +341,10 @@ void defineWalk(py::module_& m) {
       .def_property_readonly("time", &Simulation::time, "simulated time [s]")
       .def_property_readonly("running", &Simulation::running, "whether step() may be called")
       .def_property_readonly("ticks", &Simulation::ticks, "ticks run since reset()")
-      .def_property_readonly("control_period", &Simulation::controlPeriod, "one step() [s]")
-      .def_property_readonly_static(
-          "joint_names",
-          [](const py::object&) {
-            std::vector<std::string> names;
-            for (std::size_t j = 0; j < control::kModelJointCount; ++j) {
-              names.emplace_back(control::jointName(j));
-            }
-            return names;
-          },
-          "the 12 joints of joint_position, patient_torques, ..., left leg first")
-      .def_property_readonly_static(
-          "observation_keys", [](const py::object&) { return std::string(kObservationDoc); },
-          "what the observation dict holds, with units");
+      .def_property_readonly("control_period", &Simulation::controlPeriod, "one step() [s]");
+  walk_run.attr("columns") = logColumnNames();
+  simulation.attr("joint_names") = jointNames();
+  simulation.attr("observation_keys") = std::string(kObservationDoc);
 }
 
 }  // namespace exorehab::python

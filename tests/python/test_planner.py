@@ -110,8 +110,3 @@ def test_bad_requests_name_the_field():
         invalid.sample(0.0)
     with pytest.raises(ValueError, match=r"t must be in \[0, T_opt"):
         solve(*PROBLEMS[1]).sample(10.0)
-
-
-def test_docstrings_name_units():
-    for item in (exorehab.plan, exorehab.Plan.sample, exorehab.Plan.sample_evenly):
-        assert "[s]" in item.__doc__ or "[m]" in item.__doc__

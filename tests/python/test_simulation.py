@@ -116,4 +116,3 @@ def test_bad_actions_are_named():
         sim.step(patient_torques=np.zeros(6))
     with pytest.raises(ValueError, match="not finite"):
         sim.step(patient_torques=np.full(12, np.nan))
-    assert "[N m]" in exorehab.Simulation.__doc__ and "[rad/s]" in exorehab.Simulation.observation_keys

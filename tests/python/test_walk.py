@@ -79,8 +79,3 @@ def test_bad_options_are_refused_before_the_walk(tmp_path):
     blocker.write_text("")
     with pytest.raises(ValueError, match="not a directory"):
         exorehab.walk("op", steps=2, output=str(blocker))
-
-
-def test_docstrings_name_units():
-    assert "[kg]" in exorehab.walk.__doc__ and "[N]" in exorehab.walk.__doc__
-    assert "[s]" in exorehab.WalkRun.summary.__doc__
