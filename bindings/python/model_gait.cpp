@@ -137,9 +137,7 @@ constexpr const char* kGaitDoc =
   set             gait `key=value` overrides, applied last (e.g. "swing.clearance=0.04")
 Returns a Gait. Cost: one IK per sample, about 0.3 s for 10 steps.)";
 
-}  // namespace
-
-void defineModelAndGait(py::module_& m) {
+void defineModel(py::module_& m) {
   py::class_<Model>(m, "Model", "A generated patient-exoskeleton model (exorehab.generate_model).")
       .def_readonly("mjcf", &Model::mjcf, "the MJCF text (what `exorehab model -o FILE` writes)")
       .def_property_readonly(
@@ -163,7 +161,9 @@ void defineModelAndGait(py::module_& m) {
 
   m.def("generate_model", &generateModel, kModelDoc, py::kw_only(), py::arg("config") = "",
         py::arg("mass") = py::none(), py::arg("height") = py::none(), py::arg("set") = py::none());
+}
 
+void defineGait(py::module_& m) {
   py::class_<gait::NominalGait, std::shared_ptr<gait::NominalGait>>(
       m, "Gait", "The nominal gait sampled at its rate (exorehab.nominal_gait).")
       .def_property_readonly("samples", &gaitArrays,
@@ -237,6 +237,13 @@ void defineModelAndGait(py::module_& m) {
       py::arg("steps") = py::none(), py::arg("step_length") = py::none(),
       py::arg("single_support") = py::none(), py::arg("double_support") = py::none(),
       py::arg("mass") = py::none(), py::arg("height") = py::none(), py::arg("set") = py::none());
+}
+
+}  // namespace
+
+void defineModelAndGait(py::module_& m) {
+  defineModel(m);
+  defineGait(m);
 }
 
 }  // namespace exorehab::python
