@@ -61,6 +61,19 @@ if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
   exorehab_set_warnings(exorehab_full)
 endif()
 
+# ---------------------------------------------------------------------------
+# exorehab_render: videos and the live view of walks (MuJoCo's renderer in an OSMesa context or a
+# GLFW window, ffmpeg). Kept apart from the core and the real-time path: only the command uses it.
+if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+  find_package(glfw3 3.3 REQUIRED)
+  file(GLOB EXOREHAB_RENDER_SOURCES CONFIGURE_DEPENDS src/render/*.cpp)
+  add_library(exorehab_render ${EXOREHAB_RENDER_SOURCES})
+  target_link_libraries(exorehab_render PUBLIC exorehab_full PRIVATE PkgConfig::OSMESA glfw)
+  exorehab_set_warnings(exorehab_render)
+endif()
+
 # Ipopt: only for the comparison baseline of `exorehab bench plan`.
 if(EXOREHAB_BUILD_BENCH)
   find_package(PkgConfig REQUIRED)
@@ -78,11 +91,13 @@ endif()
 if(EXOREHAB_BUILD_APPS)
   file(GLOB EXOREHAB_APP_SOURCES CONFIGURE_DEPENDS apps/*.cpp)
   add_executable(exorehab ${EXOREHAB_APP_SOURCES})
-  target_link_libraries(exorehab PRIVATE exorehab_full CLI11::CLI11)
+  target_link_libraries(exorehab PRIVATE exorehab_full exorehab_render CLI11::CLI11)
   if(EXOREHAB_BUILD_BENCH)
     target_link_libraries(exorehab PRIVATE exorehab_baseline)
     target_compile_definitions(exorehab PRIVATE EXOREHAB_HAVE_IPOPT=1)
   endif()
+  # The version `exorehab report` prints (python/report.py adds the source tree's commit).
+  target_compile_definitions(exorehab PRIVATE EXOREHAB_VERSION="${PROJECT_VERSION}")
   exorehab_set_warnings(exorehab)
 endif()
 

@@ -19,9 +19,12 @@ configure: deps
 build: configure
 	@cmake --build $(BUILD_DIR) -j $(JOBS)
 
-# The main job: a 10-step walk of the simulated patient-exoskeleton with the online planner.
+# The main job: a 10-step walk of the simulated patient-exoskeleton with the online planner, and
+# its report (one HTML page).
 demo: build
 	@$(BUILD_DIR)/exorehab walk --strategy op --steps 10 -o runs/demo
+	@$(BUILD_DIR)/exorehab report runs/demo -o runs/demo/report
+	@echo "demo: the walk's report is $(CURDIR)/runs/demo/report/index.html (open it in a browser)"
 
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)

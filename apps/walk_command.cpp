@@ -2,6 +2,8 @@
 // to RUN_DIR as
 //   controller.yaml  the controller configuration the run used (every key),
 //   log.csv          one row per control tick (columns: include/exorehab/io/walk_log.hpp),
+//   plant.xml        the plant's MJCF, and replay.csv, its configuration every 5 ms (what
+//                    `exorehab render` replays; include/exorehab/io/replay_log.hpp),
 //   summary.json     the outcome and the figures of the run, written last,
 // each under a temporary name, then renamed. Everything the command line and the YAML files say
 // is read and checked before the walk starts; nothing is written when any of it is wrong.
@@ -30,9 +32,12 @@
 #include "exorehab/gait/gait_parameters.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
+#include "exorehab/io/replay_log.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/io/walk_log.hpp"
+#include "exorehab/model/mjcf.hpp"
 #include "exorehab/sim/walk_runner.hpp"
+#include "video_options.hpp"
 #include "walk_setup_options.hpp"
 
 namespace exorehab::apps {
@@ -43,6 +48,8 @@ struct WalkOptions {
   std::string pace = "nominal";
   WalkSetupOptions setup;
   std::string output;
+  std::string video;  // empty: no video
+  render::VideoSettings video_settings;
 };
 
 double mean(const std::vector<double>& values) {
@@ -87,8 +94,8 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
   } else {
     std::printf("practitioner help: off\n");
   }
-  std::printf("wrote %s/log.csv (%zu ticks), %s/summary.json\n", output.c_str(), r.rows.size(),
-              output.c_str());
+  std::printf("wrote %s/log.csv (%zu ticks), %s/summary.json, replay.csv and plant.xml\n",
+              output.c_str(), r.rows.size(), output.c_str());
 }
 
 void runWalkCommand(const WalkOptions& options) {
@@ -97,6 +104,7 @@ void runWalkCommand(const WalkOptions& options) {
   setup.pace = sim::parsePace(options.pace);
   setup.keep_log = true;
   checkOutputDirectory(options.output);
+  if (!options.video.empty()) render::checkVideoSettings(options.video_settings);
 
   io::WalkRunInfo info;
   info.strategy = control::toString(setup.controller.strategy);
@@ -126,9 +134,15 @@ void runWalkCommand(const WalkOptions& options) {
     out << "# simulator configuration of this run (exorehab walk)\n"
         << io::simulatorConfigToYaml(setup.simulator);
   });
+  // What a replay needs (exorehab render): the plant and its configuration over the walk.
+  const std::string plant_mjcf = model::generateMjcf(setup.plant_model);
+  io::writeFileAtomically((dir / "plant.xml").string(),
+                          [&plant_mjcf](std::ostream& out) { out << plant_mjcf; });
+  io::writeReplayFile(result, (dir / "replay.csv").string());
   io::writeWalkLogFile(result, (dir / "log.csv").string());
   io::writeWalkSummaryFile(io::walkSummaryJson(result, info), (dir / "summary.json").string());
   printSummary(result, info, options.output);
+  if (!options.video.empty()) renderRunVideo(options.output, options.video_settings, options.video);
 }
 
 void setupWalk(CLI::App& sub) {
@@ -148,6 +162,9 @@ void setupWalk(CLI::App& sub) {
   addWalkSetupOptions(sub, options->setup);
   sub.add_option("-o,--output", options->output, "run directory to write (created if needed)")
       ->required();
+  sub.add_option("--video", options->video,
+                 "also render the walk into this video file (MP4; as exorehab render RUN_DIR)");
+  addVideoOptions(sub, options->video_settings, "video-");
   sub.callback([options] { runWalkCommand(*options); });
 }
 

@@ -13,6 +13,9 @@ packages=(
   python3-matplotlib python3-numpy
   clang libclang-rt-14-dev # libFuzzer target
   slurm-wlm munge          # tests/scripts/slurm_campaign.sh: a private Slurm cluster (scripts/slurm)
+  libosmesa6-dev ffmpeg    # exorehab render / walk --video: offscreen OpenGL, H.264 encoding
+  libglfw3-dev xvfb        # exorehab view: its window; Xvfb for it on a headless machine
+  chromium                 # tests/scripts/report_html.sh: renders the HTML report headless
 )
 
 missing=()

@@ -301,10 +301,11 @@ WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup)
                                      setup.simulator.noise.seed);
   WalkFigures figures(ticks.capacity());
   std::vector<double> push_started(setup.step_pushes.size(), -1.0);
+  WalkInput input;
   while (simulator.time() < limit) {
     const control::SensorReadings& sensors = simulator.sensors();
     const double in_step = sensors.time - step_start;
-    const double pace = setup.pace.ratioAt(in_step);
+    const double pace = setup.pace.ratioAt(in_step) * input.effort_scale;
     const auto t0 = std::chrono::steady_clock::now();
     const control::Vector12& torque = controller.tick(sensors, pace);
     const auto t1 = std::chrono::steady_clock::now();
@@ -316,8 +317,9 @@ WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup)
       if (patient) {
         const control::ReferenceStep& step = reference.steps[static_cast<std::size_t>(log.step)];
         const std::vector<double>& ratios = setup.pace.step_ratios;
-        simulated_patient.startStep(step.swing_path, control::opposite(step.support),
-                                    ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
+        simulated_patient.startStep(
+            step.swing_path, control::opposite(step.support),
+            ratios[static_cast<std::size_t>(log.step) % ratios.size()] * input.effort_scale);
       }
     }
     last_step = log.step;
@@ -329,7 +331,8 @@ WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup)
     figures.add(log);
     simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - step_start,
                                          setup.gait.timing.single_support, sensors.time,
-                                         push_started));
+                                         push_started) +
+                           input.push);
     if (log.phase == control::PhaseKind::single_support) {
       result.max_reference_cop_outside =
           std::max(result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
@@ -344,11 +347,19 @@ WalkResult runPreparedWalk(const PreparedWalk& prepared, const WalkSetup& setup)
     simulator.step();
     const double help = simulator.truth().practitioner_force.head<2>().norm();
     result.max_help_force = std::max(result.max_help_force, help);
-    if (setup.keep_log) {
+    if (setup.keep_log || setup.on_tick) {
       const TruthState& truth = simulator.truth();
-      result.rows.push_back({log, tick_us, simulator.fallReason() != FallReason::none, help,
-                             simulated_patient.largestTorque(), truth.sole_position,
-                             truth.sole_contact, truth.com});
+      const TickRow row{log,
+                        tick_us,
+                        simulator.fallReason() != FallReason::none,
+                        help,
+                        simulated_patient.largestTorque(),
+                        truth.sole_position,
+                        truth.sole_contact,
+                        truth.com,
+                        truth.q};
+      if (setup.keep_log) result.rows.push_back(row);
+      if (setup.on_tick && !setup.on_tick(row, input)) break;
     }
     if (simulator.fallReason() != FallReason::none) {
       result.fall = simulator.fallReason();

@@ -2,6 +2,7 @@
 // MuJoCo plant (possibly a different patient), the controller at 1 kHz, the pace source.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -57,6 +58,20 @@ struct StepPush {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();  ///< world frame [N]
 };
 
+struct TickRow;
+
+/// Live input to a running walk (exorehab view): what a user changes while it walks.
+struct WalkInput {
+  /// Multiplies the patient's pace: a pre-recorded ratio at once, a simulated patient's step
+  /// ratio from their next take-off on [-].
+  double effort_scale = 1.0;
+  Eigen::Vector3d push = Eigen::Vector3d::Zero();  ///< extra force on the pelvis, world [N]
+};
+
+/// Called after every tick with its row (also without keep_log) and the input that the next
+/// tick uses; returning false ends the walk there (outcome incomplete unless it had finished).
+using TickCallback = std::function<bool(const TickRow& row, WalkInput& input)>;
+
 /// Everything one walk needs.
 struct WalkSetup {
   model::ModelParameters controller_model;  ///< what the controller believes
@@ -70,6 +85,7 @@ struct WalkSetup {
   double time_limit_factor = 3.0;     ///< abort after this x the nominal duration [-]
   bool keep_log = true;               ///< keep every tick in the result
   std::vector<StepPush> step_pushes;  ///< pushes timed by the steps (the simulator's are timed)
+  TickCallback on_tick;               ///< empty: the walk runs on its own (every batch walk)
 };
 
 /// What a walk needs that depends on the patient only (the controller's model, the plant and
@@ -98,6 +114,10 @@ struct PreparedWalk {
 /// the main cost: about 0.3 s for 10 steps). Throws at configuration time.
 std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup);
 
+/// Coordinates of the plant's configuration q: the pelvis (position, quaternion), then the joints.
+inline constexpr int kPlantConfigurationSize =
+    control::RobotModel::kBaseCoordinateCount + control::RobotModel::kJointCount;
+
 /// One row of the tick log.
 struct TickRow {
   control::TickLog log;
@@ -108,6 +128,10 @@ struct TickRow {
   std::array<Eigen::Vector3d, 2> sole_truth{};          ///< simulator's sole frames [m]
   std::array<bool, 2> contact_truth{};                  ///< simulator's sole contacts
   Eigen::Vector3d com_truth = Eigen::Vector3d::Zero();  ///< [m]
+  /// The plant's configuration after the tick (pelvis position, quaternion, 12 joints): what a
+  /// replay of the walk draws (exorehab render) [m, -, rad].
+  Eigen::Matrix<double, kPlantConfigurationSize, 1> q_truth =
+      Eigen::Matrix<double, kPlantConfigurationSize, 1>::Zero();
 };
 
 /// What a walk produced.
