@@ -23,7 +23,7 @@ constexpr double kEdgeWidth = 0.004;          // [m] radius of the polygon's edg
 constexpr double kEdgeLift = kOverlayHeight;  // [m]
 // Radii shrink from the bottom disc to the top one: where the points coincide (the CoPs mostly
 // do), each shows as a ring around the next.
-constexpr double kComRadius = 0.06, kDcmRadius = 0.05;                         // [m]
+constexpr double kComRadius = 0.06, kDcmRadius = 0.05;                           // [m]
 constexpr double kCopRefRadius = 0.04, kCopCmdRadius = 0.03, kCopRadius = 0.02;  // [m]
 
 // Colours (RGBA), also named in the legend.
@@ -35,6 +35,10 @@ constexpr float kCopCmdColour[4] = {1.0f, 0.6f, 0.0f, 1.0f};   // orange
 constexpr float kCopColour[4] = {0.95f, 0.1f, 0.1f, 1.0f};     // red
 const char* const kLegend =
     "CoM white, DCM blue, u* green, u_d orange, measured CoP red, support polygon cyan";
+
+// Opacity of the patient-exoskeleton's geoms: the legs stand right over the CoP markers, which
+// must show through them.
+constexpr float kBodyOpacity = 0.45f;
 
 // Rendering cost on a software OpenGL (OSMesa, llvmpipe): MuJoCo's default 4096 x 4096 shadow
 // map dominated the frame time; 1024 keeps soft but visible shadows at a fraction of it. The
@@ -94,6 +98,9 @@ void SceneRenderer::draw(const io::PlantConfiguration& q, const WalkOverlay& ove
   mj_kinematics(model_, data_);
   mj_comPos(model_, data_);  // the tracking camera looks at the pelvis subtree's CoM
   mjv_updateScene(model_, data_, &option_, nullptr, &camera_, mjCAT_ALL, &scene_);
+  for (int i = 0; i < scene_.ngeom; ++i) {  // the moving bodies, not the floor
+    if (scene_.geoms[i].category == mjCAT_DYNAMIC) scene_.geoms[i].rgba[3] = kBodyOpacity;
+  }
   addGroundOverlays(overlay);
   mjr_setBuffer(offscreen ? mjFB_OFFSCREEN : mjFB_WINDOW, &context_);
   const mjrRect viewport{0, 0, width_, height_};

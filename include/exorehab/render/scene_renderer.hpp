@@ -1,9 +1,10 @@
 // Draws the patient-exoskeleton in one configuration with the balance overlays, into the
 // OpenGL context current on the calling thread (render/offscreen_context.hpp, or a GLFW window
-// for `exorehab view`). MuJoCo's abstract scene (mjvScene) plus user geoms on the ground: the
-// support polygon (outline), the CoM, the DCM, the reference CoP u*, the commanded CoP u_d and
-// the measured CoP (discs); text (mjr_overlay) with the time, the step, the patient's pace v_t
-// and the granted velocity sigma*'. The camera tracks the pelvis.
+// for `exorehab view`). MuJoCo's abstract scene (mjvScene) plus user geoms in a plane just above
+// the feet: the support polygon (outline), the CoM, the DCM, the reference CoP u*, the commanded
+// CoP u_d and the measured CoP (discs), seen through the robot, which is drawn translucent; text
+// (mjr_overlay) with the time, the step, the patient's pace v_t and the granted velocity
+// sigma*'. The camera tracks the pelvis.
 // Outside exorehab::core and the real-time path: allocates, throws at construction.
 #pragma once
 
@@ -21,8 +22,8 @@ namespace exorehab::render {
 /// How the camera looks at the pelvis it tracks.
 struct CameraSettings {
   double distance = 3.0;     ///< from the pelvis [m]: the whole body and both soles in view
-  double azimuth = 135.0;    ///< [deg]: three-quarter view from the front left
-  double elevation = -30.0;  ///< [deg]: from above, so the ground overlays are visible
+  double azimuth = 160.0;    ///< [deg]: from the front, a little to the left
+  double elevation = -45.0;  ///< [deg]: from above, so the ground overlays are visible
 };
 
 /// Renders frames of one model. Needs a current OpenGL context for its whole life.
