@@ -2,6 +2,8 @@
 // to RUN_DIR as
 //   controller.yaml  the controller configuration the run used (every key),
 //   log.csv          one row per control tick (columns: include/exorehab/io/walk_log.hpp),
+//   plant.xml        the plant's MJCF, and replay.csv, its configuration every 5 ms (what
+//                    `exorehab render` replays; include/exorehab/io/replay_log.hpp),
 //   summary.json     the outcome and the figures of the run, written last,
 // each under a temporary name, then renamed. Everything the command line and the YAML files say
 // is read and checked before the walk starts; nothing is written when any of it is wrong.
@@ -21,6 +23,7 @@
 #include "exorehab/io/run_setup.hpp"
 #include "exorehab/io/walk_log.hpp"
 #include "exorehab/sim/walk_runner.hpp"
+#include "video_options.hpp"
 #include "walk_setup_options.hpp"
 
 namespace exorehab::apps {
@@ -31,6 +34,8 @@ struct WalkOptions {
   std::string pace = "nominal";
   WalkSetupOptions setup;
   std::string output;
+  std::string video;  // empty: no video
+  render::VideoSettings video_settings;
 };
 
 double mean(const std::vector<double>& values) {
@@ -75,8 +80,8 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
   } else {
     std::printf("practitioner help: off\n");
   }
-  std::printf("wrote %s/log.csv (%zu ticks), %s/summary.json\n", output.c_str(), r.rows.size(),
-              output.c_str());
+  std::printf("wrote %s/log.csv (%zu ticks), %s/summary.json, replay.csv and plant.xml\n",
+              output.c_str(), r.rows.size(), output.c_str());
 }
 
 void runWalkCommand(const WalkOptions& options) {
@@ -85,6 +90,7 @@ void runWalkCommand(const WalkOptions& options) {
   setup.pace = sim::parsePace(options.pace);
   setup.keep_log = true;
   checkOutputDirectory(options.output);
+  if (!options.video.empty()) render::checkVideoSettings(options.video_settings);
 
   const io::WalkRunInfo info = io::walkRunInfo(setup, options.pace);
 
@@ -94,6 +100,7 @@ void runWalkCommand(const WalkOptions& options) {
   // 3. Outputs (summary.json last).
   io::writeWalkRun(options.output, setup, result, info);
   printSummary(result, info, options.output);
+  if (!options.video.empty()) renderRunVideo(options.output, options.video_settings, options.video);
 }
 
 void setupWalk(CLI::App& sub) {
@@ -113,6 +120,9 @@ void setupWalk(CLI::App& sub) {
   addWalkSetupOptions(sub, options->setup);
   sub.add_option("-o,--output", options->output, "run directory to write (created if needed)")
       ->required();
+  sub.add_option("--video", options->video,
+                 "also render the walk into this video file (MP4; as exorehab render RUN_DIR)");
+  addVideoOptions(sub, options->video_settings, "video-");
   sub.callback([options] { runWalkCommand(*options); });
 }
 

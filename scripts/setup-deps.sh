@@ -14,6 +14,9 @@ packages=(
   pybind11-dev python3-dev python3-pytest  # the Python module (bindings/python) and its tests
   clang libclang-rt-14-dev # libFuzzer target
   slurm-wlm munge          # tests/scripts/slurm_campaign.sh: a private Slurm cluster (scripts/slurm)
+  libosmesa6-dev ffmpeg    # exorehab render / walk --video: offscreen OpenGL, H.264 encoding
+  libglfw3-dev xvfb        # exorehab view: its window; Xvfb for it on a headless machine
+  chromium                 # tests/scripts/report_html.sh: renders the HTML report headless
 )
 
 missing=()

@@ -11,7 +11,9 @@
 #include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
+#include "exorehab/io/replay_log.hpp"
 #include "exorehab/io/simulator_config.hpp"
+#include "exorehab/model/mjcf.hpp"
 
 namespace exorehab::io {
 namespace {
@@ -237,6 +239,11 @@ Json writeWalkRun(const std::string& dir, const sim::WalkSetup& setup,
     out << "# simulator configuration of this run (exorehab walk)\n"
         << simulatorConfigToYaml(setup.simulator);
   });
+  // What a replay needs (exorehab render): the plant and its configuration over the walk.
+  const std::string plant_mjcf = model::generateMjcf(setup.plant_model);
+  common::writeFileAtomically((path / "plant.xml").string(),
+                              [&plant_mjcf](std::ostream& out) { out << plant_mjcf; });
+  writeReplayFile(result, (path / "replay.csv").string());
   writeWalkLogFile(result, (path / "log.csv").string());
   Json summary = walkSummaryJson(result, info);
   writeWalkSummaryFile(summary, (path / "summary.json").string());

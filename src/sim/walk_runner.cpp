@@ -328,6 +328,7 @@ struct SteppedWalk::State {
   control::Vector12 exoskeleton_torque = control::Vector12::Zero();
   control::Vector12 patient_torque = control::Vector12::Zero();
   TickRow last_row;
+  WalkInput input;  ///< what setup.on_tick changes while the walk runs (exorehab view)
 };
 
 SteppedWalk::SteppedWalk(std::shared_ptr<const PreparedWalk> prepared, const WalkSetup& setup)
@@ -351,8 +352,9 @@ double SteppedWalk::State::applyPatient(const control::TickLog& log, double sens
       const control::ReferenceStep& step =
           prepared->reference.steps[static_cast<std::size_t>(log.step)];
       const std::vector<double>& ratios = setup.pace.step_ratios;
-      simulated_patient.startStep(step.swing_path, control::opposite(step.support),
-                                  ratios[static_cast<std::size_t>(log.step) % ratios.size()]);
+      simulated_patient.startStep(
+          step.swing_path, control::opposite(step.support),
+          ratios[static_cast<std::size_t>(log.step) % ratios.size()] * input.effort_scale);
     }
   }
   last_step = log.step;
@@ -379,8 +381,13 @@ void SteppedWalk::State::record(const control::TickLog& log, double tick_time_us
               largest_patient_torque,
               truth.sole_position,
               truth.sole_contact,
-              truth.com};
+              truth.com,
+              truth.q};
   if (setup.keep_log) result.rows.push_back(last_row);
+  if (setup.on_tick && !setup.on_tick(last_row, input)) {
+    ended = true;
+    return;
+  }
   if (simulator.fallReason() != FallReason::none) {
     result.fall = simulator.fallReason();
     result.fall_time = simulator.time();
@@ -400,7 +407,8 @@ void SteppedWalk::tick(const TickCommand& command) {
   Simulator& simulator = s.simulator;
   const control::SensorReadings& sensors = simulator.sensors();
   const double in_step = sensors.time - s.step_start;
-  s.pace = command.pace_ratio ? *command.pace_ratio : setup.pace.ratioAt(in_step);
+  s.pace =
+      command.pace_ratio ? *command.pace_ratio : setup.pace.ratioAt(in_step) * s.input.effort_scale;
   const auto t0 = std::chrono::steady_clock::now();
   const control::Vector12& torque = s.controller.tick(sensors, s.pace);
   const auto t1 = std::chrono::steady_clock::now();
@@ -411,7 +419,8 @@ void SteppedWalk::tick(const TickCommand& command) {
   s.figures.add(log);
   simulator.setPushForce(stepPushForce(setup.step_pushes, log, sensors.time - s.step_start,
                                        setup.gait.timing.single_support, sensors.time,
-                                       s.push_started));
+                                       s.push_started) +
+                         s.input.push);
   if (log.phase == control::PhaseKind::single_support) {
     s.result.max_reference_cop_outside =
         std::max(s.result.max_reference_cop_outside, distanceOutside(log.cop_ref, log.polygon));
