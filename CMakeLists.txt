@@ -17,6 +17,17 @@ option(EXOREHAB_BUILD_TESTS "Build the unit tests" ON)
 option(EXOREHAB_BUILD_BENCH "Build the benchmarks (needs Ipopt, Google Benchmark)" ON)
 option(EXOREHAB_BUILD_APPS "Build the exorehab command (needs CLI11, nlohmann-json, yaml-cpp, MuJoCo)" ON)
 option(EXOREHAB_BUILD_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(EXOREHAB_SANITIZE "Build everything under AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# make test-sanitize: every target, tests and the exorehab command included, so that the script
+# tests run the sanitized binary too. Undefined behaviour aborts instead of printing and going on.
+# -g1 (line tables): enough for the sanitizers' reports to name file and line, and cheaper to
+# compile and link than RelWithDebInfo's full -g (measured: README, "Development").
+if(EXOREHAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
@@ -41,7 +52,7 @@ exorehab_set_warnings(exorehab_core)
 # ---------------------------------------------------------------------------
 # Everything outside the real-time core: common (the atomic file writer and the YAML table engine,
 # which include no other module), model (MuJoCo), gait, sim, io, campaign.
-if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
+if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS OR EXOREHAB_BUILD_FUZZ)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(yaml-cpp REQUIRED)

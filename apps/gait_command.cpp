@@ -33,38 +33,6 @@ struct GaitOptions {
   std::string output = "gait.csv";
 };
 
-void applyGaitOverride(const std::string& assignment, gait::GaitParameters& parameters) {
-  const auto equals = assignment.find('=');
-  if (equals == std::string::npos || equals == 0) {
-    throw std::invalid_argument("--set expects key=value, got '" + assignment + "'");
-  }
-  const std::string key = assignment.substr(0, equals);
-  const std::string text = assignment.substr(equals + 1);
-  if (key == "footsteps.first_swing") {
-    if (text != "left" && text != "right") {
-      throw std::invalid_argument(
-          "gait parameter 'footsteps.first_swing': expected 'left' or "
-          "'right', got '" +
-          text + "'");
-    }
-    parameters.footsteps.first_swing =
-        text == "left" ? gait::SupportSide::left : gait::SupportSide::right;
-    return;
-  }
-  std::size_t used = 0;
-  double value = 0.0;
-  try {
-    value = std::stod(text, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != text.size()) {
-    throw std::invalid_argument("gait parameter '" + key + "': expected a number, got '" + text +
-                                "'");
-  }
-  gait::setGaitParameter(parameters, key, value);
-}
-
 model::ModelParameters modelParameters(const GaitOptions& options) {
   return loadModelParameters(options.model_config, options.mass, options.height, {});
 }
@@ -81,7 +49,8 @@ gait::GaitParameters gaitParameters(const GaitOptions& options) {
   if (options.double_support) {
     gait::setGaitParameter(parameters, "timing.double_support", *options.double_support);
   }
-  for (const std::string& assignment : options.overrides) applyGaitOverride(assignment, parameters);
+  for (const std::string& assignment : options.overrides)
+    gait::applyGaitOverride(assignment, parameters);
   gait::validate(parameters);
   return parameters;
 }

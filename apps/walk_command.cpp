@@ -27,6 +27,7 @@
 
 #include "cli_common.hpp"
 #include "command_registry.hpp"
+#include "exorehab/common/atomic_file.hpp"
 #include "exorehab/gait/gait_parameters.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
@@ -117,6 +118,7 @@ void runWalkCommand(const WalkOptions& options) {
   //    the new summary is written last.
   const std::filesystem::path dir(options.output);
   std::filesystem::create_directories(dir);
+  common::removeStaleTemporaries(dir.string());  // left by an earlier walk killed while writing
   std::filesystem::remove(dir / "summary.json");
   io::writeFileAtomically((dir / "controller.yaml").string(), [&setup](std::ostream& out) {
     out << "# controller configuration of this run (exorehab walk)\n"

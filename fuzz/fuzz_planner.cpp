@@ -13,8 +13,8 @@
 //                 plan's state after (1 + byte % 50) ms, as the controller does every tick
 //   bytes 131-138 its target time (fraction of [0.001, 3.5] s)
 //
-// Run: make fuzz (or build-fuzz/fuzz/fuzz_planner -max_total_time=120 fuzz/corpus). An empty
-// corpus directory is seeded with a few walking problems by LLVMFuzzerInitialize.
+// Run: make fuzz (or build-fuzz/fuzz/fuzz_planner -max_total_time=120 build-fuzz/corpus/planner).
+// An empty corpus directory is seeded with a few walking problems by LLVMFuzzerInitialize.
 // EXOREHAB_FUZZ_REALISTIC=1 maps every field into its realistic range whatever the mask (to
 // look for bugs at the scale of a real walk only); -fork=1 -ignore_crashes=1 keeps going
 // after a finding, each one written to its crash-* file.

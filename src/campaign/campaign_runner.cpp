@@ -10,11 +10,11 @@
 
 #include "exorehab/campaign/worker_pool.hpp"
 #include "exorehab/common/atomic_file.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/io/walk_log.hpp"
-#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace fs = std::filesystem;
@@ -47,9 +47,21 @@ std::vector<std::pair<std::string, std::string>> campaignFiles(const CampaignSpe
                                  io::simulatorConfigToYaml(base.simulator)}};
 }
 
+// The temporaries a killed earlier run left in the campaign's directories (its own files, the
+// case records, the failed walks' run directories): this run owns the directory now.
+void removeStaleTemporariesOfCampaign(const fs::path& dir) {
+  common::removeStaleTemporaries(dir.string());
+  common::removeStaleTemporaries((dir / "cases").string());
+  std::error_code error;
+  for (const auto& run : fs::directory_iterator(dir / "runs", error)) {
+    if (run.is_directory(error)) common::removeStaleTemporaries(run.path().string());
+  }
+}
+
 // Writes the campaign's files into `dir`, or checks that the ones there are the same.
 void claimDirectory(const std::string& dir, const CampaignSpec& spec, const CampaignBase& base) {
   fs::create_directories(dir);
+  removeStaleTemporariesOfCampaign(dir);
   for (const auto& [name, text] : campaignFiles(spec, base)) {
     const fs::path path = fs::path(dir) / name;
     if (fs::exists(path)) {
@@ -211,7 +223,7 @@ Json writeResults(const std::string& dir, const CampaignSpec& spec,
                   const std::vector<CaseRecord>& records, int expected,
                   const CampaignTiming& timing) {
   common::writeFileAtomically((fs::path(dir) / "cases.csv").string(),
-                          [&](std::ostream& out) { writeCasesCsv(out, spec, records); });
+                              [&](std::ostream& out) { writeCasesCsv(out, spec, records); });
   const Json summary = campaignSummaryJson(spec, records, expected, timing);
   writeText(fs::path(dir) / "summary.json", summary.dump(2) + "\n");
   return summary;

@@ -65,7 +65,7 @@ Distribution parseDistributionMap(const CampaignParameter& p, const YAML::Node& 
     throw std::invalid_argument(quoted(key) + ": expected a value, {uniform: [low, high]}, " +
                                 "{choice: [a, b, ...]} or {fixed: value}");
   }
-  const std::string kind = node.begin()->first.as<std::string>();
+  const std::string kind = common::keyName(node.begin()->first, quoted(key));
   const YAML::Node body = node.begin()->second;
   const std::string where = key + "." + kind;
   Distribution d;
@@ -187,7 +187,8 @@ void checkRelations(const CampaignSpec& spec) {
 // walked by hand instead of leaf by leaf.
 void parseNode(const YAML::Node& node, const std::string& prefix, CampaignSpec& spec) {
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name =
+        common::keyName(item.first, prefix.empty() ? "campaign spec" : quoted(prefix));
     const std::string key = prefix.empty() ? name : prefix + "." + name;
     const YAML::Node& value = item.second;
     if (!value.IsDefined() || value.IsNull()) {

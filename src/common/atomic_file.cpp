@@ -1,13 +1,40 @@
 #include "exorehab/common/atomic_file.hpp"
 
+#include <signal.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <charconv>
 
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <string_view>
 #include <system_error>
 
 namespace exorehab::common {
+namespace {
+
+/// The marker between a file's name and the writer's process id.
+constexpr std::string_view kTemporaryMarker = ".tmp.";
+
+/// The writer's process id of a temporary's file name, or 0 when the name is not one.
+pid_t writerOf(const std::string& name) {
+  const std::size_t at = name.rfind(kTemporaryMarker);
+  if (at == std::string::npos || at == 0) return 0;
+  const char* first = name.data() + at + kTemporaryMarker.size();
+  const char* last = name.data() + name.size();
+  pid_t pid = 0;
+  const auto [end, error] = std::from_chars(first, last, pid);
+  if (error != std::errc() || end != last || first == last || pid <= 0) return 0;
+  return pid;
+}
+
+bool processExists(pid_t pid) {
+  return ::kill(pid, 0) == 0 || errno == EPERM;  // EPERM: it exists, owned by someone else
+}
+
+}  // namespace
 
 void writeFileAtomically(const std::string& path,
                          const std::function<void(std::ostream& out)>& write) {
@@ -42,6 +69,17 @@ void writeFileAtomically(const std::string& path,
     throw std::runtime_error("cannot rename '" + temporary.string() + "' to '" + path +
                              "': " + error.message());
   }
+}
+
+int removeStaleTemporaries(const std::string& directory) {
+  std::error_code error;
+  int removed = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(directory, error)) {
+    const pid_t writer = writerOf(entry.path().filename().string());
+    if (writer == 0 || !entry.is_regular_file(error) || processExists(writer)) continue;
+    if (std::filesystem::remove(entry.path(), error)) ++removed;
+  }
+  return removed;
 }
 
 }  // namespace exorehab::common

@@ -9,6 +9,15 @@
 #include <system_error>
 
 namespace exorehab::common {
+
+std::string keyName(const YAML::Node& key, std::string_view where) {
+  if (!key.IsScalar()) {
+    throw std::invalid_argument(std::string(where) +
+                                ": a key must be a name, got a list, a map or nothing");
+  }
+  return key.Scalar();
+}
+
 namespace {
 
 void walk(const YAML::Node& node, const std::string& prefix, std::string_view subject,
@@ -21,7 +30,7 @@ void walk(const YAML::Node& node, const std::string& prefix, std::string_view su
     return;
   }
   for (const auto& item : node) {
-    const std::string key = item.first.as<std::string>();
+    const std::string key = keyName(item.first, std::string(subject) + " '" + prefix + "'");
     walk(item.second, prefix + "." + key, subject, leaf);
   }
 }
@@ -88,7 +97,7 @@ void forEachLeaf(const YAML::Node& root, std::string_view configuration, std::st
     throw std::invalid_argument(std::string(configuration) + ": expected a YAML map");
   }
   for (const auto& item : root) {
-    walk(item.second, item.first.as<std::string>(), subject, leaf);
+    walk(item.second, keyName(item.first, configuration), subject, leaf);
   }
 }
 

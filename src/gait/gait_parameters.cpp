@@ -171,4 +171,35 @@ std::string defaultGaitConfigPath() {
   return std::string(EXOREHAB_SOURCE_DIR) + "/configs/gait.yaml";
 }
 
+void applyGaitOverride(std::string_view assignment, GaitParameters& parameters) {
+  const auto equals = assignment.find('=');
+  if (equals == std::string::npos || equals == 0) {
+    throw std::invalid_argument("--set expects key=value, got '" + std::string(assignment) + "'");
+  }
+  const std::string key(assignment.substr(0, equals));
+  const std::string text(assignment.substr(equals + 1));
+  if (key == "footsteps.first_swing") {
+    if (text != "left" && text != "right") {
+      throw std::invalid_argument(
+          "gait parameter 'footsteps.first_swing': expected 'left' or "
+          "'right', got '" +
+          text + "'");
+    }
+    parameters.footsteps.first_swing = text == "left" ? SupportSide::left : SupportSide::right;
+    return;
+  }
+  std::size_t used = 0;
+  double value = 0.0;
+  try {
+    value = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != text.size()) {
+    throw std::invalid_argument("gait parameter '" + key + "': expected a number, got '" + text +
+                                "'");
+  }
+  setGaitParameter(parameters, key, value);
+}
+
 }  // namespace exorehab::gait

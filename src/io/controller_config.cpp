@@ -17,8 +17,6 @@ namespace {
 
 using control::WalkControllerConfig;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
 std::string quoted(std::string_view key) {
   return "controller parameter '" + std::string(key) + "'";
 }

@@ -166,7 +166,7 @@ sim::Push parsePush(const YAML::Node& node, std::size_t index) {
   sim::Push push;
   bool has_force = false;
   for (const auto& item : node) {
-    const std::string name = item.first.as<std::string>();
+    const std::string name = common::keyName(item.first, quoted(where));
     const std::string key = where + "." + name;
     const YAML::Node& value = item.second;
     if (name == "start_time") {

@@ -115,37 +115,38 @@ PaceProfile parsePace(const std::string& text) {
     throw std::invalid_argument("--pace: '" + text +
                                 "' is neither nominal, estimate, square:M,D nor a readable file");
   }
+  return parsePaceTable(file, text);
+}
+
+PaceProfile parsePaceTable(std::istream& rows, const std::string& name) {
+  PaceProfile pace;
   pace.kind = PaceProfile::Kind::table;
   std::string line;
   int number = 0;
   bool header = true;
-  while (std::getline(file, line)) {
+  while (std::getline(rows, line)) {
     ++number;
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // a file saved with CRLF
     if (line.empty()) continue;
     if (header) {  // first non-empty line: the header "time_s,ratio"
       header = false;
       continue;
     }
-    std::istringstream row(line);
-    double t = 0.0, r = 0.0;
-    char comma = 0;
-    if (!(row >> t >> comma >> r) || comma != ',' || !std::isfinite(t) || !std::isfinite(r)) {
-      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
-                                  ": expected 'time_s,ratio', got '" + line + "'");
+    const std::string where = "pace file " + name + ":" + std::to_string(number);
+    const std::vector<double> row = parseNumberList(line, where + ": expected 'time_s,ratio'");
+    if (row.size() != 2) {
+      throw std::invalid_argument(where + ": expected 'time_s,ratio', got '" + line + "'");
     }
-    if (!(r > 0.0)) {
-      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
-                                  ": ratio must be > 0");
-    }
+    const double t = row[0], r = row[1];
+    if (!(r > 0.0)) throw std::invalid_argument(where + ": ratio must be > 0");
     if (!pace.table_time.empty() && !(t > pace.table_time.back())) {
-      throw std::invalid_argument("pace file " + text + ":" + std::to_string(number) +
-                                  ": times must increase");
+      throw std::invalid_argument(where + ": times must increase");
     }
     pace.table_time.push_back(t);
     pace.table_ratio.push_back(r);
   }
   if (pace.table_time.empty()) {
-    throw std::invalid_argument("pace file " + text + " has no row after its header");
+    throw std::invalid_argument("pace file " + name + " has no row after its header");
   }
   return pace;
 }

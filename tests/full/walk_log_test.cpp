@@ -3,8 +3,13 @@
 // final file from a failed write, an older file kept intact).
 #include "exorehab/io/walk_log.hpp"
 
-#include <gtest/gtest.h>
+#include "exorehab/common/atomic_file.hpp"
 
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -346,6 +351,36 @@ TEST(AtomicWrite, AnUnwritableDirectoryIsAnErrorAndCreatesNothing) {
   const fs::path target = dir.path() / "missing" / "log.csv";
   EXPECT_THROW(writeWalkLogFile(fakeResult(1), target.string()), std::runtime_error);
   EXPECT_TRUE(dir.entries().empty());
+}
+
+/// The id of a process that has exited and been reaped: no process has it right after.
+pid_t exitedProcessId() {
+  const pid_t child = ::fork();
+  if (child == 0) ::_exit(0);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  return child;
+}
+
+TEST(AtomicWrite, StaleTemporariesOfKilledWritersAreRemovedLiveOnesKept) {
+  TempDir dir;
+  const auto touch = [&dir](const std::string& name) {
+    std::ofstream(dir.path() / name) << "half a fi";
+  };
+  const std::string dead = std::to_string(exitedProcessId());
+  const std::string alive = std::to_string(::getpid());
+  touch("log.csv.tmp." + dead);    // a walk killed before its rename
+  touch("log.csv.tmp." + alive);   // a writer still at work
+  touch("summary.json.tmp.12ab");  // not a process id: not a temporary of ours
+  touch("notes.tmp.txt");          // an ordinary file
+  writeFileAtomically((dir.path() / "log.csv").string(), [](std::ostream& out) { out << "x\n"; });
+  EXPECT_EQ(common::removeStaleTemporaries(dir.path().string()), 1);
+  const std::vector<std::string> expected = {"log.csv", "log.csv.tmp." + alive, "notes.tmp.txt",
+                                             "summary.json.tmp.12ab"};
+  std::vector<std::string> left = dir.entries();
+  std::sort(left.begin(), left.end());
+  EXPECT_EQ(left, expected);
+  EXPECT_EQ(common::removeStaleTemporaries((dir.path() / "missing").string()), 0);
 }
 
 }  // namespace

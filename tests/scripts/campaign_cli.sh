@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # `exorehab campaign` on the smoke spec: one run with 2 workers is the reference; then
 #   - three shards merged give the same results (campaign_compare.py, timing apart);
-#   - a run killed with SIGKILL at a random moment keeps only complete case records, and the
-#     rerun on the same directory ends with the reference's results;
+#   - a run killed with SIGKILL at random moments, three times over, leaves no file that looks
+#     complete but is not, and the rerun on the same directory ends with the reference's results;
 #   - SIGINT stops a run with exit 130 and a message saying how to resume;
 #   - on a pseudo-terminal the progress is a bar, elsewhere plain lines;
 #   - a failed walk's run directory replays bit for bit with its replay.sh;
@@ -63,22 +63,23 @@ done
   >"$work/merge.out" || fail "merge"
 "$python" "$compare" "$work/ref" "$work/merged" || fail "shards + merge differ from one run"
 
-# SIGKILL at a random moment, then resume.
-"$bin" campaign "$spec" -o "$work/killed" --jobs 2 >/dev/null 2>&1 &
-pid=$!
-sleep "$(( RANDOM % 5 + 2 )).$(( RANDOM % 10 ))"
-kill -9 "$pid" 2>/dev/null || true
-wait "$pid" 2>/dev/null || true
-sleep 0.5
-pgrep -f "campaign $spec -o $work/killed" >/dev/null && fail "workers outlived their parent"
-kept=$(ls "$work/killed/cases" 2>/dev/null | grep -c '^case-.*\.json$' || true)
-echo "killed run kept $kept of 20 cases"
-if ls "$work/killed/cases" 2>/dev/null | grep -v '^case-[0-9]*\.json$' | grep -q .; then
-  ls "$work/killed/cases"; fail "a temporary or partial file was left after SIGKILL"
-fi
-for f in "$work"/killed/cases/case-*.json; do
-  [ -e "$f" ] || continue
-  "$python" -c "import json,sys; json.load(open(sys.argv[1]))" "$f" || fail "$f is not complete"
+# SIGKILL at random moments, each resumed run killed again, then a last resume: after every kill
+# no file looks complete unless it is (run_files_check.py: case records, the failed walks' run
+# directories, cases.csv and summary.json), no worker outlives its parent, and the last resume
+# ends with the reference's results and no temporary left.
+check="$source_dir/tests/scripts/run_files_check.py"
+kept=0
+for attempt in 1 2 3; do
+  "$bin" campaign "$spec" -o "$work/killed" --jobs 2 >/dev/null 2>&1 &
+  pid=$!
+  sleep "$(( RANDOM % 4 + 1 )).$(( RANDOM % 10 ))"
+  kill -9 "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+  sleep 0.5
+  pgrep -f "campaign $spec -o $work/killed" >/dev/null && fail "workers outlived their parent"
+  left=$("$python" "$check" "$work/killed") || fail "kill $attempt left a broken file"
+  kept=$(ls "$work/killed/cases" 2>/dev/null | grep -c '^case-[0-9]*\.json$' || true)
+  echo "kill $attempt: $kept of 20 cases kept ($left)"
 done
 "$bin" campaign "$spec" -o "$work/killed" --jobs 2 >"$work/resume.out" 2>/dev/null \
   || fail "resume"
@@ -86,6 +87,7 @@ if [ "$kept" -gt 0 ]; then
   grep -q "resumed: $kept of 20 cases were already done" "$work/resume.out" \
     || { cat "$work/resume.out"; fail "resume did not skip the kept cases"; }
 fi
+"$python" "$check" "$work/killed" --complete >/dev/null || fail "the resumed run is not clean"
 "$python" "$compare" "$work/ref" "$work/killed" || fail "resumed run differs from one run"
 
 # SIGINT: exit 130 and how to resume.

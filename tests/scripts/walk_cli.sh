@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # `exorehab walk`: a short walk writes RUN_DIR/log.csv (header with the documented columns, one
 # well-formed row per tick) and RUN_DIR/summary.json (parses, has the documented keys), with no
-# temporary file left; a bad flag, pace or YAML is refused with a message and writes nothing.
+# temporary file left; a bad flag, pace or YAML is refused with a message and writes nothing; a
+# walk killed (SIGKILL) at random moments leaves no file that looks complete but is not.
 # Whether the walk completes is not asserted here (the controller's own tests do that).
 set -euo pipefail
 
@@ -93,6 +94,9 @@ refuse "a square pace without duration" --strategy op --pace square:0.5
 refuse "a missing pace file" --strategy op --pace /nonexistent
 printf 'time_s,ratio\n0,1\n0.5,zero\n' >"$work/pace.csv"
 refuse "a malformed pace file" --strategy op --pace "$work/pace.csv"
+printf 'time_s,ratio\n0,1\n0.5,0.8abc\n' >"$work/pace_trailing.csv"  # read as 0.8 before
+refuse "a pace row with trailing characters" --strategy op --pace "$work/pace_trailing.csv"
+grep -q "0.8abc" "$work/r.err" || { echo "message does not quote the row:"; cat "$work/r.err"; exit 1; }
 refuse "a bad planning start" --strategy op --planning-start sometimes
 refuse "a negative help force" --strategy op --help-force -1
 refuse "an unknown flag" --strategy op --speed 2
@@ -120,4 +124,29 @@ if "$bin" walk --strategy op --pace square:abc -o "$run" >/dev/null 2>&1; then
   exit 1
 fi
 test "$(ls "$run")" = "$before" || { echo "a refused run changed $run"; exit 1; }
+
+# SIGKILL at random moments: whatever a killed walk leaves never looks complete unless it is
+# (run_files_check.py), and an uninterrupted walk over the debris is the fresh walk. The kills
+# fall between half a walk and a bit past its end, where its files are written.
+check="$(dirname "$0")/run_files_check.py"
+killed="$work/killed"
+start_ns=$(date +%s%N)
+"$bin" walk --strategy op --steps 2 -o "$work/fresh" >/dev/null
+walk_ms=$(( ($(date +%s%N) - start_ns) / 1000000 ))
+for attempt in 1 2 3 4 5 6; do
+  delay_ms=$(( walk_ms * (50 + RANDOM % 60) / 100 ))
+  "$bin" walk --strategy op --steps 2 -o "$killed" >/dev/null 2>&1 &
+  pid=$!
+  sleep "$(( delay_ms / 1000 )).$(printf '%03d' $(( delay_ms % 1000 )))"
+  kill -9 "$pid" 2>/dev/null || true
+  wait "$pid" 2>/dev/null || true
+  left=$("$python" "$check" "$killed") || { ls -l "$killed"; echo "kill $attempt after $delay_ms ms"; exit 1; }
+  echo "walk killed after $delay_ms of $walk_ms ms: $(ls "$killed" 2>/dev/null | tr '\n' ' ')($left)"
+done
+"$bin" walk --strategy op --steps 2 -o "$killed" >/dev/null
+"$python" "$check" "$killed" --complete >/dev/null || { ls -l "$killed"; exit 1; }
+# Timing columns apart (solve_us, tick_us), the same walk.
+cut -d, -f1-33,36- "$work/fresh/log.csv" >"$work/fresh.csv"
+cut -d, -f1-33,36- "$killed/log.csv" >"$work/resumed.csv"
+cmp -s "$work/fresh.csv" "$work/resumed.csv" || { echo "walk after kills differs from a fresh one"; exit 1; }
 echo "walk_cli: ok"

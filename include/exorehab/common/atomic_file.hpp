@@ -16,4 +16,10 @@ namespace exorehab::common {
 void writeFileAtomically(const std::string& path,
                          const std::function<void(std::ostream& out)>& write);
 
+/// Removes the temporaries that writeFileAtomically left in `directory` (not below it) when
+/// its process was killed before the rename: files NAME.tmp.PID whose process PID no longer
+/// exists. A live process's temporaries are kept (it may still rename them). Returns how many
+/// were removed; a missing directory has none. Cost: one pass over the directory.
+int removeStaleTemporaries(const std::string& directory);
+
 }  // namespace exorehab::common

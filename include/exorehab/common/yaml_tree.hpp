@@ -29,6 +29,11 @@ double parseFiniteNumber(std::string_view text, const std::string& what);
 void checkInRange(const std::string& name, double value, double lower, double upper,
                   bool lower_exclusive, std::string_view unit);
 
+/// The name a map key gives: its text when it is a scalar. A key that is a list, a map or empty
+/// (e.g. `? [a, b]` or a bare `:`) throws std::invalid_argument "<where>: a key must be a name,
+/// got a list, a map or nothing", where `where` names the map it is in.
+std::string keyName(const YAML::Node& key, std::string_view where);
+
 /// The YAML document `text`. Throws std::invalid_argument "<configuration>: malformed YAML: ...".
 YAML::Node parseYaml(std::string_view text, std::string_view configuration);
 

@@ -95,6 +95,11 @@ std::vector<GaitParameterEntry> gaitParameterTable(GaitParameters& parameters);
 /// validate(). Throws std::invalid_argument naming the key if it is unknown.
 void setGaitParameter(GaitParameters& parameters, std::string_view key, double value);
 
+/// Applies one "key=value" override (the form of `exorehab gait --set`): a numeric key, or
+/// footsteps.first_swing=left|right. Range checks are left to validate(). Throws
+/// std::invalid_argument naming the key when it is unknown or the value is not a number.
+void applyGaitOverride(std::string_view assignment, GaitParameters& parameters);
+
 /// Checks every field against its range and the relations between fields (CoP points inside
 /// the sole, sole extents ordered, durations a whole number of samples...). Throws
 /// std::invalid_argument whose message starts with the offending key. Cost: O(#parameters).

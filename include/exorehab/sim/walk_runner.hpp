@@ -2,6 +2,7 @@
 // MuJoCo plant (possibly a different patient), the controller at 1 kHz, the pace source.
 #pragma once
 
+#include <istream>
 #include <memory>
 #include <string>
 #include <vector>
@@ -47,6 +48,12 @@ std::vector<double> parseNumberList(const std::string& text, const std::string& 
 /// simulated patient whose own pace in step k is R_(k mod n) x nominal) or a CSV file path with
 /// a header line and rows "time_s,ratio". Throws std::invalid_argument naming what is wrong.
 PaceProfile parsePace(const std::string& text);
+
+/// The rows of a pace CSV file (parsePace of a path): a header line, then "time_s,ratio" rows
+/// with finite numbers (nothing else on the line), times increasing, ratios > 0; empty lines
+/// skipped. `name` starts every message ("pace file NAME:LINE: ..."). Throws
+/// std::invalid_argument.
+PaceProfile parsePaceTable(std::istream& rows, const std::string& name);
 
 /// A push timed by the walk rather than the clock: a constant horizontal force on the pelvis,
 /// starting `phase` x the nominal single-support duration after the take-off of step `step`.

@@ -1,0 +1,5 @@
+name: tiny
+cases: 2
+seed: 1
+steps: 2
+strategies: [op]

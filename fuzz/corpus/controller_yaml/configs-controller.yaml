@@ -1,0 +1,101 @@
+# Walking controller of exorehab (docs/design.md), read by `exorehab walk --config FILE`.
+# One key per field of control::WalkControllerConfig (include/exorehab/control/walk_controller.hpp);
+# every key is optional and the values below are the built-in defaults (a test checks they agree).
+# Out-of-range values and unknown keys are refused, naming the key.
+# Joint vectors: one number for every joint, or a list in model joint order (hip_flexion,
+# hip_abduction, hip_rotation, knee, ankle_flexion, ankle_inversion); 12-joint lists give the left
+# leg, then the right leg.
+
+strategy: op              # reference strategy: op (online planning) | tr (time rescaling);
+                          # `exorehab walk --strategy` overrides it
+planning_start: previous  # LIP state OP plans from each tick: previous (the previous plan
+                          # evaluated one tick later) | estimated (the estimated CoM state)
+double_support: nominal   # OP's double support: nominal (the nominal transfer, moved with the
+                          # landing errors of both soles) | planned (Problem 1 once at the phase
+                          # start, in a rectangle of the soles' hull along the DCM's way, else
+                          # nominal); README compares them
+target_time: nominal_profile  # OP's target duration T_t: path_speed ((L_max - sigma*) / v_t, the
+                          # paper's) | nominal_profile (the rest of the nominal speed profile
+                          # scaled by the patient's ratio v_t / s')
+planned_transfer:         # the planned double support (double_support: planned)
+  corridor_half_width: 0.6  # corridor between the sole centres, the last rectangle tried: its
+                          # half-width over the sole's half-width inside the margin [-]; the
+                          # narrower, the further it reaches past the centres when the feet are
+                          # a step apart
+  pace_min: 0.25          # saturation of the previous step's mean pace (nominal / actual single
+                          # support), the divisor of the transfer's nominal duration [-]; 0.25 =
+                          # 1 / max_step_extension, the slowest a single support can end
+  pace_max: 4.0           # [-]; above pace_max (3.0): an override may grant a step faster than
+                          # the fastest v_t
+take_off:                 # when a double support before a step may end
+  max_wait: 0.3           # longest wait past its planned duration for the DCM [s]; 0: none
+  dcm_tolerance: 0.03     # the step starts once |xi - xi*| is this small [m]
+period: 0.001             # control period [s]; the simulator's control period is used in walks
+
+guide:                    # virtual guide of the swing leg, eq. (1)
+  stiffness: 3000         # Kp_sw, per swing-leg joint (6) [N m/rad]
+  damping: 100            # Kd_sw, per swing-leg joint (6), all > 0 [N m s/rad]
+
+support_stiffness: 20000  # Kp_sp of the joint PD (5), per joint (12) [N m/rad]
+support_damping: 400      # Kd_sp of the joint PD (5), per joint (12) [N m s/rad]
+
+admittance_x:             # DCM admittance (4), forward axis
+  kp: 4.0                 # proportional gain [1/s]
+  ki: 10.0                # integral gain [1/s^2]
+  kd: 0.0                 # derivative gain [s]; with `published`, kd < 1/omega is required
+  integral_leak: 1.0      # leak rate of the integral of (xi* - xi) [1/s]
+  integral_limit: 0.03    # saturation of that integral [m s]
+  convention: hrp4        # sign of the derivative term: hrp4 (- kd, Caron et al. 2019) |
+                          # published (+ kd, as eq. (4) is written)
+admittance_y:             # DCM admittance (4), lateral axis
+  kp: 4.0                 # [1/s]
+  ki: 10.0                # [1/s^2]
+  kd: 0.0                 # [s]
+  integral_leak: 1.0      # [1/s]
+  integral_limit: 0.03    # [m s]
+  convention: hrp4        # hrp4 | published
+
+tasks:                    # task-space feedback of the stack of tasks (SoT1, SoT2)
+  foot_stiffness: 400     # support / both feet pose [1/s^2]
+  foot_damping: 40        # [1/s]
+  swing_stiffness: 400    # swing-leg articular task P(sigma*) [1/s^2]
+  swing_damping: 40       # [1/s]
+  com_stiffness: 100      # CoM acceleration task [1/s^2]
+  com_damping: 20         # [1/s]
+  pelvis_stiffness: 100   # pelvis roll and pitch [1/s^2]
+  pelvis_damping: 20      # [1/s]
+  posture_stiffness: 25   # posture (standing configuration / nominal gait) [1/s^2]
+  posture_damping: 10     # [1/s]
+
+foot_force:               # foot force control (docs/design.md): moves the soles' holds so that
+                          # the measured forces follow the commanded ones
+  enabled: false          # true: on in double support (leaks back to zero in single support)
+  force_difference_admittance: 0.0001  # K_f: rate of the soles' height difference per newton of
+                          # error in the difference of their normal forces [m/(N s)]
+  cop_admittance: 0.002   # K_c: tilt rate of a sole per newton-metre of error of its CoP [rad/(N m s)]
+  leak_time: 0.1          # time constant that brings both offsets back to zero [s]
+  max_height_difference: 0.02  # largest height difference commanded [m]
+  max_tilt: 0.08          # largest tilt of a sole [rad]
+
+pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
+pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
+polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
+touch_down_force: 60      # vertical sole force that counts as touch-down [N]
+touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
+                          # touch-down [s]
+landing_wait: 0.0         # a double support that starts before the swing sole carries
+                          # touch_down_force holds its transfer's clock until it does, at most
+                          # this long [s]; 0: the clock runs from the phase start
+max_step_extension: 4.0   # single support ends at the latest after this x its nominal
+                          # duration [-]
+feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
+feedforward_min_load_share: 0.05  # in double support the feedforward's weight split gives each
+                          # foot at least this share (at most 1 minus it) [-]: a foot on the
+                          # ground is never left without load in the split
+planner_horizon: 5.0      # T_max, longest step duration OP searches [s]
+tr_filter_time: 0.02      # TR: low-pass time constant of the nominal clock's acceleration [s]
+com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM velocity [s]; 0 = raw
+                          # (README's sensor-noise table measures both)
+imu_orientation_filter_time: 0.02  # estimator: complementary attitude filter (gyroscope + IMU
+                          # attitude) time constant [s]; 0 = the IMU attitude as it is
+                          # (README's sensor-noise table measures both)

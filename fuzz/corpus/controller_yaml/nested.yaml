@@ -1,0 +1,2 @@
+planned_transfer:
+  pace_min: 0.5

@@ -1,0 +1,2 @@
+strategy: tr
+planning_start: estimated

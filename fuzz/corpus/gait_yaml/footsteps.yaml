@@ -1,0 +1,3 @@
+footsteps:
+  steps: 4
+  first_swing: right

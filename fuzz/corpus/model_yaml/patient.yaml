@@ -1,0 +1,3 @@
+patient:
+  mass: 75.0
+  height: 1.8
