@@ -21,8 +21,8 @@ option(EXOREHAB_SANITIZE "Build everything under AddressSanitizer and UndefinedB
 
 # make test-sanitize: every target, tests and the exorehab command included, so that the script
 # tests run the sanitized binary too. Undefined behaviour aborts instead of printing and going on.
-# -g1 (line tables): enough for the sanitizers' reports to name file and line, and cheaper to
-# compile and link than RelWithDebInfo's full -g (measured: README, "Development").
+# -g1 (line tables): enough for the sanitizers' reports to name file and line, at a lower
+# compile and link cost than RelWithDebInfo's full -g.
 if(EXOREHAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
     -fno-omit-frame-pointer -g1)

@@ -369,16 +369,17 @@ TEST(AtomicWrite, StaleTemporariesOfKilledWritersAreRemovedLiveOnesKept) {
   };
   const std::string dead = std::to_string(exitedProcessId());
   const std::string alive = std::to_string(::getpid());
-  touch("log.csv.tmp." + dead);    // a walk killed before its rename
-  touch("log.csv.tmp." + alive);   // a writer still at work
-  touch("summary.json.tmp.12ab");  // not a process id: not a temporary of ours
-  touch("notes.tmp.txt");          // an ordinary file
+  touch("log.csv.tmp." + dead);        // a walk killed before its rename
+  touch("summary.json.tmp." + alive);  // a writer still at work (this process)
+  touch("summary.json.tmp.12ab");      // not a process id: not a temporary of ours
+  touch("notes.tmp.txt");              // an ordinary file
   writeFileAtomically((dir.path() / "log.csv").string(), [](std::ostream& out) { out << "x\n"; });
   EXPECT_EQ(common::removeStaleTemporaries(dir.path().string()), 1);
-  const std::vector<std::string> expected = {"log.csv", "log.csv.tmp." + alive, "notes.tmp.txt",
-                                             "summary.json.tmp.12ab"};
+  std::vector<std::string> expected = {"log.csv", "notes.tmp.txt", "summary.json.tmp." + alive,
+                                       "summary.json.tmp.12ab"};
   std::vector<std::string> left = dir.entries();
   std::sort(left.begin(), left.end());
+  std::sort(expected.begin(), expected.end());
   EXPECT_EQ(left, expected);
   EXPECT_EQ(common::removeStaleTemporaries((dir.path() / "missing").string()), 0);
 }
