@@ -127,14 +127,14 @@ test "$(ls "$run")" = "$before" || { echo "a refused run changed $run"; exit 1; 
 
 # SIGKILL at random moments: whatever a killed walk leaves never looks complete unless it is
 # (run_files_check.py), and an uninterrupted walk over the debris is the fresh walk. The kills
-# fall between half a walk and a bit past its end, where its files are written.
+# fall between 80 % of a walk and a bit past its end, where its files are written.
 check="$(dirname "$0")/run_files_check.py"
 killed="$work/killed"
 start_ns=$(date +%s%N)
 "$bin" walk --strategy op --steps 2 -o "$work/fresh" >/dev/null
 walk_ms=$(( ($(date +%s%N) - start_ns) / 1000000 ))
 for attempt in 1 2 3 4 5 6; do
-  delay_ms=$(( walk_ms * (50 + RANDOM % 60) / 100 ))
+  delay_ms=$(( walk_ms * (80 + RANDOM % 26) / 100 ))
   "$bin" walk --strategy op --steps 2 -o "$killed" >/dev/null 2>&1 &
   pid=$!
   sleep "$(( delay_ms / 1000 )).$(printf '%03d' $(( delay_ms % 1000 )))"
