@@ -21,6 +21,17 @@ option(EXOREHAB_BUILD_PYTHON
   "Build the Python module exorehab when pybind11 is found (pybind11-dev, python3-dev)" ON)
 set(EXOREHAB_PYTHON /usr/bin/python3 CACHE FILEPATH
   "The Python the module is built for and its tests run with (Debian's, with numpy)")
+option(EXOREHAB_SANITIZE "Build everything under AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+
+# make test-sanitize: every target, tests and the exorehab command included, so that the script
+# tests run the sanitized binary too. Undefined behaviour aborts instead of printing and going on.
+# -g1 (line tables): enough for the sanitizers' reports to name file and line, at a lower
+# compile and link cost than RelWithDebInfo's full -g.
+if(EXOREHAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -g1)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 include(cmake/Warnings.cmake)
 include(GNUInstallDirs)
@@ -45,7 +56,7 @@ exorehab_set_warnings(exorehab_core)
 # ---------------------------------------------------------------------------
 # Everything outside the real-time core: common (the atomic file writer and the YAML table engine,
 # which include no other module), model (MuJoCo), gait, sim, io, campaign.
-if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS)
+if(EXOREHAB_BUILD_APPS OR EXOREHAB_BUILD_TESTS OR EXOREHAB_BUILD_FUZZ)
   find_package(nlohmann_json 3 REQUIRED)
   find_package(CLI11 REQUIRED)
   find_package(yaml-cpp REQUIRED)

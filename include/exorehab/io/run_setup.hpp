@@ -29,10 +29,6 @@ model::ModelParameters loadModelParameters(const std::string& path, std::optiona
 /// validated yet (the caller applies its own options first).
 gait::GaitParameters loadGaitParametersOrDefault(const std::string& path);
 
-/// Applies one gait `key=value` (a numeric key of gait::gaitParameterTable(), or
-/// footsteps.first_swing=left|right). Throws std::invalid_argument naming the key.
-void applyGaitOverride(const std::string& assignment, gait::GaitParameters& parameters);
-
 /// The options of `exorehab gait`.
 struct GaitSetupOptions {
   std::string config;                    ///< gait YAML; empty: configs/gait.yaml
