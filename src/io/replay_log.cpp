@@ -11,15 +11,10 @@
 
 #include "exorehab/common/atomic_file.hpp"
 #include "exorehab/control/joint_names.hpp"
+#include "exorehab/io/walk_log.hpp"
 
 namespace exorehab::io {
 namespace {
-
-void appendNumber(std::string& line, double value) {
-  std::array<char, 32> buffer{};
-  const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
-  if (error == std::errc()) line.append(buffer.data(), end);
-}
 
 std::string headerLine() {
   std::string line;

@@ -7,14 +7,14 @@
 #include <stdexcept>
 
 namespace exorehab::io {
-namespace {
 
-/// Appends `value` in shortest round-trip form ("nan", "inf" for non-finite values).
 void appendNumber(std::string& line, double value) {
   std::array<char, 32> buffer{};
   const auto [end, error] = std::to_chars(buffer.data(), buffer.data() + buffer.size(), value);
   if (error == std::errc()) line.append(buffer.data(), end);
 }
+
+namespace {
 
 /// A JSON number, or null when it is not finite (JSON has no NaN).
 Json number(double value) {

@@ -65,6 +65,10 @@ using WalkLogCells = std::array<WalkLogCell, kWalkLogColumnCount>;
 /// No allocation.
 WalkLogCells walkLogCells(const sim::TickRow& row) noexcept;
 
+/// Appends `value` to `line` in shortest round-trip form ("nan", "inf" when not finite): the
+/// number format of the run directory's CSV files.
+void appendNumber(std::string& line, double value);
+
 /// The header line of log.csv (with its newline).
 void writeWalkLogHeader(std::ostream& out);
 
