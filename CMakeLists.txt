@@ -51,6 +51,11 @@ target_include_directories(exorehab_core PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(exorehab_core PUBLIC Eigen3::Eigen)
 target_compile_features(exorehab_core PUBLIC cxx_std_20)
+# A sanitized static library needs the sanitizers' runtimes wherever it is linked, the installed
+# package's consumers included.
+if(EXOREHAB_SANITIZE)
+  target_link_options(exorehab_core INTERFACE -fsanitize=address,undefined)
+endif()
 exorehab_set_warnings(exorehab_core)
 
 # ---------------------------------------------------------------------------

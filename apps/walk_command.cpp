@@ -58,6 +58,12 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
     std::printf("outcome: %s, %d of %d steps completed\n", outcome.c_str(), r.steps_completed,
                 r.steps_planned);
   }
+  if (r.stop_time >= 0.0) {
+    std::printf("safe stop: %s at %.3f s\n", control::toString(r.stop_reason), r.stop_time);
+  }
+  if (r.fall_warning_time >= 0.0) {
+    std::printf("fall warning at %.3f s\n", r.fall_warning_time);
+  }
   const auto& ss = r.single_support_durations;
   if (!ss.empty()) {
     const auto [lo, hi] = std::minmax_element(ss.begin(), ss.end());

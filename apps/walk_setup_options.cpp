@@ -43,6 +43,9 @@ void addWalkSetupOptions(CLI::App& sub, WalkSetupOptions& options) {
                      io::defaultSimulatorConfigPath() + ")");
   sub.add_option("--seed", options.seed, "seed of the sensor noise (default: the simulator YAML)");
   sub.add_flag("--noiseless", options.noiseless, "sensors without noise (every deviation 0)");
+  sub.add_option("--stop-at", options.stop_at,
+                 "a practitioner presses the stop button at this time [s]: the step under way "
+                 "ends, then the robot comes to rest over both feet (docs/safety.md)");
   sub.add_option("--step-push", options.step_pushes,
                  "a push on the pelvis timed by a step: STEP,PHASE,DURATION_S,FX_N,FY_N (starts "
                  "PHASE x the nominal single support after step STEP's take-off; repeatable)")

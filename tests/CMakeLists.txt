@@ -46,4 +46,12 @@ if(TARGET exorehab_python AND TARGET exorehab)
     COMMAND ${EXOREHAB_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:exorehab_python>;PYTHONDONTWRITEBYTECODE=1;EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # A sanitized module loads into an unsanitized Python: ASan's runtime must come first in the
+  # process, and Python's own allocations at exit are not ours to report (leaks off there only).
+  if(EXOREHAB_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
+      OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    set_property(TEST python_module APPEND PROPERTY ENVIRONMENT
+      "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+  endif()
 endif()

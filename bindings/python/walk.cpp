@@ -300,7 +300,7 @@ void defineWalk(py::module_& m) {
       .def_property_readonly(
           "log", [](const WalkRun& r) { return logArrays(r.result.rows); },
           "log.csv of `exorehab walk` as a dict of column -> array (one element per tick): "
-          "numbers float64, step and fallen int64, words str; columns and units in "
+          "numbers float64, step, fallen, hazards and fall_warning int64, words str; columns and units in "
           "include/exorehab/io/walk_log.hpp (README). Built on each access: keep it.")
       .def(
           "log_records", [](const WalkRun& r) { return logRecords(r.result.rows); },

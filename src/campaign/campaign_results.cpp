@@ -28,6 +28,11 @@ std::string csvNumber(double value) {
   return text;
 }
 
+// A time that may be absent (< 0): empty when it is.
+std::string csvTime(double seconds) {
+  return seconds >= 0.0 ? csvNumber(seconds) : std::string();
+}
+
 const char* strategyName(control::Strategy s) noexcept {
   return control::toString(s);
 }
@@ -48,6 +53,10 @@ WalkOutcome summarizeWalk(control::Strategy strategy, const sim::WalkResult& r) 
   w.steps_planned = r.steps_planned;
   w.fall_reason = sim::toString(r.fall);
   w.fall_time = r.fall == sim::FallReason::none ? 0.0 : r.fall_time;
+  w.stop_reason = r.stop_time >= 0.0 ? control::toString(r.stop_reason) : "";
+  w.stop_time = r.stop_time;
+  w.warning_time = r.fall_warning_time;
+  w.hazards = io::hazardNames(r.hazards_seen);
   const auto& ss = r.single_support_durations;
   if (!ss.empty()) {
     w.single_support_min = *std::min_element(ss.begin(), ss.end());
@@ -86,6 +95,10 @@ Json caseRecordJson(const CaseRecord& record, const CampaignCase& c) {
          {"steps_planned", w.steps_planned},
          {"fall_reason", w.fall_reason},
          {"fall_time_s", w.fall_time},
+         {"stop_reason", w.stop_reason},
+         {"stop_time_s", w.stop_time},
+         {"fall_warning_time_s", w.warning_time},
+         {"hazards", w.hazards},
          {"single_support_s", {w.single_support_min, w.single_support_mean, w.single_support_max}},
          {"max_help_force_N", w.max_help_force},
          {"max_cop_tracking_error_m", w.max_cop_tracking_error},
@@ -110,6 +123,11 @@ CaseRecord caseRecordFromJson(const Json& j) {
       o.steps_planned = w.at("steps_planned").get<int>();
       o.fall_reason = w.at("fall_reason").get<std::string>();
       o.fall_time = w.at("fall_time_s").get<double>();
+      // Records written before the safety monitor have none of its keys.
+      o.stop_reason = w.value("stop_reason", std::string());
+      o.stop_time = w.value("stop_time_s", -1.0);
+      o.warning_time = w.value("fall_warning_time_s", -1.0);
+      o.hazards = w.value("hazards", std::string());
       const Json& ss = w.at("single_support_s");
       o.single_support_min = ss.at(0).get<double>();
       o.single_support_mean = ss.at(1).get<double>();
@@ -178,8 +196,8 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
          "noise_scale,help,help_force_cap_N,pushed,push_force_N,push_direction_deg,push_step,"
          "push_phase,push_duration_s,friction,outcome,steps_completed,steps_planned,fall_reason,"
          "fall_time_s,single_support_min_s,single_support_mean_s,single_support_max_s,"
-         "max_help_force_N,max_cop_tracking_error_m,overridden_share,error,solve_p99_us,"
-         "wall_time_s\n";
+         "max_help_force_N,max_cop_tracking_error_m,overridden_share,error,stop_reason,"
+         "stop_time_s,fall_warning_time_s,hazards,solve_p99_us,wall_time_s\n";
   for (const CaseRecord& record : records) {
     const CampaignCase c = drawCase(spec, record.index);
     std::string efforts;
@@ -208,8 +226,9 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
           << ',' << csvNumber(w.fall_time) << ',' << csvNumber(w.single_support_min) << ','
           << csvNumber(w.single_support_mean) << ',' << csvNumber(w.single_support_max) << ','
           << csvNumber(w.max_help_force) << ',' << csvNumber(w.max_cop_tracking_error) << ','
-          << csvNumber(w.overridden_share) << ',' << error << ',' << csvNumber(w.solve_p99_us)
-          << ',' << csvNumber(w.wall_time) << '\n';
+          << csvNumber(w.overridden_share) << ',' << error << ',' << w.stop_reason << ','
+          << csvTime(w.stop_time) << ',' << csvTime(w.warning_time) << ',' << w.hazards << ','
+          << csvNumber(w.solve_p99_us) << ',' << csvNumber(w.wall_time) << '\n';
     }
   }
 }

@@ -34,27 +34,39 @@ const std::vector<Grouping>& groupings() {
 }
 
 struct Tally {
-  int walks = 0, completed = 0, fell = 0, incomplete = 0, errors = 0;
+  int walks = 0, completed = 0, stopped_safely = 0, fell = 0, incomplete = 0, errors = 0;
+  int falls_warned = 0;  ///< falls with a fall warning at or before them
   void add(const WalkOutcome& w) {
     ++walks;
-    if (w.outcome == "completed")
+    if (w.outcome == "completed") {
       ++completed;
-    else if (w.outcome == "fell")
+    } else if (w.outcome == "stopped_safely") {
+      ++stopped_safely;
+    } else if (w.outcome == "fell") {
       ++fell;
-    else if (w.outcome == "incomplete")
+      if (w.warnedFall()) ++falls_warned;
+    } else if (w.outcome == "incomplete") {
       ++incomplete;
-    else
+    } else {
       ++errors;
+    }
   }
   Json json() const {
     const auto ci = wilsonInterval(completed, walks);
+    const int safe = completed + stopped_safely;
+    const auto safe_ci = wilsonInterval(safe, walks);
+    const auto rate = [this](int n) { return walks > 0 ? static_cast<double>(n) / walks : 0.0; };
     return {{"walks", walks},
             {"completed", completed},
+            {"stopped_safely", stopped_safely},
             {"fell", fell},
+            {"falls_warned", falls_warned},
             {"incomplete", incomplete},
             {"errors", errors},
-            {"completion_rate", walks > 0 ? static_cast<double>(completed) / walks : 0.0},
-            {"wilson95", {ci[0], ci[1]}}};
+            {"completion_rate", rate(completed)},
+            {"wilson95", {ci[0], ci[1]}},
+            {"safe_rate", rate(safe)},
+            {"safe_wilson95", {safe_ci[0], safe_ci[1]}}};
   }
 };
 
@@ -109,6 +121,17 @@ std::string percent(const Json& tally) {
   return text;
 }
 
+// "completed + stopped safely out of walks, rate [CI]; falls (warned)".
+std::string safePercent(const Json& tally) {
+  char text[96];
+  const Json& ci = tally.at("safe_wilson95");
+  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f]",
+                tally.at("completed").get<int>() + tally.at("stopped_safely").get<int>(),
+                tally.at("walks").get<int>(), 100.0 * tally.at("safe_rate").get<double>(),
+                100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>());
+  return text;
+}
+
 }  // namespace
 
 Json campaignSummaryJson(const CampaignSpec& spec, const std::vector<CaseRecord>& records,
@@ -153,6 +176,11 @@ std::string campaignSummaryTable(const Json& summary) {
     out += "\n";
   };
   row("all", [](const Json& s) -> const Json& { return s.at("overall"); });
+  // The safety monitor's share (docs/safety.md): completed or stopped safely, and the falls.
+  std::snprintf(line, sizeof line, "%-24s", "completed or stopped");
+  out += line;
+  for (const auto& [name, s] : strategies.items()) out += " | " + safePercent(s.at("overall"));
+  out += "\n";
   const Json& first = strategies.begin().value().at("classes");
   for (const auto& [group, classes] : first.items()) {
     for (const auto& [name, tally] : classes.items()) {

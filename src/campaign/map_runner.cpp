@@ -10,10 +10,10 @@
 #include "exorehab/campaign/campaign_spec.hpp"
 #include "exorehab/campaign/worker_pool.hpp"
 #include "exorehab/common/atomic_file.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/simulator_config.hpp"
 #include "exorehab/model/mjcf.hpp"
-#include "exorehab/common/yaml_tree.hpp"
 
 namespace exorehab::campaign {
 namespace fs = std::filesystem;
@@ -198,7 +198,7 @@ MapRunResult runMap(const sim::StabilityMapSetup& setup, const MapRunOptions& op
         setup.walk, at.strategy, at.magnitude, at.duration, setup.help_force_cap, prepared.get());
     const std::string text = cellJson(cell).dump() + "\n";
     common::writeFileAtomically(cellPath(options.output, static_cast<std::size_t>(index)),
-                            [&text](std::ostream& out) { out << text; });
+                                [&text](std::ostream& out) { out << text; });
     return std::string(sim::toString(cell.outcome));
   };
   const PoolRun run = runInWorkers(

@@ -26,4 +26,9 @@ std::unique_ptr<ReferenceStrategy> makeDoubleSupportReference(const WalkControll
   return std::make_unique<MovedNominalTransfer>(nominal);
 }
 
+std::unique_ptr<ReferenceStrategy> makeStopReference(const WalkControllerConfig& config,
+                                                     const WalkReference& nominal) {
+  return std::make_unique<PlannedTransfer>(config, nominal, PlannedTransfer::Goal::rest);
+}
+
 }  // namespace exorehab::control

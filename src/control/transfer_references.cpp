@@ -74,8 +74,11 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
   lip.dcm = lip.com + lip.com_velocity / omega;
 }
 
-PlannedTransfer::PlannedTransfer(const WalkControllerConfig& config, const WalkReference& nominal)
+PlannedTransfer::PlannedTransfer(const WalkControllerConfig& config, const WalkReference& nominal,
+                                 Goal goal)
     : nominal_(nominal),
+      goal_(goal),
+      stop_time_(config.safety.stop_transfer_time),
       planner_model_{nominal.omega, config.planner_horizon},
       polygon_margin_(config.polygon_margin),
       corridor_half_width_(config.planned_transfer.corridor_half_width),
@@ -126,6 +129,13 @@ PlannedTransfer::Transfer PlannedTransfer::transferOf(const ReferenceInput& inpu
   transfer.start_velocity = s.com_velocity.head<2>();
   // Goal: the next single support's nominal start state, relative to where its support foot
   // actually is; after the last step, the nominal final state relative to the actual feet.
+  if (goal_ == Goal::rest) {
+    const LipReference rest = restReference(input);
+    transfer.goal_com = rest.com;
+    transfer.goal_velocity.setZero();
+    transfer.target_time = stop_time_;
+    return transfer;
+  }
   if (phase.step < static_cast<int>(nominal_.steps.size())) {
     const ReferenceStep& next = nominal_.steps[phase.step];
     const Eigen::Vector2d sole = input.soles[static_cast<int>(next.support)].position.head<2>();
@@ -207,13 +217,30 @@ void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& st
   const Transfer transfer = transferOf(input);
   const planning::PlanStatus status = solve(input, transfer);
   has_plan_ = hasPlan(status);
-  if (has_plan_) state.phase_duration = plan_.result.time;
+  if (has_plan_) {
+    state.phase_duration = plan_.result.time;
+  } else if (goal_ == Goal::rest) {
+    state.phase_duration = stop_time_;  // the rest point held while the DCM is regulated to it
+  }
   state.plan.status = status;
   state.plan.target_time = transfer.target_time;
   state.plan.planned_time = has_plan_ ? plan_.result.time : 0.0;
 }
 
+LipReference PlannedTransfer::restReference(const ReferenceInput& input) const noexcept {
+  const WalkReference::SamplePoint end = nominal_.samplePoint(nominal_.duration());
+  LipReference rest;
+  rest.com = nominal_.interpolate(nominal_.com, end) + finalFeetShift(nominal_, input.soles);
+  rest.cop = rest.com;
+  rest.dcm = rest.com;
+  return rest;
+}
+
 void PlannedTransfer::update(const ReferenceInput& input, ReferenceState& state) noexcept {
+  if (!has_plan_ && goal_ == Goal::rest) {
+    state.lip = restReference(input);
+    return;
+  }
   if (!has_plan_) {
     fallback_.update(input, state);
     return;

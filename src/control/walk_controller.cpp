@@ -136,17 +136,26 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& e
       estimation_robot_(estimation_robot),
       target_robot_(target_robot),
       single_support_reference_(makeSingleSupportReference(config, reference)),
-      double_support_reference_(makeDoubleSupportReference(config, reference)) {
+      double_support_reference_(makeDoubleSupportReference(config, reference)),
+      stop_reference_(makeStopReference(config, reference)) {
   startPhase(0, 0.0);
 }
 
 const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_ratio) noexcept {
   const double now = sensors.time;
   data_.log.time = now;
-  if (!control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
+  const SafetyConfig& safety = model_.config.safety;
+  if (!readingsPlausible(safety, sensors, now, data_.safety) ||
+      !control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
+    // Bridged by the last safe torques; once the burst outlasts the hold time, the walk stops
+    // as soon as readings come back (and a fall is warned of meanwhile).
+    reactToHazards(now);
     data_.log.status = TickStatus::held_invalid_sensors;
-    return data_.joint_torques;  // last safe torques
+    return data_.joint_torques;
   }
+  if (data_.tick_reported) checkTickTime(safety, data_.tick_seconds, data_.safety);
+  data_.tick_reported = false;
+  checkEncoders(safety, sensors, data_.v_target.tail<12>(), now, data_.safety);
   updatePhase(now);
   waitForLanding();
   if (inSingleSupport()) {
@@ -158,8 +167,74 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   controlFootForces();
   integrateTargets(now);
   computeTorques(sensors);
+  monitorTick(sensors, now);
   writeLog();
   return data_.joint_torques;
+}
+
+void WalkController::requestStop() noexcept {
+  raise(Hazard::stop_requested, data_.safety);
+}
+
+void WalkController::reportTickTime(double seconds) noexcept {
+  data_.tick_seconds = seconds;
+  data_.tick_reported = true;
+}
+
+void WalkController::beginStop(Hazard reason, double now) noexcept {
+  if (data_.stopping || data_.finished || !model_.config.safety.safe_stop) return;
+  data_.stopping = true;
+  data_.stop_reason = reason;
+  data_.stop_time = now;
+}
+
+void WalkController::monitorTick(const SensorReadings& /*sensors*/, double now) noexcept {
+  const SafetyConfig& safety = model_.config.safety;
+  const EstimatedState& s = data_.estimator.state;
+  const int anchor = static_cast<int>(data_.estimator.anchor_side);
+  checkImuOdometry(safety, s.sole[anchor].rotation, s.loaded[anchor], now, data_.safety);
+  checkPlanner(safety, data_.reference.plan.status, inSingleSupport(), now, data_.safety);
+  if (!data_.finished) checkDcm(safety, data_.dcm, dcmReach(), data_.safety);
+  checkLanding(now);
+  reactToHazards(now);
+}
+
+void WalkController::reactToHazards(double now) noexcept {
+  const HazardSet found = closeTick(now, data_.safety);
+  data_.log.hazards = found;
+  data_.log.fall_warning = (found & kFallWarningHazards) != 0;
+  if ((found & kStoppingHazards) != 0) beginStop(firstHazard(found & kStoppingHazards), now);
+}
+
+planning::SupportPolygon WalkController::dcmReach() const noexcept {
+  const planning::SupportPolygon& sole = model_.reference.sole_polygon;
+  if (!inSingleSupport()) return data_.support_polygon;  // both soles
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferenceStep& step = model_.reference.steps[phase.step];
+  // The swing sole's nominal landing, moved with the support sole's own landing error.
+  const std::size_t next = static_cast<std::size_t>(phase.step) + 1;
+  const Eigen::Vector3d landing =
+      next < model_.reference.steps.size()
+          ? model_.reference.steps[next].support_sole
+          : model_.reference.final_soles[static_cast<int>(opposite(step.support))];
+  const Eigen::Vector3d moved = landing + (data_.support_origin - step.support_sole);
+  return boundingBox(data_.support_polygon, placedSole(sole, moved, 0.0));
+}
+
+void WalkController::checkLanding(double now) noexcept {
+  if (!data_.landing_pending) return;
+  if (inSingleSupport() || data_.finished) {
+    data_.landing_pending = false;
+    return;
+  }
+  const Side landed = opposite(model_.reference.phases[data_.phase_index - 1].support);
+  if (data_.estimator.state.normal_force[static_cast<int>(landed)] >
+      model_.config.touch_down_force) {
+    data_.landing_pending = false;
+  } else if (now > data_.landing_deadline) {
+    data_.landing_pending = false;
+    raise(Hazard::missed_touch_down, data_.safety);
+  }
 }
 
 bool WalkController::inSingleSupport() const noexcept {
@@ -181,13 +256,15 @@ double WalkController::nominalTime(double now) const noexcept {
 
 void WalkController::updatePhase(double now) noexcept {
   if (data_.finished) return;
+  if (data_.stopping && !data_.stop_transfer && !inSingleSupport()) startStopTransfer(now);
   const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   const double elapsed = now - data_.phase_start;
   const bool done = phase.kind == PhaseKind::single_support
                         ? singleSupportDone(model_.reference.steps[phase.step], now, elapsed)
                         : doubleSupportDone(elapsed);
   if (!done) return;
-  if (data_.phase_index + 1 >= static_cast<int>(model_.reference.phases.size())) {
+  if (data_.stop_transfer ||
+      data_.phase_index + 1 >= static_cast<int>(model_.reference.phases.size())) {
     data_.finished = true;
     return;
   }
@@ -212,6 +289,7 @@ void WalkController::waitForLanding() noexcept {
 bool WalkController::doubleSupportDone(double elapsed) const noexcept {
   const double duration = data_.reference.phase_duration;
   if (elapsed < duration) return false;
+  if (data_.stop_transfer) return true;
   const TakeOffConfig& take_off = model_.config.take_off;
   const bool before_step = data_.phase_index + 1 < static_cast<int>(model_.reference.phases.size());
   if (!before_step || elapsed >= duration + take_off.max_wait) return true;
@@ -235,7 +313,11 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
   const bool done = (path_done && touched) ||
                     (path_done && now - data_.path_end_time > config.touch_down_wait) ||
                     elapsed > config.max_step_extension * nominal;
-  if (done) recordStep(step, elapsed);
+  if (done) {
+    recordStep(step, elapsed);
+    data_.landing_pending = !touched;
+    data_.landing_deadline = now + config.safety.touch_down_deadline;
+  }
   return done;
 }
 
@@ -263,8 +345,12 @@ void WalkController::startPhase(int index, double now) noexcept {
     data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
     data_.landing_waited = 0.0;
     data_.feet_hull = feetHull();
-    double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
-                                          data_.reference);
+    if (data_.stopping) {
+      startStopTransfer(now);
+    } else {
+      double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
+                                            data_.reference);
+    }
     return;
   }
   const ReferenceStep& step = model_.reference.steps[phase.step];
@@ -280,6 +366,14 @@ void WalkController::startPhase(int index, double now) noexcept {
   single_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
   // The new path's start, until the tick.
   step.swing_path.evaluate(data_.reference.path, data_.swing_set_point);
+}
+
+void WalkController::startStopTransfer(double now) noexcept {
+  data_.stop_transfer = true;
+  data_.phase_start = now;
+  data_.awaiting_landing = false;  // the stop's clock runs from now, landed or not
+  data_.feet_hull = feetHull();
+  stop_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
 }
 
 void WalkController::anchorOn(Side anchor) noexcept {
@@ -386,9 +480,12 @@ void WalkController::referenceSingleSupport(const SensorReadings& sensors, doubl
 
 void WalkController::referenceDoubleSupport(double now) noexcept {
   data_.target_velocity = 0.0;
-  double_support_reference_->update(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
+  ReferenceStrategy& strategy =
+      data_.stop_transfer && !data_.finished ? *stop_reference_ : *double_support_reference_;
+  strategy.update(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
   data_.reference.plan.solve_us = 0.0;
-  if (now - data_.phase_start > data_.reference.phase_duration && !data_.finished) {
+  if (now - data_.phase_start > data_.reference.phase_duration && !data_.finished &&
+      !data_.stop_transfer) {
     // Waiting for the take-off: hold the DCM reference where the transfer ended (u* = xi*,
     // c*' = omega (xi* - c*)), a LIP state that stays put, instead of a frozen moving one.
     LipReference& lip = data_.reference.lip;
@@ -476,7 +573,8 @@ void WalkController::writeLog() noexcept {
   log.polygon = data_.support_polygon;
   log.planner_status = reference.plan.status;
   log.solve_us = reference.plan.solve_us;
-  log.status = data_.finished ? TickStatus::finished : TickStatus::ok;
+  log.status = data_.finished ? (data_.stopping ? TickStatus::stopped : TickStatus::finished)
+                              : (data_.stopping ? TickStatus::stopping : TickStatus::ok);
 }
 
 }  // namespace exorehab::control

@@ -68,7 +68,9 @@ ComPlan ComPlan::build(const GaitParameters& parameters, const FootstepPlan& foo
     const bool last = step.index + 1 == static_cast<int>(footsteps.steps.size());
     cops.push_back(sole_point(step, last ? com.last_step_toe_x : com.toe_x));
   }
-  add_transfer_knots(footsteps.steps.back().touch_down, cops.back(), footsteps.duration, plan.end_);
+  // A copy: add_transfer_knots grows `cops`, which would invalidate a reference to its back.
+  const Eigen::Vector2d last_toe = cops.back();
+  add_transfer_knots(footsteps.steps.back().touch_down, last_toe, footsteps.duration, plan.end_);
   times.push_back(footsteps.duration);
   cops.push_back(plan.end_);
 

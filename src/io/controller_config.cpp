@@ -132,6 +132,26 @@ std::string formatVector(const Vector& vector) {
   return text + "]";
 }
 
+/// The safety monitor's keys (`safety.*`, docs/safety.md).
+void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& c) {
+  t.push_back({"safety.safe_stop", &c.safe_stop, 0.0, 0.0, false, ""});
+  t.push_back({"safety.sensor_hold_time", &c.sensor_hold_time, 0.0, 1.0, false, "s"});
+  t.push_back({"safety.max_joint_speed", &c.max_joint_speed, 0.0, 1e3, true, "rad/s"});
+  t.push_back({"safety.max_imu_rate", &c.max_imu_rate, 0.0, 1e3, true, "rad/s"});
+  t.push_back({"safety.max_specific_force", &c.max_specific_force, 0.0, 1e4, true, "m/s^2"});
+  t.push_back({"safety.max_sole_force", &c.max_sole_force, 0.0, 1e5, true, "N"});
+  t.push_back({"safety.encoder_stuck_time", &c.encoder_stuck_time, 0.0, 1.0, true, "s"});
+  t.push_back({"safety.encoder_moving_speed", &c.encoder_moving_speed, 0.0, 10.0, true, "rad/s"});
+  t.push_back({"safety.imu_disagreement", &c.imu_disagreement, 0.0, 1.6, true, "rad"});
+  t.push_back({"safety.imu_disagreement_time", &c.imu_disagreement_time, 0.0, 1.0, false, "s"});
+  t.push_back({"safety.planner_infeasible_time", &c.planner_infeasible_time, 0.0, 5.0, false, "s"});
+  t.push_back({"safety.dcm_margin", &c.dcm_margin, 0.0, 1.0, false, "m"});
+  t.push_back({"safety.touch_down_deadline", &c.touch_down_deadline, 0.0, 2.0, true, "s"});
+  t.push_back({"safety.tick_budget", &c.tick_budget, 0.0, 1.0, true, "s"});
+  t.push_back({"safety.tick_overruns", &c.tick_overruns, 1.0, 1e6, false, "-"});
+  t.push_back({"safety.stop_transfer_time", &c.stop_transfer_time, 0.0, 10.0, true, "s"});
+}
+
 }  // namespace
 
 std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerConfig& c) {
@@ -187,6 +207,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"com_velocity_filter_time", &c.com_velocity_filter_time, 0.0, 1.0, false, "s"});
   t.push_back(
       {"imu_orientation_filter_time", &c.imu_orientation_filter_time, 0.0, 10.0, false, "s"});
+  addSafety(t, c.safety);
   return t;
 }
 

@@ -176,6 +176,13 @@ sim::WalkSetup buildWalkSetup(const WalkSetupOptions& options, const std::string
   for (const std::string& text : options.step_pushes) {
     setup.step_pushes.push_back(parseStepPush(text, setup.gait.footsteps.steps));
   }
+  if (options.stop_at) {
+    if (!(*options.stop_at >= 0.0) || !std::isfinite(*options.stop_at)) {
+      throw std::invalid_argument("--stop-at: expected a time >= 0 [s], got " +
+                                  std::to_string(*options.stop_at));
+    }
+    setup.stop_at = *options.stop_at;
+  }
   return setup;
 }
 

@@ -46,7 +46,7 @@ const std::vector<std::string_view>& walkLogColumns() {
       "fallen",        "tick_status",    "joint_error",
       "com_truth_x",   "com_truth_y",    "patient_torque",
       "force_left",    "force_right",    "sole_left_z",
-      "sole_right_z"};
+      "sole_right_z",  "hazards",        "fall_warning"};
   return columns;
 }
 
@@ -101,6 +101,8 @@ WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   num(log.sole_force[1]);
   num(row.sole_truth[0].z());
   num(row.sole_truth[1].z());
+  whole(static_cast<long>(log.hazards));
+  whole(log.fall_warning ? 1 : 0);
   return cells;
 }
 
@@ -138,6 +140,10 @@ const char* toString(control::TickStatus status) noexcept {
       return "ok";
     case control::TickStatus::held_invalid_sensors:
       return "held_invalid_sensors";
+    case control::TickStatus::stopping:
+      return "stopping";
+    case control::TickStatus::stopped:
+      return "stopped";
     case control::TickStatus::finished:
       return "finished";
   }
@@ -146,7 +152,19 @@ const char* toString(control::TickStatus status) noexcept {
 
 const char* walkOutcome(const sim::WalkResult& result) noexcept {
   if (result.fall != sim::FallReason::none) return "fell";
+  if (result.stopped_safely) return "stopped_safely";
   return result.completed ? "completed" : "incomplete";
+}
+
+std::string hazardNames(control::HazardSet hazards) {
+  std::string names;
+  for (int i = 0; i < control::kHazardCount; ++i) {
+    const auto hazard = static_cast<control::Hazard>(i);
+    if ((hazards & control::bit(hazard)) == 0) continue;
+    if (!names.empty()) names += '+';
+    names += control::toString(hazard);
+  }
+  return names;
 }
 
 Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info) {
@@ -166,6 +184,12 @@ Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info) {
                         {"max", number(result.tick_max_us)}};
   summary["fall_reason"] = fell ? Json(sim::toString(result.fall)) : Json(nullptr);
   summary["fall_time_s"] = fell ? number(result.fall_time) : Json(nullptr);
+  const bool stopped = result.stop_time >= 0.0;
+  summary["stop_reason"] = stopped ? Json(control::toString(result.stop_reason)) : Json(nullptr);
+  summary["stop_time_s"] = stopped ? number(result.stop_time) : Json(nullptr);
+  summary["fall_warning_time_s"] =
+      result.fall_warning_time >= 0.0 ? number(result.fall_warning_time) : Json(nullptr);
+  summary["hazards"] = hazardNames(result.hazards_seen);
   summary["simulated_time_s"] = number(result.simulated_time);
   summary["wall_time_s"] = number(result.wall_time);
   summary["realtime_factor"] =

@@ -194,7 +194,7 @@ class WalkFigures {
     if (log.solve_us > 0.0 && solves_us_.size() < solves_us_.capacity()) {
       solves_us_.push_back(log.solve_us);
     }
-    if (log.status == control::TickStatus::ok) {
+    if (log.status == control::TickStatus::ok || log.status == control::TickStatus::stopping) {
       max_cop_error_ = std::max(max_cop_error_, (log.cop - log.cop_cmd).norm());
     }
     if (log.phase == control::PhaseKind::single_support) {
@@ -410,6 +410,9 @@ void SteppedWalk::tick(const TickCommand& command) {
   const double in_step = sensors.time - s.step_start;
   s.pace =
       command.pace_ratio ? *command.pace_ratio : setup.pace.ratioAt(in_step) * s.input.effort_scale;
+  if (s.input.stop || (setup.stop_at >= 0.0 && sensors.time >= setup.stop_at)) {
+    s.controller.requestStop();
+  }
   const auto t0 = std::chrono::steady_clock::now();
   const control::Vector12& torque = s.controller.tick(sensors, s.pace);
   const auto t1 = std::chrono::steady_clock::now();
@@ -453,8 +456,17 @@ WalkResult SteppedWalk::result() const {
   result.single_support_durations = s.controller.singleSupportDurations();
   result.end_of_step_com_errors = s.controller.endOfStepComErrors();
   const bool still = s.simulator.truth().com_velocity.head<2>().norm() < s.setup.still_velocity;
-  result.completed = result.fall == FallReason::none && s.controller.finished() &&
-                     result.steps_completed == result.steps_planned && still;
+  const control::WalkController& controller = s.controller;
+  // A stop decided in the last step or the final transfer still ends the walk's steps: that
+  // walk is completed (its stop reason is kept).
+  const bool all_steps = result.steps_completed == result.steps_planned;
+  result.completed = result.fall == FallReason::none && controller.finished() && all_steps && still;
+  result.stopped_safely =
+      result.fall == FallReason::none && controller.stopped() && !all_steps && still;
+  result.stop_reason = controller.stopReason();
+  result.stop_time = controller.stopTime();
+  result.fall_warning_time = controller.safety().fall_warning_time;
+  result.hazards_seen = controller.safety().seen;
   if (!s.tick_us.empty()) {
     std::vector<double> sorted = s.tick_us;
     std::sort(sorted.begin(), sorted.end());

@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -33,6 +34,7 @@ struct StubLoop {
   StubRobot estimation_robot, target_robot;
   WalkController controller;
   Landing landing = Landing::at_path_end;
+  std::optional<Side> last_support;  ///< the support foot of the last single support ticked
   double time = 0.0;
   std::vector<TickLog> logs;
 
@@ -50,6 +52,11 @@ struct StubLoop {
   std::array<double, 2> soleForces() const {
     const double weight = StubRobot::kMass * StubRobot::kGravity;
     const TickLog& last = controller.log();
+    if (landing == Landing::never && last_support && last.phase == PhaseKind::double_support) {
+      std::array<double, 2> force{};  // the swung sole never carries anything
+      force[static_cast<int>(*last_support)] = weight;
+      return force;
+    }
     if (last.phase != PhaseKind::single_support || last.step < 0) return {weight / 2, weight / 2};
     std::array<double, 2> force{};
     force[static_cast<int>(last.support)] = weight;
@@ -67,6 +74,9 @@ struct StubLoop {
     const int ticks = static_cast<int>(std::lround(duration / SyntheticWalk::kPeriod));
     for (int i = 0; i < ticks; ++i) {
       controller.tick(sensors(), pace_ratio);
+      if (controller.log().phase == PhaseKind::single_support) {
+        last_support = controller.log().support;
+      }
       if (keep_logs) logs.push_back(controller.log());
       time += SyntheticWalk::kPeriod;
     }
@@ -257,6 +267,111 @@ TEST(WalkControllerTick, InvalidSensorsHoldTheLastTorques) {
   EXPECT_EQ(loop.controller.log().status, TickStatus::held_invalid_sensors);
   loop.controller.tick(loop.sensors(), 1.0);
   EXPECT_EQ(loop.controller.log().status, TickStatus::ok);
+}
+
+/// The point the robot rests over after a walk or a safe stop: the nominal final CoM moved
+/// with the feet's midpoint (independent of the controller's reference code).
+Eigen::Vector2d restPoint(const WalkReference& walk, const std::array<FramePlacement, 2>& feet) {
+  const Eigen::Vector2d nominal_end = walk.com.col(walk.com.cols() - 1);
+  const Eigen::Vector2d nominal_mid = 0.5 * (walk.final_soles[0] + walk.final_soles[1]).head<2>();
+  return nominal_end - nominal_mid + 0.5 * (feet[0].position + feet[1].position).head<2>();
+}
+
+// A stop asked in single support: that step ends, no further step starts, the transfer brings
+// the reference to rest over both feet and the controller says it stopped, for both strategies.
+// Asked in the first double support: no step at all.
+TEST(WalkControllerSafeStop, ARequestedStopEndsTheStepAndRestsOverBothFeet) {
+  for (const Strategy strategy : {Strategy::time_rescaling, Strategy::online_planning}) {
+    for (const double asked_at : {SyntheticWalk::takeOff(0) + 0.2, 0.1}) {
+      StubLoop loop(StubLoop::configFor(strategy));
+      loop.run(asked_at, 1.0);
+      loop.controller.requestStop();
+      loop.run(3.0, 1.0);
+      const char* name = toString(strategy);
+      const int steps = asked_at > SyntheticWalk::takeOff(0) ? 1 : 0;
+      EXPECT_EQ(loop.controller.stepsCompleted(), steps) << name << " " << asked_at;
+      for (const TickLog& log : loop.logs) {
+        if (log.time > asked_at) {
+          ASSERT_LE(log.step, steps - 1) << name << " at " << log.time;
+        }
+      }
+      ASSERT_TRUE(loop.controller.stopped()) << name;
+      EXPECT_EQ(loop.controller.stopReason(), Hazard::stop_requested);
+      EXPECT_NEAR(loop.controller.stopTime(), asked_at, 1.5e-3) << name;
+      EXPECT_EQ(loop.logs.back().status, TickStatus::stopped) << name;
+      const auto& feet = loop.controller.data().held_soles;
+      const Eigen::Vector2d rest = restPoint(loop.walk, feet);
+      const TickLog& last = loop.logs.back();
+      EXPECT_LT((last.com_ref - rest).norm(), 1e-6) << name << " " << last.com_ref.transpose();
+      EXPECT_LT((last.dcm_ref - rest).norm(), 1e-6) << name;
+      // The stop's transfer starts from the estimated CoM state (its plan's start) and moves
+      // the reference continuously from there.
+      std::size_t start = 0;
+      const double stop_decided = loop.controller.stopTime() + 0.5 * SyntheticWalk::kPeriod;
+      while (start < loop.logs.size() && (loop.logs[start].time <= stop_decided ||
+                                          loop.logs[start].phase != PhaseKind::double_support)) {
+        ++start;
+      }
+      ASSERT_LT(start, loop.logs.size()) << name;
+      EXPECT_LT((loop.logs[start].com_ref - loop.logs[start].com).norm(), 1e-3) << name;
+      for (std::size_t i = start + 1; i < loop.logs.size(); ++i) {
+        ASSERT_LT((loop.logs[i].com_ref - loop.logs[i - 1].com_ref).norm(), 2e-3)
+            << name << " at " << loop.logs[i].time;
+      }
+    }
+  }
+}
+
+// A swing sole that never lands: the step ends after its wait, the landing is missed after
+// safety.touch_down_deadline, and the walk stops there; with safe_stop off it is only logged.
+TEST(WalkControllerSafeStop, AMissedTouchDownStopsTheWalk) {
+  for (const bool safe_stop : {true, false}) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::time_rescaling);
+    config.safety.safe_stop = safe_stop;
+    StubLoop loop(config);
+    loop.landing = Landing::never;
+    loop.run(2.5, 1.0);
+    double missed_at = -1.0;
+    for (const TickLog& log : loop.logs) {
+      if ((log.hazards & bit(Hazard::missed_touch_down)) != 0 && missed_at < 0.0) {
+        missed_at = log.time;
+      }
+    }
+    const double step_end =
+        SyntheticWalk::takeOff(0) + SyntheticWalk::kSingleSupport + config.touch_down_wait;
+    EXPECT_NEAR(missed_at, step_end + config.safety.touch_down_deadline, 3e-3) << safe_stop;
+    EXPECT_EQ(loop.controller.stopping(), safe_stop);
+    if (safe_stop) {
+      EXPECT_EQ(loop.controller.stopReason(), Hazard::missed_touch_down);
+      EXPECT_EQ(loop.controller.stepsCompleted(), 1);
+    } else {
+      EXPECT_GT(loop.controller.stepsCompleted(), 1);
+    }
+  }
+}
+
+// The stop's ticks allocate nothing either, in both strategies and with the planned transfer.
+TEST(WalkControllerSafeStop, StoppingAllocatesNothing) {
+  std::vector<WalkControllerConfig> configs(3, StubLoop::configFor(Strategy::online_planning));
+  configs[0].strategy = Strategy::time_rescaling;
+  configs[2].double_support = DoubleSupportReference::planned;
+  for (const WalkControllerConfig& config : configs) {
+    StubLoop loop(config);
+    loop.run(SyntheticWalk::takeOff(0) + 0.1, 1.0, /*keep_logs=*/false);
+    exorehab::testing::CountAllocations count;
+    loop.controller.requestStop();
+    for (int i = 0; i < 2000; ++i) {
+      count.pause();
+      const SensorReadings sensors = loop.sensors();
+      count.resume();
+      loop.controller.tick(sensors, 1.0);
+      count.pause();
+      loop.time += SyntheticWalk::kPeriod;
+      count.resume();
+    }
+    EXPECT_EQ(count.news() + count.mallocs(), 0) << toString(config.strategy);
+    EXPECT_TRUE(loop.controller.stopped());
+  }
 }
 
 // The configuration is checked when the controller is built.

@@ -225,6 +225,33 @@ TEST_F(GaitPlanTest, LipStateAtTheEndOfEachStepIsPeriodicInTheMiddle) {
   EXPECT_GT(a(2), 0.0);  // moving forward at touch-down
 }
 
+// Regression (found by AddressSanitizer): the final transfer's knots were built from a reference
+// into the knot vector they grow. Every step count moves the vector's reallocation to another
+// knot; the final transfer must start from the last toe point and stay between the two soles.
+TEST(GaitPlanFinalTransfer, StartsFromTheLastToePointForEveryStepCount) {
+  for (int steps = 1; steps <= 24; ++steps) {
+    GaitParameters parameters;
+    parameters.footsteps.steps = steps;
+    const FootstepPlan footsteps = planFootsteps(parameters, kSpacing);
+    const ComPlan com = ComPlan::build(parameters, footsteps, kComHeight);
+    const Step& last = footsteps.steps.back();
+    std::vector<Eigen::Vector2d> corners = soleCorners(footsteps.final_left, parameters.sole);
+    const auto right = soleCorners(footsteps.final_right, parameters.sole);
+    corners.insert(corners.end(), right.begin(), right.end());
+    const double transfer = com.duration() - last.touch_down;
+    for (int i = 0; i <= 100; ++i) {
+      const double t = last.touch_down + transfer * i / 100.0;
+      const Eigen::Vector2d cop = com.sample(t).cop;
+      ASSERT_TRUE(insideHull(cop, corners, 1e-12))
+          << "steps=" << steps << " t=" << t << " cop=" << cop.transpose();
+    }
+    // The CoP is continuous at touch-down: the transfer starts where single support ended.
+    const double before = last.touch_down - 1e-9;
+    EXPECT_LT((com.sample(before).cop - com.sample(last.touch_down + 1e-9).cop).norm(), 1e-6)
+        << "steps=" << steps;
+  }
+}
+
 TEST_F(GaitPlanTest, RejectsANonPositiveHeightOrSpacing) {
   EXPECT_THROW(ComPlan::build(parameters, footsteps, 0.0), std::invalid_argument);
   EXPECT_THROW(planFootsteps(parameters, 0.0), std::invalid_argument);

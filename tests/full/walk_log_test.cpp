@@ -72,6 +72,9 @@ sim::TickRow fakeRow(int k) {
   log.solve_us = 1.5 + b;
   log.status = control::TickStatus::held_invalid_sensors;
   log.joint_error = 1e-5 * b;
+  log.hazards = control::bit(control::Hazard::encoder_stuck) |
+                control::bit(control::Hazard::dcm_unrecoverable);
+  log.fall_warning = true;
   log.sole_force = {300.0 + b, 400.0 - b};
   row.tick_us = 41.25 + b;
   row.fallen = true;
@@ -172,6 +175,9 @@ TEST(WalkLog, RowRoundTrips) {
   EXPECT_EQ(value["planner_status"], "overridden");
   EXPECT_EQ(value["fallen"], "1");
   EXPECT_EQ(value["tick_status"], "held_invalid_sensors");
+  // Bits 3 (encoder_stuck) and 6 (dcm_unrecoverable), docs/safety.md.
+  EXPECT_EQ(value["hazards"], std::to_string((1 << 3) | (1 << 6)));
+  EXPECT_EQ(value["fall_warning"], "1");
   const std::map<std::string, double> numbers{
       {"time", log.time},
       {"sigma", log.sigma},
@@ -219,7 +225,7 @@ TEST(WalkLog, RowRoundTrips) {
     EXPECT_EQ(toDouble(value[name]), expected) << name << " = " << value[name];
   }
   // Every column is checked above, as a word or as a number.
-  EXPECT_EQ(numbers.size() + 6, columns.size());
+  EXPECT_EQ(numbers.size() + 8, columns.size());
 }
 
 TEST(WalkLog, WholeLogIsAHeaderAndOneLinePerTick) {
@@ -262,6 +268,10 @@ TEST(WalkSummary, HasTheDocumentedKeysInOrder) {
                                           "tick_us",
                                           "fall_reason",
                                           "fall_time_s",
+                                          "stop_reason",
+                                          "stop_time_s",
+                                          "fall_warning_time_s",
+                                          "hazards",
                                           "simulated_time_s",
                                           "wall_time_s",
                                           "realtime_factor",

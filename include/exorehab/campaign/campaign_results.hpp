@@ -19,11 +19,19 @@ using Json = nlohmann::ordered_json;
 /// One strategy's walk of a case, as the campaign reports it.
 struct WalkOutcome {
   control::Strategy strategy = control::Strategy::online_planning;
-  std::string outcome = "error";  ///< completed | fell | incomplete | error
+  std::string outcome = "error";  ///< completed | stopped_safely | fell | incomplete | error
   std::string error;              ///< what went wrong, for outcome "error"
   int steps_completed = 0, steps_planned = 0;
   std::string fall_reason = "none";
-  double fall_time = 0.0;                                                          ///< [s]
+  double fall_time = 0.0;      ///< [s]
+  std::string stop_reason;     ///< the hazard that started a safe stop; "" without one
+  double stop_time = -1.0;     ///< [s]; < 0 without a stop
+  double warning_time = -1.0;  ///< the controller's first fall warning [s]; < 0 without one
+  std::string hazards;         ///< every hazard found, names joined by '+'
+  /// A fall the controller warned of beforehand (a fall warning at or before the fall).
+  bool warnedFall() const noexcept {
+    return outcome == "fell" && warning_time >= 0.0 && warning_time <= fall_time;
+  }
   double single_support_min = 0, single_support_mean = 0, single_support_max = 0;  ///< [s]
   double max_help_force = 0.0;                                                     ///< [N]
   double max_cop_tracking_error = 0.0;  ///< |CoP - u_d| [m]

@@ -63,7 +63,7 @@ struct ReferenceInput {
   const SupportHull& feet_hull;                ///< both soles shrunk by the margin
   const Eigen::Vector3d& support_origin;  ///< the support sole at take-off: the step's frame [m]
   double target_velocity;                 ///< v_t the strategy is asked to grant [rad/s]
-  double pace_ratio;  ///< r = v_t / s'(tau*), the patient's ratio to the nominal speed [-]
+  double pace_ratio;          ///< r = v_t / s'(tau*), the patient's ratio to the nominal speed [-]
   double patient_time;        ///< the pre-recorded pace's clock in the step [s]; NaN without one
   double previous_step_pace;  ///< nominal / actual duration of the last single support [-]
 };
@@ -94,5 +94,10 @@ std::unique_ptr<ReferenceStrategy> makeSingleSupportReference(const WalkControll
 /// `double_support: planned`, else the moved nominal transfer). Configuration time.
 std::unique_ptr<ReferenceStrategy> makeDoubleSupportReference(const WalkControllerConfig& config,
                                                               const WalkReference& nominal);
+
+/// The safe stop's double support, for both strategies (docs/safety.md): Problem 1 from the
+/// estimated state to rest over both soles. Configuration time.
+std::unique_ptr<ReferenceStrategy> makeStopReference(const WalkControllerConfig& config,
+                                                     const WalkReference& nominal);
 
 }  // namespace exorehab::control

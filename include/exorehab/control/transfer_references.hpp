@@ -45,7 +45,17 @@ class MovedNominalTransfer final : public ReferenceStrategy {
 /// A phase without a plan replays the moved nominal transfer. A plan sets the phase's duration.
 class PlannedTransfer final : public ReferenceStrategy {
  public:
-  PlannedTransfer(const WalkControllerConfig& config, const WalkReference& nominal);
+  /// What the transfer reaches.
+  enum class Goal {
+    next_step,  ///< the next single support's start state, in its nominal duration scaled
+    /// rest over both soles where the walk would end (the nominal final CoM moved with the feet's
+    /// midpoint), in safety.stop_transfer_time: the safe stop (docs/safety.md). Without a plan it
+    /// holds that rest point as its reference (the admittance then regulates the DCM to it).
+    rest,
+  };
+
+  PlannedTransfer(const WalkControllerConfig& config, const WalkReference& nominal,
+                  Goal goal = Goal::next_step);
 
   void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept override;
   void update(const ReferenceInput& input, ReferenceState& state) noexcept override;
@@ -70,7 +80,12 @@ class PlannedTransfer final : public ReferenceStrategy {
   /// The rectangles along the DCM's way tried in turn, then the corridor.
   planning::PlanStatus solve(const ReferenceInput& input, const Transfer& transfer) noexcept;
 
+  /// Rest at the feet's final point, as a LIP state that stays put (goal Goal::rest).
+  LipReference restReference(const ReferenceInput& input) const noexcept;
+
   const WalkReference& nominal_;
+  Goal goal_;
+  double stop_time_;  ///< target duration of a transfer to rest [s]
   planning::PlannerModel planner_model_;
   double polygon_margin_;       ///< shrink of the soles [m]
   double corridor_half_width_;  ///< over the sole's half-width inside the margin [-]

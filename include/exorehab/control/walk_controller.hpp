@@ -12,6 +12,7 @@
 #include "exorehab/control/dcm_admittance.hpp"
 #include "exorehab/control/reference_strategy.hpp"
 #include "exorehab/control/robot_model.hpp"
+#include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/sensor_readings.hpp"
 #include "exorehab/control/stack_of_tasks.hpp"
 #include "exorehab/control/state_estimator.hpp"
@@ -26,8 +27,10 @@ namespace exorehab::control {
 /// Status of one tick.
 enum class TickStatus {
   ok,
-  held_invalid_sensors,  ///< a reading was NaN/Inf: the last safe torques are held
+  held_invalid_sensors,  ///< a reading was NaN/Inf or out of range: the last safe torques held
+  stopping,              ///< a safe stop is under way (docs/safety.md)
   finished,              ///< the walk is over, the robot stands
+  stopped,               ///< the safe stop is over, the robot stands
 };
 
 /// Everything one tick decided, for the tick log.
@@ -56,6 +59,8 @@ struct TickLog {
   planning::PlanStatus planner_status = planning::PlanStatus::invalid;
   double solve_us = 0.0;  ///< planner solve time [us] (filled by the caller's clock)
   TickStatus status = TickStatus::ok;
+  HazardSet hazards = 0;      ///< what the safety monitor found at this tick
+  bool fall_warning = false;  ///< a fall is warned of (kFallWarningHazards found)
 };
 
 /// What stays constant during a walk: the configuration, the nominal reference and the robot's
@@ -141,6 +146,17 @@ struct WalkControllerData {
   Vector12 joint_torques = Vector12::Zero();        ///< the tick's command [N m]
   double joint_error = 0.0;                         ///< largest |q* - q| over the joints [rad]
 
+  // Safety (safety_monitor.hpp, docs/safety.md).
+  SafetyMonitorData safety;
+  bool stopping = false;       ///< a safe stop is under way: no step starts any more
+  bool stop_transfer = false;  ///< the current double support is the stop's transfer to rest
+  Hazard stop_reason = Hazard::stop_requested;  ///< what started the stop
+  double stop_time = -1.0;                      ///< when the stop was decided [s]; < 0: no stop
+  double tick_seconds = 0.0;                    ///< the previous tick's wall time, as reported [s]
+  bool tick_reported = false;                   ///< a tick time was reported since the last tick
+  bool landing_pending = false;   ///< the swung sole has not carried touch_down_force yet
+  double landing_deadline = 0.0;  ///< by when it must [s]
+
   TickLog log;
 };
 
@@ -180,6 +196,23 @@ class WalkController {
   /// Target configuration of the kinematic integration (19) [m, -, rad].
   const Eigen::VectorXd& targetConfiguration() const noexcept { return data_.q_target; }
 
+  /// Asks for a safe stop (a practitioner's stop button): the step under way ends, then both
+  /// feet carry the robot to rest and it stands (docs/safety.md). No effect once stopping.
+  void requestStop() noexcept;
+  /// The wall time of the tick just run [s], for the tick-budget detector (a real-time loop
+  /// reports every tick; without reports the detector stays silent).
+  void reportTickTime(double seconds) noexcept;
+  /// Whether a safe stop is under way or over.
+  bool stopping() const noexcept { return data_.stopping; }
+  /// Whether the safe stop is over: the robot stands, short of its steps.
+  bool stopped() const noexcept { return data_.stopping && data_.finished; }
+  /// What started the safe stop (meaningful when stopping()).
+  Hazard stopReason() const noexcept { return data_.stop_reason; }
+  /// When the stop was decided [s]; < 0 without one.
+  double stopTime() const noexcept { return data_.stop_time; }
+  /// Every hazard found so far, and the first fall warning's time.
+  const SafetyMonitorData& safety() const noexcept { return data_.safety; }
+
   /// Cost of the last planner solve measured inside tick() [us].
   double lastSolveMicroseconds() const noexcept { return data_.log.solve_us; }
 
@@ -205,6 +238,18 @@ class WalkController {
   bool singleSupportDone(const ReferenceStep& step, double now, double elapsed) noexcept;
   void recordStep(const ReferenceStep& step, double elapsed) noexcept;
   void startPhase(int index, double now) noexcept;
+  /// Starts the stop's transfer to rest in the current double support, from now.
+  void startStopTransfer(double now) noexcept;
+  /// Begins a safe stop for `reason` at `now` [s] (once; config.safety.safe_stop).
+  void beginStop(Hazard reason, double now) noexcept;
+  /// The detectors that need the tick's estimate and reference, then the reaction to them.
+  void monitorTick(const SensorReadings& sensors, double now) noexcept;
+  /// Closes the monitor's tick into the log, and begins a safe stop on a stopping hazard.
+  void reactToHazards(double now) noexcept;
+  /// The box the DCM must stay near: the support and the next step's sole (world) [m].
+  planning::SupportPolygon dcmReach() const noexcept;
+  /// Tracks the landed sole's first load after a single support (missed_touch_down).
+  void checkLanding(double now) noexcept;
   /// Re-anchors the odometry and the targets on the sole `anchor` and holds both soles where
   /// they are estimated (flat).
   void anchorOn(Side anchor) noexcept;
@@ -254,6 +299,7 @@ class WalkController {
   RobotModel& target_robot_;      ///< evaluated at the targets q*, v* only
   std::unique_ptr<ReferenceStrategy> single_support_reference_;  ///< TR or OP
   std::unique_ptr<ReferenceStrategy> double_support_reference_;  ///< moved nominal or planned
+  std::unique_ptr<ReferenceStrategy> stop_reference_;            ///< the safe stop's transfer
 };
 
 /// Lower-case names for logs.

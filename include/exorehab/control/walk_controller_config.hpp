@@ -6,6 +6,7 @@
 
 #include "exorehab/control/dcm_admittance.hpp"
 #include "exorehab/control/foot_force_control.hpp"
+#include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 
 namespace exorehab::control {
@@ -105,6 +106,7 @@ struct WalkControllerConfig {
   double tr_filter_time = 0.02;            ///< TR: low-pass time constant of tau'' [s]
   double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
   double imu_orientation_filter_time = 0.02;  ///< estimator: complementary attitude filter [s]
+  SafetyConfig safety;  ///< hazard detection and the safe stop (docs/safety.md)
 };
 
 }  // namespace exorehab::control

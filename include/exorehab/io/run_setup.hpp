@@ -64,6 +64,7 @@ struct WalkSetupOptions {
   std::optional<std::uint64_t> seed;     ///< absent: the simulator YAML's
   std::vector<std::string> step_pushes;  ///< "STEP,PHASE,DURATION_S,FX_N,FY_N" each
   bool noiseless = false;
+  std::optional<double> stop_at;  ///< a practitioner's stop button at this time [s]
 };
 
 /// The walk these options describe, for `strategy` ("op" or "tr"): configs/model.yaml (or

@@ -15,11 +15,13 @@
 //   polygon_y_max [m] (support polygon); planner_status (granted|overridden|infeasible|invalid,
 //   of the last solve); solve_us [us] (planner); tick_us [us] (whole controller tick);
 //   help_force [N] (practitioner, horizontal); fallen (0|1); then tick_status
-//   (ok|held_invalid_sensors|finished); joint_error [rad] (largest |q* - q|); com_truth_x,
-//   com_truth_y [m] (the simulator's CoM, never seen by the controller); patient_torque [N m]
-//   (largest joint torque of the simulated patient, 0 without one); force_left, force_right [N]
-//   (each sole's measured normal force, as the controller reads it); sole_left_z, sole_right_z
-//   [m] (the simulator's sole frame heights, never seen by the controller: the landing).
+//   (ok|held_invalid_sensors|stopping|finished|stopped); joint_error [rad] (largest |q* - q|);
+//   com_truth_x, com_truth_y [m] (the simulator's CoM, never seen by the controller);
+//   patient_torque [N m] (largest joint torque of the simulated patient, 0 without one);
+//   force_left, force_right [N] (each sole's measured normal force, as the controller reads it);
+//   sole_left_z, sole_right_z [m] (the simulator's sole frame heights, never seen by the
+//   controller: the landing); hazards (what the safety monitor found at the tick, one bit per
+//   control::Hazard in its declaration order, docs/safety.md; 0: nothing); fall_warning (0|1).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
@@ -46,7 +48,7 @@ using Json = nlohmann::ordered_json;
 const std::vector<std::string_view>& walkLogColumns();
 
 /// Number of columns of log.csv.
-inline constexpr std::size_t kWalkLogColumnCount = 46;
+inline constexpr std::size_t kWalkLogColumnCount = 48;
 
 /// One cell of a log.csv row: a number, a whole number (step, fallen) or a word (phase, support,
 /// planner_status, tick_status; a static string).
@@ -94,9 +96,13 @@ struct WalkRunInfo {
   double plant_height = 0.0;                ///< [m]
 };
 
-/// "completed" (all steps done, standing still), "fell", or "incomplete" (no fall, but the walk
-/// did not finish or the robot did not come to rest within the time limit).
+/// "completed" (all steps done, standing still), "fell", "stopped_safely" (a safe stop ended
+/// the walk short of its steps, standing still), or "incomplete" (no fall, but the walk did not
+/// finish or the robot did not come to rest within the time limit).
 const char* walkOutcome(const sim::WalkResult& result) noexcept;
+
+/// The names of the hazards of `hazards` joined by '+' in declaration order ("" for none).
+std::string hazardNames(control::HazardSet hazards);
 
 /// The summary object: outcome, strategy, pace, steps_completed, steps_planned,
 /// single_support_durations_s, max_reference_cop_outside_m, end_of_step_com_error_m,

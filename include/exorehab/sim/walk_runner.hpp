@@ -74,6 +74,7 @@ struct WalkInput {
   /// ratio from their next take-off on [-].
   double effort_scale = 1.0;
   Eigen::Vector3d push = Eigen::Vector3d::Zero();  ///< extra force on the pelvis, world [N]
+  bool stop = false;  ///< ask the controller for a safe stop (a practitioner's stop button)
 };
 
 /// Called after every tick with its row (also without keep_log) and the input that the next
@@ -93,7 +94,10 @@ struct WalkSetup {
   double time_limit_factor = 3.0;     ///< abort after this x the nominal duration [-]
   bool keep_log = true;               ///< keep every tick in the result
   std::vector<StepPush> step_pushes;  ///< pushes timed by the steps (the simulator's are timed)
-  TickCallback on_tick;               ///< empty: the walk runs on its own (every batch walk)
+  /// A practitioner presses the stop button at this time [s] (a safe stop, docs/safety.md);
+  /// < 0: never.
+  double stop_at = -1.0;
+  TickCallback on_tick;  ///< empty: the walk runs on its own (every batch walk)
 };
 
 /// What a walk needs that depends on the patient only (the controller's model, the plant and
@@ -145,6 +149,14 @@ struct TickRow {
 /// What a walk produced.
 struct WalkResult {
   bool completed = false;  ///< all steps done and standing still at the end
+  /// A safe stop (docs/safety.md) ended the walk short of its steps, standing still, no fall
+  /// (a stop in the last step or the final transfer leaves the walk completed).
+  bool stopped_safely = false;
+  /// What started the safe stop; meaningful when stop_time >= 0.
+  control::Hazard stop_reason = control::Hazard::stop_requested;
+  double stop_time = -1.0;              ///< when the controller decided to stop [s]; < 0 none
+  double fall_warning_time = -1.0;      ///< the controller's first fall warning [s]; < 0 none
+  control::HazardSet hazards_seen = 0;  ///< every hazard the controller found
   FallReason fall = FallReason::none;
   double fall_time = 0.0;  ///< [s]
   int steps_completed = 0;

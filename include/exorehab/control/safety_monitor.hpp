@@ -1,0 +1,154 @@
+// Hazard detection of the walk controller (docs/safety.md): the plausibility of the sensor
+// readings, the planner's feasibility over time, the DCM against what the supports can still
+// recover, the landing, and the tick's time budget. Each detector is one function on the tick's
+// inputs and a fixed-size memory; none allocates or throws. The controller turns what they find
+// into its reactions (hold the last safe torques, safe stop, fall warning).
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include "exorehab/control/sensor_readings.hpp"
+#include "exorehab/planning/online_planner.hpp"
+
+namespace exorehab::control {
+
+/// What the monitor can find. Each is one bit of a HazardSet.
+enum class Hazard : int {
+  sensor_invalid,             ///< a reading is NaN or infinite
+  sensor_out_of_range,        ///< a reading is beyond what the sensor or the robot can give
+  sensors_lost,               ///< implausible readings for longer than the hold time
+  encoder_stuck,              ///< a joint's encoder does not change while the joint moves
+  imu_odometry_disagreement,  ///< the IMU's attitude tilts the loaded support sole
+  planner_infeasible,         ///< the planner found no plan for many ticks in a row
+  dcm_unrecoverable,          ///< the DCM is beyond the support and the next step's reach
+  missed_touch_down,          ///< a single support ended without the swing sole's contact
+  tick_over_budget,           ///< ticks took longer than their budget, many in a row
+  stop_requested,             ///< the caller asked for a stop (a practitioner's button)
+};
+
+/// Number of hazards (one bit each).
+inline constexpr int kHazardCount = 10;
+
+/// A set of hazards, one bit per Hazard.
+using HazardSet = std::uint32_t;
+
+/// The bit of `hazard` in a HazardSet.
+constexpr HazardSet bit(Hazard hazard) noexcept {
+  return HazardSet{1} << static_cast<int>(hazard);
+}
+
+/// Lower-case name of a hazard, as in logs and summaries ("encoder_stuck").
+const char* toString(Hazard hazard) noexcept;
+
+/// The first hazard of `set` in declaration order (the set must not be empty).
+Hazard firstHazard(HazardSet set) noexcept;
+
+/// Thresholds of the detectors and which findings stop the walk (configs/controller.yaml,
+/// `safety:`). Times are how long a condition must last before it counts.
+struct SafetyConfig {
+  /// React to a stopping hazard with a safe stop; false: detect and log only.
+  bool safe_stop = true;
+  /// Implausible readings are bridged by the last safe torques at most this long [s].
+  double sensor_hold_time = 0.02;
+  double max_joint_speed = 30.0;     ///< an encoder rate above this is out of range [rad/s]
+  double max_imu_rate = 20.0;        ///< a gyroscope reading above this is out of range [rad/s]
+  double max_specific_force = 100;   ///< an accelerometer reading above this (about 10 g) [m/s^2]
+  double max_sole_force = 5000.0;    ///< a sole force above this (7 body weights) [N]
+  double encoder_stuck_time = 0.02;  ///< an unchanged encoder while moving, this long [s]
+  /// A joint moves when its measured or target rate exceeds this [rad/s]: an encoder that
+  /// repeats its reading exactly while the joint turns at 0.3 rad/s has lost 0.3 mrad a tick,
+  /// three times its noise.
+  double encoder_moving_speed = 0.3;
+  /// The loaded support sole, seen through the IMU's attitude and the encoders, tilts more than
+  /// this from the horizontal [rad] (10 deg: three times the steepest slope walked) ...
+  double imu_disagreement = 0.1745;
+  double imu_disagreement_time = 0.05;  ///< ... this long [s]
+  /// The planner is infeasible in single support this long [s]; 0: never a hazard.
+  double planner_infeasible_time = 0.15;
+  /// The DCM lies further than this outside the box of the support and the next sole [m].
+  double dcm_margin = 0.05;
+  /// The sole that a single support swung must carry touch_down_force this long after the
+  /// single support ended [s] (a nominal landing loads it within a few ticks).
+  double touch_down_deadline = 0.1;
+  /// A tick's wall time above this overruns [s]. Checked only when the caller reports tick times
+  /// (WalkController::reportTickTime(), a real-time loop): simulated walks do not, so that their
+  /// outcome does not depend on the machine's load.
+  double tick_budget = 0.001;
+  double tick_overruns = 5;  ///< so many overruns in a row are a hazard [-]
+  /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
+  double stop_transfer_time = 0.8;
+};
+
+/// The hazards that stop the walk (every hazard but a NaN or out-of-range burst, which the last
+/// safe torques bridge until it lasts `sensor_hold_time`).
+inline constexpr HazardSet kStoppingHazards =
+    ~(bit(Hazard::sensor_invalid) | bit(Hazard::sensor_out_of_range));
+
+/// The hazards that warn of a fall: nothing the controller does can be trusted to stop it.
+inline constexpr HazardSet kFallWarningHazards =
+    bit(Hazard::sensors_lost) | bit(Hazard::dcm_unrecoverable);
+
+/// The detectors' memory (fixed size) and what they found.
+struct SafetyMonitorData {
+  HazardSet active = 0;             ///< found at this tick
+  HazardSet seen = 0;               ///< found at any tick so far
+  double implausible_since = -1.0;  ///< first tick of the current implausible burst [s]; < 0 none
+  Eigen::Matrix<double, 12, 1> last_joint_position =
+      Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
+  std::array<double, 12> unchanged_since{};  ///< per joint, since when it repeats [s]
+  double disagreement_since = -1.0;          ///< IMU / odometry [s]; < 0 none
+  double infeasible_since = -1.0;            ///< planner [s]; < 0 none
+  int overruns = 0;                          ///< ticks over budget in a row
+  double fall_warning_time = -1.0;           ///< first fall warning [s]; < 0 none
+};
+
+/// Resets the monitor to "nothing found, nothing remembered".
+void resetSafetyMonitor(SafetyMonitorData& data) noexcept;
+
+/// Whether every reading is finite and within range: joint rates below max_joint_speed, the
+/// gyroscope below max_imu_rate, the accelerometer below max_specific_force, the sole forces
+/// below max_sole_force, the IMU quaternion of norm about 1 (0.5 to 1.5). Adds sensor_invalid or
+/// sensor_out_of_range to `data.active`, and sensors_lost once a burst lasts longer than
+/// sensor_hold_time (`now` [s]). Cost: a pass over the readings.
+bool readingsPlausible(const SafetyConfig& config, const SensorReadings& sensors, double now,
+                       SafetyMonitorData& data) noexcept;
+
+/// Stuck encoders: joint j's position reading is exactly the previous tick's for longer than
+/// encoder_stuck_time while max(|measured rate_j|, |target rate_j|) > encoder_moving_speed.
+/// `target_joint_velocity`: the controller's v* of the joints [rad/s]. Call on plausible ticks.
+void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
+                   const Eigen::Matrix<double, 12, 1>& target_joint_velocity, double now,
+                   SafetyMonitorData& data) noexcept;
+
+/// IMU against leg odometry: the tilt of the loaded support sole's estimated z axis from the
+/// vertical, acos(R_zz) (R its world rotation, from the IMU attitude and the encoders), above
+/// imu_disagreement for longer than imu_disagreement_time.
+void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,
+                      bool support_loaded, double now, SafetyMonitorData& data) noexcept;
+
+/// The planner's status in single support: infeasible (no plan) for longer than
+/// planner_infeasible_time. Any other status, or double support, resets the count.
+void checkPlanner(const SafetyConfig& config, planning::PlanStatus status, bool single_support,
+                  double now, SafetyMonitorData& data) noexcept;
+
+/// The DCM `dcm` [m] against `reach` [m], the box covering the support (the support sole, or
+/// both soles) and the next step's sole, all world frame: unrecoverable when the DCM lies
+/// further than dcm_margin outside it (its distance to the box).
+void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
+              const planning::SupportPolygon& reach, SafetyMonitorData& data) noexcept;
+
+/// The previous tick's wall time [s]: over tick_budget for tick_overruns ticks in a row.
+void checkTickTime(const SafetyConfig& config, double tick_seconds,
+                   SafetyMonitorData& data) noexcept;
+
+/// Adds `hazard` to this tick's findings (missed_touch_down, stop_requested: the controller's).
+void raise(Hazard hazard, SafetyMonitorData& data) noexcept;
+
+/// Ends a tick: adds this tick's findings to `seen`, and records the first fall warning at
+/// `now` [s]. Returns this tick's findings.
+HazardSet closeTick(double now, SafetyMonitorData& data) noexcept;
+
+}  // namespace exorehab::control

@@ -1,0 +1,160 @@
+// Hazard detectors of the walk controller (docs/safety.md).
+#include "exorehab/control/safety_monitor.hpp"
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace exorehab::control {
+namespace {
+
+/// A unit quaternion read with a norm outside this band is not an attitude [-].
+constexpr double kQuaternionNormMin = 0.5;
+constexpr double kQuaternionNormMax = 1.5;
+
+/// Whether a condition that holds at `now` (or not) has held for longer than `duration`;
+/// `since` keeps when it started (< 0: it does not hold).
+bool heldFor(bool holds, double now, double duration, double& since) noexcept {
+  if (!holds) {
+    since = -1.0;
+    return false;
+  }
+  if (since < 0.0) since = now;
+  return now - since > duration;
+}
+
+bool allFinite(const SensorReadings& s) noexcept {
+  return s.joint_position.allFinite() && s.joint_velocity.allFinite() &&
+         s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
+         s.imu_linear_acceleration.allFinite() && s.sole[0].force.allFinite() &&
+         s.sole[0].torque.allFinite() && s.sole[1].force.allFinite() &&
+         s.sole[1].torque.allFinite();
+}
+
+bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  const double norm = s.imu_orientation.norm();
+  return s.joint_velocity.cwiseAbs().maxCoeff() <= config.max_joint_speed &&
+         s.imu_angular_velocity.norm() <= config.max_imu_rate &&
+         s.imu_linear_acceleration.norm() <= config.max_specific_force &&
+         s.sole[0].force.norm() <= config.max_sole_force &&
+         s.sole[1].force.norm() <= config.max_sole_force && norm >= kQuaternionNormMin &&
+         norm <= kQuaternionNormMax;
+}
+
+}  // namespace
+
+const char* toString(Hazard hazard) noexcept {
+  switch (hazard) {
+    case Hazard::sensor_invalid:
+      return "sensor_invalid";
+    case Hazard::sensor_out_of_range:
+      return "sensor_out_of_range";
+    case Hazard::sensors_lost:
+      return "sensors_lost";
+    case Hazard::encoder_stuck:
+      return "encoder_stuck";
+    case Hazard::imu_odometry_disagreement:
+      return "imu_odometry_disagreement";
+    case Hazard::planner_infeasible:
+      return "planner_infeasible";
+    case Hazard::dcm_unrecoverable:
+      return "dcm_unrecoverable";
+    case Hazard::missed_touch_down:
+      return "missed_touch_down";
+    case Hazard::tick_over_budget:
+      return "tick_over_budget";
+    case Hazard::stop_requested:
+      return "stop_requested";
+  }
+  return "sensor_invalid";
+}
+
+Hazard firstHazard(HazardSet set) noexcept {
+  return static_cast<Hazard>(std::countr_zero(set));
+}
+
+void resetSafetyMonitor(SafetyMonitorData& data) noexcept {
+  data = SafetyMonitorData{};
+}
+
+bool readingsPlausible(const SafetyConfig& config, const SensorReadings& sensors, double now,
+                       SafetyMonitorData& data) noexcept {
+  const bool finite = allFinite(sensors);
+  const bool plausible = finite && inRange(config, sensors);
+  if (!finite) {
+    raise(Hazard::sensor_invalid, data);
+  } else if (!plausible) {
+    raise(Hazard::sensor_out_of_range, data);
+  }
+  if (heldFor(!plausible, now, config.sensor_hold_time, data.implausible_since)) {
+    raise(Hazard::sensors_lost, data);
+  }
+  return plausible;
+}
+
+void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
+                   const Eigen::Matrix<double, 12, 1>& target_joint_velocity, double now,
+                   SafetyMonitorData& data) noexcept {
+  bool stuck = false;
+  for (int j = 0; j < 12; ++j) {
+    const double speed =
+        std::max(std::abs(sensors.joint_velocity[j]), std::abs(target_joint_velocity[j]));
+    const bool repeats = sensors.joint_position[j] == data.last_joint_position[j];
+    const std::size_t k = static_cast<std::size_t>(j);
+    // A repeated reading only counts while the joint moves; standing still it is expected.
+    if (!repeats || speed <= config.encoder_moving_speed) {
+      data.unchanged_since[k] = now;
+    } else if (now - data.unchanged_since[k] > config.encoder_stuck_time) {
+      stuck = true;
+    }
+  }
+  data.last_joint_position = sensors.joint_position;
+  if (stuck) raise(Hazard::encoder_stuck, data);
+}
+
+void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,
+                      bool support_loaded, double now, SafetyMonitorData& data) noexcept {
+  const double tilt = std::acos(std::clamp(support_sole_rotation(2, 2), -1.0, 1.0));  // [rad]
+  const bool disagrees = support_loaded && tilt > config.imu_disagreement;
+  if (heldFor(disagrees, now, config.imu_disagreement_time, data.disagreement_since)) {
+    raise(Hazard::imu_odometry_disagreement, data);
+  }
+}
+
+void checkPlanner(const SafetyConfig& config, planning::PlanStatus status, bool single_support,
+                  double now, SafetyMonitorData& data) noexcept {
+  const bool infeasible = config.planner_infeasible_time > 0.0 && single_support &&
+                          status == planning::PlanStatus::infeasible;
+  if (heldFor(infeasible, now, config.planner_infeasible_time, data.infeasible_since)) {
+    raise(Hazard::planner_infeasible, data);
+  }
+}
+
+void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
+              const planning::SupportPolygon& reach, SafetyMonitorData& data) noexcept {
+  const double dx = std::max({reach.x_min - dcm.x(), 0.0, dcm.x() - reach.x_max});
+  const double dy = std::max({reach.y_min - dcm.y(), 0.0, dcm.y() - reach.y_max});
+  if (std::hypot(dx, dy) > config.dcm_margin) raise(Hazard::dcm_unrecoverable, data);
+}
+
+void checkTickTime(const SafetyConfig& config, double tick_seconds,
+                   SafetyMonitorData& data) noexcept {
+  data.overruns = tick_seconds > config.tick_budget ? data.overruns + 1 : 0;
+  if (data.overruns >= config.tick_overruns) raise(Hazard::tick_over_budget, data);
+}
+
+void raise(Hazard hazard, SafetyMonitorData& data) noexcept {
+  data.active |= bit(hazard);
+}
+
+HazardSet closeTick(double now, SafetyMonitorData& data) noexcept {
+  const HazardSet found = data.active;
+  data.seen |= found;
+  if ((found & kFallWarningHazards) != 0 && data.fall_warning_time < 0.0) {
+    data.fall_warning_time = now;
+  }
+  data.active = 0;
+  return found;
+}
+
+}  // namespace exorehab::control

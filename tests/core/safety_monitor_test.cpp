@@ -1,0 +1,267 @@
+// The safety monitor's detectors (include/exorehab/control/safety_monitor.hpp), each against
+// the condition it names, computed here: when it fires, when it must not, and that a tick of
+// them allocates nothing.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "allocation_counter.hpp"
+#include "exorehab/control/safety_monitor.hpp"
+
+namespace {
+
+using namespace exorehab::control;
+namespace planning = exorehab::planning;
+
+constexpr double kPeriod = 0.001;  // [s]
+
+/// Readings of a robot standing still: every number plausible.
+SensorReadings standingReadings(double time) {
+  SensorReadings s;
+  s.time = time;
+  s.imu_linear_acceleration = {0.0, 0.0, 9.81};
+  s.sole[0].force.z() = 400.0;
+  s.sole[1].force.z() = 400.0;
+  return s;
+}
+
+/// Whether `hazard` is among the findings of the tick just closed.
+bool found(HazardSet set, Hazard hazard) {
+  return (set & bit(hazard)) != 0;
+}
+
+TEST(SafetyMonitor, NamesEveryHazardAndFindsTheFirst) {
+  for (int i = 0; i < kHazardCount; ++i) {
+    const auto hazard = static_cast<Hazard>(i);
+    EXPECT_EQ(firstHazard(bit(hazard)), hazard);
+    EXPECT_GT(std::string(toString(hazard)).size(), 3u);
+  }
+  EXPECT_EQ(firstHazard(bit(Hazard::missed_touch_down) | bit(Hazard::encoder_stuck)),
+            Hazard::encoder_stuck);
+  EXPECT_STREQ(toString(Hazard::imu_odometry_disagreement), "imu_odometry_disagreement");
+}
+
+TEST(SafetyMonitor, NanAndOutOfRangeReadingsAreImplausible) {
+  const SafetyConfig config;
+  SafetyMonitorData data;
+  EXPECT_TRUE(readingsPlausible(config, standingReadings(0.0), 0.0, data));
+  EXPECT_EQ(closeTick(0.0, data), 0u);
+
+  SensorReadings nan = standingReadings(kPeriod);
+  nan.joint_position[4] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(readingsPlausible(config, nan, kPeriod, data));
+  EXPECT_TRUE(found(closeTick(kPeriod, data), Hazard::sensor_invalid));
+
+  struct Case {
+    const char* what;
+    void (*spoil)(SensorReadings&, const SafetyConfig&);
+  };
+  const Case cases[] = {
+      {"joint rate",
+       [](SensorReadings& s, const SafetyConfig& c) {
+         s.joint_velocity[7] = -1.01 * c.max_joint_speed;
+       }},
+      {"gyroscope",
+       [](SensorReadings& s, const SafetyConfig& c) {
+         s.imu_angular_velocity.y() = 1.01 * c.max_imu_rate;
+       }},
+      {"accelerometer",
+       [](SensorReadings& s, const SafetyConfig& c) {
+         s.imu_linear_acceleration.z() = 1.01 * c.max_specific_force;
+       }},
+      {"sole force", [](SensorReadings& s,
+                        const SafetyConfig& c) { s.sole[1].force.z() = 1.01 * c.max_sole_force; }},
+      {"quaternion",
+       [](SensorReadings& s, const SafetyConfig&) { s.imu_orientation.coeffs() *= 0.3; }},
+  };
+  for (const Case& c : cases) {
+    SafetyMonitorData fresh;
+    SensorReadings s = standingReadings(0.0);
+    c.spoil(s, config);
+    EXPECT_FALSE(readingsPlausible(config, s, 0.0, fresh)) << c.what;
+    const HazardSet set = closeTick(0.0, fresh);
+    EXPECT_TRUE(found(set, Hazard::sensor_out_of_range)) << c.what;
+    EXPECT_FALSE(found(set, Hazard::sensor_invalid)) << c.what;
+  }
+}
+
+// A burst is bridged for sensor_hold_time; the tick after that, the sensors are lost, and the
+// fall warning's time is that tick's. A good reading ends the burst.
+TEST(SafetyMonitor, ABurstLongerThanTheHoldTimeLosesTheSensors) {
+  const SafetyConfig config;
+  SafetyMonitorData data;
+  SensorReadings nan = standingReadings(0.0);
+  nan.sole[0].torque.x() = std::numeric_limits<double>::infinity();
+  const int hold_ticks = static_cast<int>(std::lround(config.sensor_hold_time / kPeriod));
+  double lost_at = -1.0;
+  for (int k = 0; k <= hold_ticks + 1; ++k) {
+    const double now = 1.0 + k * kPeriod;
+    readingsPlausible(config, nan, now, data);
+    if (found(closeTick(now, data), Hazard::sensors_lost) && lost_at < 0.0) lost_at = now;
+  }
+  // Lost at the first tick more than the hold time after the burst's first tick (one tick of
+  // slack for the rounding of the times' difference).
+  EXPECT_GT(lost_at - 1.0, config.sensor_hold_time - 1e-9);
+  EXPECT_LT(lost_at - 1.0, config.sensor_hold_time + 1.5 * kPeriod);
+  EXPECT_NEAR(data.fall_warning_time, lost_at, 1e-12);
+  EXPECT_TRUE(readingsPlausible(config, standingReadings(2.0), 2.0, data));
+  EXPECT_EQ(closeTick(2.0, data), 0u);
+  EXPECT_TRUE(found(data.seen, Hazard::sensors_lost));
+}
+
+// An encoder that repeats its reading while its joint turns is stuck once that has lasted
+// encoder_stuck_time; repeating while still, or changing while turning, is not.
+TEST(SafetyMonitor, AStuckEncoderIsFoundOnlyWhileItsJointMoves) {
+  const SafetyConfig config;
+  const Eigen::Matrix<double, 12, 1> still = Eigen::Matrix<double, 12, 1>::Zero();
+  const int stuck_ticks = static_cast<int>(std::lround(config.encoder_stuck_time / kPeriod));
+  // Joint 2 reads 0.5 rad forever while it turns at 1 rad/s (its rate sensor says so).
+  SafetyMonitorData data;
+  int first = -1;
+  for (int k = 0; k < stuck_ticks + 5; ++k) {
+    SensorReadings s = standingReadings(k * kPeriod);
+    s.joint_position[2] = 0.5;
+    s.joint_velocity[2] = 1.0;
+    checkEncoders(config, s, still, k * kPeriod, data);
+    if (found(closeTick(k * kPeriod, data), Hazard::encoder_stuck) && first < 0) first = k;
+  }
+  EXPECT_GE(first, stuck_ticks);  // not before it has lasted encoder_stuck_time
+  EXPECT_LE(first, stuck_ticks + 1);
+  // The same repeated reading standing still; then a joint that moves as its rate says.
+  SafetyMonitorData idle, moving;
+  for (int k = 0; k < 4 * stuck_ticks; ++k) {
+    const double now = k * kPeriod;
+    SensorReadings s = standingReadings(now);
+    s.joint_position[2] = 0.5;
+    checkEncoders(config, s, still, now, idle);
+    s.joint_velocity[2] = 1.0;
+    s.joint_position[2] = 0.5 + 1.0 * now;
+    checkEncoders(config, s, still, now, moving);
+    closeTick(now, idle);
+    closeTick(now, moving);
+  }
+  EXPECT_EQ(idle.seen, 0u);
+  EXPECT_EQ(moving.seen, 0u);
+  // A target rate counts as moving too (a stuck encoder may also freeze its rate reading).
+  SafetyMonitorData targeted;
+  Eigen::Matrix<double, 12, 1> target = still;
+  target[9] = -0.5;
+  for (int k = 0; k < stuck_ticks + 5; ++k) {
+    checkEncoders(config, standingReadings(k * kPeriod), target, k * kPeriod, targeted);
+    closeTick(k * kPeriod, targeted);
+  }
+  EXPECT_TRUE(found(targeted.seen, Hazard::encoder_stuck));
+}
+
+TEST(SafetyMonitor, ATiltedLoadedSupportSoleIsADisagreementOnlyWhenItLasts) {
+  const SafetyConfig config;
+  const auto tilted = [](double angle) {
+    return Eigen::AngleAxisd(angle, Eigen::Vector3d(1.0, 1.0, 0.0).normalized()).toRotationMatrix();
+  };
+  const int ticks = static_cast<int>(std::lround(config.imu_disagreement_time / kPeriod)) + 3;
+  const auto run = [&](double angle, bool loaded) {
+    SafetyMonitorData data;
+    for (int k = 0; k < ticks; ++k) {
+      checkImuOdometry(config, tilted(angle), loaded, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::imu_odometry_disagreement);
+  };
+  EXPECT_TRUE(run(config.imu_disagreement + 0.01, true));
+  EXPECT_FALSE(run(config.imu_disagreement - 0.01, true));
+  EXPECT_FALSE(run(config.imu_disagreement + 0.3, false));  // a swinging sole tilts freely
+  // Shorter than the time: none.
+  SafetyMonitorData brief;
+  for (int k = 0; k < ticks - 5; ++k) {
+    checkImuOdometry(config, tilted(0.5), true, k * kPeriod, brief);
+    closeTick(k * kPeriod, brief);
+  }
+  EXPECT_EQ(brief.seen, 0u);
+}
+
+TEST(SafetyMonitor, PlannerInfeasibleForLongInSingleSupport) {
+  SafetyConfig config;
+  const int ticks = static_cast<int>(std::lround(config.planner_infeasible_time / kPeriod));
+  const auto run = [&](const SafetyConfig& c, bool single, bool interrupted) {
+    SafetyMonitorData data;
+    for (int k = 0; k < ticks + 3; ++k) {
+      const bool granted = interrupted && k == ticks / 2;
+      checkPlanner(c, granted ? planning::PlanStatus::granted : planning::PlanStatus::infeasible,
+                   single, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::planner_infeasible);
+  };
+  EXPECT_TRUE(run(config, true, false));
+  EXPECT_FALSE(run(config, false, false));  // double support plans nothing each tick
+  EXPECT_FALSE(run(config, true, true));    // one plan in between starts the count anew
+  config.planner_infeasible_time = 0.0;
+  EXPECT_FALSE(run(config, true, false));  // off
+}
+
+// The DCM against the box of the reach: its Euclidean distance outside, against the margin.
+TEST(SafetyMonitor, DcmBeyondTheReachByMoreThanTheMargin) {
+  const SafetyConfig config;
+  const planning::SupportPolygon reach{-0.1, 0.4, -0.2, 0.05};
+  const auto unrecoverable = [&](const Eigen::Vector2d& dcm) {
+    SafetyMonitorData data;
+    checkDcm(config, dcm, reach, data);
+    return found(closeTick(0.0, data), Hazard::dcm_unrecoverable);
+  };
+  const double m = config.dcm_margin;
+  EXPECT_FALSE(unrecoverable({0.1, 0.0}));
+  EXPECT_FALSE(unrecoverable({0.4 + 0.99 * m, 0.0}));
+  EXPECT_TRUE(unrecoverable({0.4 + 1.01 * m, 0.0}));
+  EXPECT_TRUE(unrecoverable({0.0, -0.2 - 1.01 * m}));
+  // Past a corner: each axis inside the margin, the distance beyond it (0.8 m on both: 1.13 m).
+  EXPECT_TRUE(unrecoverable({0.4 + 0.8 * m, 0.05 + 0.8 * m}));
+  EXPECT_FALSE(unrecoverable({0.4 + 0.7 * m, 0.05 + 0.7 * m}));  // 0.99 m
+}
+
+TEST(SafetyMonitor, TickOverrunsInARow) {
+  const SafetyConfig config;
+  SafetyMonitorData data;
+  const double over = 1.5 * config.tick_budget, under = 0.5 * config.tick_budget;
+  const int n = static_cast<int>(config.tick_overruns);
+  for (int k = 0; k < n - 1; ++k) checkTickTime(config, over, data);
+  checkTickTime(config, under, data);  // the run is broken
+  for (int k = 0; k < n - 1; ++k) checkTickTime(config, over, data);
+  EXPECT_EQ(closeTick(0.0, data), 0u);
+  checkTickTime(config, over, data);
+  EXPECT_TRUE(found(closeTick(0.0, data), Hazard::tick_over_budget));
+}
+
+TEST(SafetyMonitor, FallWarningKeepsItsFirstTime) {
+  SafetyMonitorData data;
+  raise(Hazard::missed_touch_down, data);
+  closeTick(1.0, data);
+  EXPECT_LT(data.fall_warning_time, 0.0);  // a missed touch-down stops, it does not warn
+  raise(Hazard::dcm_unrecoverable, data);
+  closeTick(2.0, data);
+  raise(Hazard::dcm_unrecoverable, data);
+  closeTick(3.0, data);
+  EXPECT_EQ(data.fall_warning_time, 2.0);
+  EXPECT_EQ(data.seen, bit(Hazard::missed_touch_down) | bit(Hazard::dcm_unrecoverable));
+}
+
+TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
+  const SafetyConfig config;
+  SafetyMonitorData data;
+  const SensorReadings s = standingReadings(0.0);
+  const Eigen::Matrix<double, 12, 1> target = Eigen::Matrix<double, 12, 1>::Zero();
+  exorehab::testing::CountAllocations count;
+  for (int k = 0; k < 100; ++k) {
+    const double now = k * kPeriod;
+    readingsPlausible(config, s, now, data);
+    checkTickTime(config, 0.0, data);
+    checkEncoders(config, s, target, now, data);
+    checkImuOdometry(config, Eigen::Matrix3d::Identity(), true, now, data);
+    checkPlanner(config, planning::PlanStatus::granted, true, now, data);
+    checkDcm(config, Eigen::Vector2d::Zero(), {-0.1, 0.1, -0.1, 0.1}, data);
+    closeTick(now, data);
+  }
+  EXPECT_EQ(count.news() + count.mallocs(), 0);
+}
+
+}  // namespace
