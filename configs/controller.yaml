@@ -118,8 +118,8 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   planner_infeasible_time: 0.15  # OP's planner infeasible this long in single support [s]; 0 off
   dcm_margin: 0.05        # the DCM further than this outside the box of the support and the
                           # next sole: a fall warning and a stop [m]
-  touch_down_deadline: 0.1  # the swung sole must carry touch_down_force this long after its
-                          # single support ended [s]
+  touch_down_deadline: 0.3  # the swung sole must carry touch_down_force this long after its
+                          # single support ended, and before the next take-off [s]
   tick_budget: 0.001      # a tick's wall time above this overruns [s] (only checked when the
   tick_overruns: 5        # caller reports tick times: a real-time loop; so many in a row [-])
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

@@ -32,6 +32,16 @@ foreach(script ${EXOREHAB_SCRIPT_TESTS})
     "EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR};EXOREHAB_BUILD_DIR=${PROJECT_BINARY_DIR}")
   set_tests_properties(script_${name} PROPERTIES SKIP_RETURN_CODE 77) # what cannot run here
 endforeach()
+# Sanitized: Mesa's OpenGL (OSMesa, and the GLX driver it loads and unloads) keeps allocations
+# to the process's end that LeakSanitizer reports without a frame of ours (an unloaded module):
+# leaks are not checked in the two tests that render; every memory error still is.
+if(EXOREHAB_SANITIZE)
+  foreach(name render_video view_live)
+    if(TEST script_${name})
+      set_property(TEST script_${name} APPEND PROPERTY ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+    endif()
+  endforeach()
+endif()
 
 # The Ipopt baseline's own test needs the baseline library.
 if(TARGET exorehab_baseline AND TARGET ipopt_baseline_test)

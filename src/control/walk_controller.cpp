@@ -223,15 +223,18 @@ planning::SupportPolygon WalkController::dcmReach() const noexcept {
 
 void WalkController::checkLanding(double now) noexcept {
   if (!data_.landing_pending) return;
-  if (inSingleSupport() || data_.finished) {
+  if (data_.finished) {
     data_.landing_pending = false;
     return;
   }
-  const Side landed = opposite(model_.reference.phases[data_.phase_index - 1].support);
+  // The sole swung in the last single support (the one before this phase, or before the
+  // double support that has just ended: a take-off without its landing is missed too).
+  const int single = data_.phase_index - (inSingleSupport() ? 2 : 1);
+  const Side landed = opposite(model_.reference.phases[std::max(single, 0)].support);
   if (data_.estimator.state.normal_force[static_cast<int>(landed)] >
       model_.config.touch_down_force) {
     data_.landing_pending = false;
-  } else if (now > data_.landing_deadline) {
+  } else if (now > data_.landing_deadline || inSingleSupport()) {
     data_.landing_pending = false;
     raise(Hazard::missed_touch_down, data_.safety);
   }

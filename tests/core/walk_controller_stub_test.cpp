@@ -323,11 +323,15 @@ TEST(WalkControllerSafeStop, ARequestedStopEndsTheStepAndRestsOverBothFeet) {
 }
 
 // A swing sole that never lands: the step ends after its wait, the landing is missed after
-// safety.touch_down_deadline, and the walk stops there; with safe_stop off it is only logged.
+// safety.touch_down_deadline (here shorter than the double support), and the walk stops there;
+// with safe_stop off it is only logged. With a deadline past the double support, the landing
+// is missed at the next take-off.
 TEST(WalkControllerSafeStop, AMissedTouchDownStopsTheWalk) {
+  constexpr double kShortDeadline = 0.1;  // [s], a third of the double support
   for (const bool safe_stop : {true, false}) {
     WalkControllerConfig config = StubLoop::configFor(Strategy::time_rescaling);
     config.safety.safe_stop = safe_stop;
+    config.safety.touch_down_deadline = kShortDeadline;
     StubLoop loop(config);
     loop.landing = Landing::never;
     loop.run(2.5, 1.0);
@@ -348,6 +352,20 @@ TEST(WalkControllerSafeStop, AMissedTouchDownStopsTheWalk) {
       EXPECT_GT(loop.controller.stepsCompleted(), 1);
     }
   }
+  WalkControllerConfig config = StubLoop::configFor(Strategy::time_rescaling);
+  config.safety.touch_down_deadline = 1.0;
+  StubLoop loop(config);
+  loop.landing = Landing::never;
+  loop.run(2.5, 1.0);
+  double missed_at = -1.0, second_take_off = -1.0;
+  for (const TickLog& log : loop.logs) {
+    if ((log.hazards & bit(Hazard::missed_touch_down)) != 0 && missed_at < 0.0) {
+      missed_at = log.time;
+    }
+    if (log.step == 1 && second_take_off < 0.0) second_take_off = log.time;
+  }
+  ASSERT_GT(second_take_off, 0.0);
+  EXPECT_NEAR(missed_at, second_take_off, 1.5e-3);
 }
 
 // The stop's ticks allocate nothing either, in both strategies and with the planned transfer.

@@ -71,8 +71,10 @@ struct SafetyConfig {
   /// The DCM lies further than this outside the box of the support and the next sole [m].
   double dcm_margin = 0.05;
   /// The sole that a single support swung must carry touch_down_force this long after the
-  /// single support ended [s] (a nominal landing loads it within a few ticks).
-  double touch_down_deadline = 0.1;
+  /// single support ended, and before the next take-off [s]. Fast steps land late (their swing
+  /// sole still 1-2 cm up at the path's end): 0.1 s stopped 18 of 218 walks of the standard
+  /// campaign's first 250 cases that complete without a stop (docs/safety.md).
+  double touch_down_deadline = 0.3;
   /// A tick's wall time above this overruns [s]. Checked only when the caller reports tick times
   /// (WalkController::reportTickTime(), a real-time loop): simulated walks do not, so that their
   /// outcome does not depend on the machine's load.
