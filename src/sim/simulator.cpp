@@ -93,14 +93,45 @@ int requireId(const mjModel* m, mjtObj type, const std::string& name) {
   return id;
 }
 
+/// Refuses fault settings the plant cannot apply (configuration time; the YAML reader names the
+/// key, this guards the structs built in code).
+void checkFaults(const SimulatorFaults& faults, int actuators) {
+  const SensorFaults& s = faults.sensors;
+  const auto joint_ok = [&](int j) { return j >= -1 && j < 12 && j < actuators; };
+  if (s.force_dropout.side < -1 || s.force_dropout.side > 1) {
+    throw std::invalid_argument("simulator: faults.sensors.force_dropout.side must be -1, 0 or 1");
+  }
+  if (!joint_ok(s.encoder.joint) || !joint_ok(faults.actuators.torque_limit.joint) ||
+      !joint_ok(faults.actuators.torque_loss.joint)) {
+    throw std::invalid_argument("simulator: a fault's joint index must be -1 (none) or 0 to 11");
+  }
+  if (s.latency_ticks < 0 || s.latency_ticks > kMaxLatencyTicks) {
+    throw std::invalid_argument("simulator: faults.sensors.latency_ticks must be in [0, 3]");
+  }
+  if (!(s.drop_probability >= 0.0 && s.drop_probability <= 1.0)) {
+    throw std::invalid_argument("simulator: faults.sensors.drop_probability must be in [0, 1]");
+  }
+  const double fraction = faults.actuators.torque_limit.fraction;
+  if (!(fraction >= 0.0 && fraction <= 1.0)) {
+    throw std::invalid_argument(
+        "simulator: faults.actuators.torque_limit.fraction must be in "
+        "[0, 1]");
+  }
+}
+
 }  // namespace
 
 Simulator::Simulator(const model::ModelParameters& plant, const SimulatorConfig& config)
-    : Simulator(plant, model::loadMjcfString(model::generateMjcf(plant)), config) {}
+    : Simulator(
+          plant,
+          model::loadMjcfString(withGroundFaults(model::generateMjcf(plant), config.faults.ground)),
+          config) {}
 
 Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr compiled,
                      const SimulatorConfig& config)
-    : config_(config), rng_(config.noise.seed) {
+    : config_(config),
+      rng_(config.noise.seed),
+      sensor_faults_(config.faults.sensors, config.noise.seed) {
   (void)plant;
   if (!(config.control_period > 0.0)) {
     throw std::invalid_argument("simulator: control_period must be > 0 [s]");
@@ -133,6 +164,8 @@ Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr comp
   const mjModel* m = model_.get();
   pelvis_body_ = requireId(m, mjOBJ_BODY, "pelvis");
   floor_geom_ = requireId(m, mjOBJ_GEOM, "floor");
+  bump_geom_ = mj_name2id(m, mjOBJ_GEOM, kBumpGeomName);  // -1 without a bump
+  checkFaults(config.faults, m->nu);
   for (int s = 0; s < 2; ++s) {
     const std::string side(control::kSideNames[static_cast<std::size_t>(s)]);
     sole_geom_[s] = requireId(m, mjOBJ_GEOM, side + "_sole_plate");
@@ -174,6 +207,7 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   practitioner_velocity_.setZero();
   truth_.practitioner_force.setZero();
   truth_.practitioner_acting = false;
+  sensor_faults_.reset();
   readSensors();
   updateTruth();
   fall_ = checkFall();
@@ -218,7 +252,7 @@ void Simulator::step() noexcept {
   mjData* d = data_.get();
   for (int sub = 0; sub < substeps_; ++sub) {
     for (int i = 0; i < 12 && i < m->nu; ++i) {
-      d->ctrl[i] = std::isfinite(exo_torque_[i]) ? exo_torque_[i] : 0.0;
+      d->ctrl[i] = appliedTorque(i);
     }
     for (int i = 0; i < m->nv; ++i) d->qfrc_applied[i] = 0.0;
     for (int i = 0; i < 12; ++i) {
@@ -243,6 +277,13 @@ void Simulator::step() noexcept {
   readSensors();
   updateTruth();
   fall_ = checkFall();
+}
+
+double Simulator::appliedTorque(int i) const noexcept {
+  const double command = std::isfinite(exo_torque_[i]) ? exo_torque_[i] : 0.0;
+  const ActuatorFaults& faults = config_.faults.actuators;
+  if (!faults.any()) return command;
+  return faultyTorque(faults, i, data_->time, command, model_->actuator_ctrlrange[2 * i + 1]);
 }
 
 Eigen::Vector3d Simulator::practitionerForce(bool& acting) const noexcept {
@@ -337,6 +378,7 @@ void Simulator::readSensors() noexcept {
       r.sole[s].torque[i] = -d->sensordata[torque_sensor_[s] + i] + gaussian(noise.torque);
     }
   }
+  sensor_faults_.apply(r);
 }
 
 void Simulator::updateTruth() noexcept {
@@ -379,8 +421,8 @@ std::array<bool, 2> Simulator::soleContacts() const noexcept {
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& contact = d->contact[c];
     for (int s = 0; s < 2; ++s) {
-      if ((contact.geom1 == sole_geom_[s] && contact.geom2 == floor_geom_) ||
-          (contact.geom2 == sole_geom_[s] && contact.geom1 == floor_geom_)) {
+      if ((contact.geom1 == sole_geom_[s] && isGround(contact.geom2)) ||
+          (contact.geom2 == sole_geom_[s] && isGround(contact.geom1))) {
         touching[static_cast<std::size_t>(s)] = true;
       }
     }
@@ -401,9 +443,9 @@ FallReason Simulator::checkFall() const noexcept {
   }
   for (int c = 0; c < d->ncon; ++c) {
     const mjContact& contact = d->contact[c];
-    const int other = contact.geom1 == floor_geom_   ? contact.geom2
-                      : contact.geom2 == floor_geom_ ? contact.geom1
-                                                     : -1;
+    const int other = isGround(contact.geom1)   ? contact.geom2
+                      : isGround(contact.geom2) ? contact.geom1
+                                                : -1;
     if (other >= 0 && other != sole_geom_[0] && other != sole_geom_[1]) {
       return FallReason::body_on_ground;
     }

@@ -243,7 +243,8 @@ Eigen::Vector3d stepPushForce(const std::vector<StepPush>& pushes, const control
 
 bool PreparedWalk::matches(const WalkSetup& setup) const {
   return sameGait(gait, setup.gait) && belief_mjcf == model::generateMjcf(setup.controller_model) &&
-         plant_mjcf == model::generateMjcf(setup.plant_model);
+         plant_mjcf == withGroundFaults(model::generateMjcf(setup.plant_model),
+                                        setup.simulator.faults.ground);
 }
 
 std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
@@ -253,7 +254,9 @@ std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
   prepared->gait = setup.gait;
   const model::GeneratedModel belief_model = model::generateModel(setup.controller_model);
   prepared->belief_mjcf = belief_model.mjcf;
-  prepared->plant_mjcf = model::generateMjcf(setup.plant_model);
+  // The ground faults change the plant's MJCF only (the controller keeps its flat ground).
+  prepared->plant_mjcf =
+      withGroundFaults(model::generateMjcf(setup.plant_model), setup.simulator.faults.ground);
   prepared->belief = shareModel(model::loadMjcfString(prepared->belief_mjcf));
   prepared->plant = prepared->plant_mjcf == prepared->belief_mjcf
                         ? prepared->belief

@@ -12,6 +12,7 @@
 #include "exorehab/control/sensor_readings.hpp"
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/model_parameters.hpp"
+#include "exorehab/sim/simulator_faults.hpp"
 
 namespace exorehab::sim {
 
@@ -152,6 +153,7 @@ struct SimulatorConfig {
   SimulatedPatientGains patient;
   std::vector<Push> pushes;
   FallCriteria fall;
+  SimulatorFaults faults;  ///< all off by default (sensor_faults.hpp, actuator_faults.hpp, ...)
 };
 
 /// Why the robot counts as fallen (none while it stands or walks).
@@ -178,13 +180,14 @@ struct TruthState {
 /// accessors allocate nothing.
 class Simulator {
  public:
-  /// Compiles the plant from `plant` (the real patient, which may differ from the controller's
-  /// belief; its sole dimensions also give the tipping practitioner's support rectangle).
-  /// Throws std::invalid_argument / std::runtime_error at configuration time.
+  /// Compiles the plant from withGroundFaults(generateMjcf(plant), config.faults.ground) (the real
+  /// patient, which may differ from the controller's belief; its sole dimensions also give the
+  /// tipping practitioner's support rectangle). Throws std::invalid_argument / std::runtime_error
+  /// at configuration time.
   Simulator(const model::ModelParameters& plant, const SimulatorConfig& config);
 
-  /// The same on `compiled`, the model already compiled from generateMjcf(plant) (so that the
-  /// walks of one patient compile it once).
+  /// The same on `compiled`, the model already compiled from that MJCF (so that the walks of
+  /// one patient compile it once).
   Simulator(const model::ModelParameters& plant, model::MjModelPtr compiled,
             const SimulatorConfig& config);
 
@@ -211,7 +214,7 @@ class Simulator {
   /// Advances the plant by one control period (physics substeps with mj_step1/mj_step2).
   void step() noexcept;
 
-  /// Sensor readings at the current time, with the configured noise.
+  /// Sensor readings at the current time, with the configured noise, then the sensor faults.
   const control::SensorReadings& sensors() const noexcept { return readings_; }
   /// Ground truth at the current time (refreshed by step()).
   const TruthState& truth() const noexcept { return truth_; }
@@ -234,6 +237,10 @@ class Simulator {
   /// The rectangle covering the soles in contact (both when none is) [m].
   GroundRectangle supportRectangle(const std::array<bool, 2>& contact) const noexcept;
   FallReason checkFall() const noexcept;
+  /// Whether geom `geom` is ground (the floor or the bump of GroundFaults).
+  bool isGround(int geom) const noexcept { return geom == floor_geom_ || geom == bump_geom_; }
+  /// The exoskeleton torque actuator i applies now, after the actuator faults [N m].
+  double appliedTorque(int i) const noexcept;
   double gaussian(double sigma) noexcept;
 
   SimulatorConfig config_;
@@ -242,6 +249,7 @@ class Simulator {
   int substeps_ = 1;
   int pelvis_body_ = -1;
   int floor_geom_ = -1;
+  int bump_geom_ = -1;  ///< -1: no bump
   std::array<int, 2> sole_geom_{-1, -1};
   std::array<int, 2> sole_site_{-1, -1};
   double sole_back_ = 0.0;        ///< sole extent behind its site, sole frame x [m]
@@ -260,6 +268,7 @@ class Simulator {
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  SensorFaultInjector sensor_faults_;
   control::SensorReadings readings_;
   TruthState truth_;
   FallReason fall_ = FallReason::none;

@@ -1,0 +1,101 @@
+#include "exorehab/sim/ground_faults.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <stdexcept>
+
+namespace exorehab::sim {
+namespace {
+
+/// Steepest slope accepted [deg]: far beyond the 3 degrees of a fault campaign, still a ground
+/// a walk could be tried on.
+constexpr double kMaxSlopeDeg = 10.0;
+/// Highest bump accepted [m]: a stair's rise is about 0.17 m; a bump is well below.
+constexpr double kMaxBumpHeight = 0.1;
+
+double radians(double degrees) {
+  return degrees * std::numbers::pi / 180.0;
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+/// MuJoCo euler angles (radians, the compiler's unit; sequence xyz) of the tilted floor: roll
+/// about x by +roll (rises toward +y), pitch about y by -pitch (rises along +x).
+std::string floorEuler(const GroundFaults& ground) {
+  return number(radians(ground.slope_roll_deg)) + " " + number(-radians(ground.slope_pitch_deg)) +
+         " 0";
+}
+
+void check(const GroundFaults& ground) {
+  const auto slope_ok = [](double deg) {
+    return std::isfinite(deg) && std::abs(deg) <= kMaxSlopeDeg;
+  };
+  if (!slope_ok(ground.slope_pitch_deg) || !slope_ok(ground.slope_roll_deg)) {
+    throw std::invalid_argument(
+        "ground faults: slope_pitch_deg and slope_roll_deg must be within "
+        "+-10 [deg]");
+  }
+  const GroundBump& b = ground.bump;
+  if (!(b.height >= 0.0 && b.height <= kMaxBumpHeight) || !std::isfinite(b.x) ||
+      !std::isfinite(b.y) || !(b.length > 0.0 && b.length <= 10.0) ||
+      !(b.width > 0.0 && b.width <= 10.0)) {
+    throw std::invalid_argument(
+        "ground faults: bump height must be in [0, 0.1] m, x and y finite, length and width in "
+        "(0, 10] m");
+  }
+}
+
+}  // namespace
+
+bool GroundFaults::any() const noexcept {
+  return slope_pitch_deg != 0.0 || slope_roll_deg != 0.0 || bump.height > 0.0;
+}
+
+double groundHeight(const GroundFaults& ground, double x, double y) noexcept {
+  // The plane z = x tan(pitch) + y tan(roll) up to second order; exactly, the rotated normal
+  // n = R_x(roll) R_y(-pitch) e_z gives z = -(n_x x + n_y y) / n_z.
+  const double roll = radians(ground.slope_roll_deg);
+  const double pitch = -radians(ground.slope_pitch_deg);
+  const double nx = std::sin(pitch);
+  const double ny = -std::sin(roll) * std::cos(pitch);
+  const double nz = std::cos(roll) * std::cos(pitch);
+  return -(nx * x + ny * y) / nz;
+}
+
+std::string withGroundFaults(const std::string& mjcf, const GroundFaults& ground) {
+  if (!ground.any()) return mjcf;
+  check(ground);
+  const std::string floor_tag = "<geom name=\"floor\"";
+  const std::size_t floor = mjcf.find(floor_tag);
+  const std::size_t floor_end = floor == std::string::npos ? floor : mjcf.find("/>", floor);
+  if (floor_end == std::string::npos) {
+    throw std::invalid_argument("ground faults: the plant's MJCF has no floor geom");
+  }
+  const std::string euler = floorEuler(ground);
+  std::string floor_line = mjcf.substr(floor, floor_end + 2 - floor);
+  // The bump copies the floor's contact settings (contype, conaffinity, friction).
+  const std::size_t friction = floor_line.find("friction=");
+  const std::size_t friction_end = floor_line.find('"', floor_line.find('"', friction) + 1);
+  const std::string friction_attribute = floor_line.substr(friction, friction_end + 1 - friction);
+  std::string edited = floor_line;
+  edited.insert(floor_tag.size(), " euler=\"" + euler + "\"");
+  const GroundBump& b = ground.bump;
+  if (b.height > 0.0) {
+    const double base = groundHeight(ground, b.x, b.y);
+    edited += "\n    <geom name=\"" + std::string(kBumpGeomName) + "\" type=\"box\" size=\"" +
+              number(0.5 * b.length) + " " + number(0.5 * b.width) + " " + number(0.5 * b.height) +
+              "\" pos=\"" + number(b.x) + " " + number(b.y) + " " + number(base + 0.5 * b.height) +
+              "\" euler=\"" + euler + "\" contype=\"1\" conaffinity=\"0\" rgba=\"0.8 0.5 0.2 1\" " +
+              friction_attribute + "/>";
+  }
+  std::string out = mjcf;
+  out.replace(floor, floor_line.size(), edited);
+  return out;
+}
+
+}  // namespace exorehab::sim

@@ -1,0 +1,380 @@
+// Faults of the simulated plant (docs/faults.md). Each sensor fault changes the readings exactly
+// as specified, against a fault-free simulator on the same seed stepped alongside (the sensor
+// faults leave the plant itself alone, so both plants move alike); actuator faults cap the torque
+// MuJoCo applies; the sloped floor tilts the contact normal by its angle; the bump lifts a sole
+// resting on it by its height; step() stays allocation-free with every fault on.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "allocation_counter.hpp"
+#include "exorehab/model/mjcf.hpp"
+#include "exorehab/model/standing_posture.hpp"
+#include "exorehab/sim/simulator.hpp"
+
+namespace {
+
+using exorehab::control::SensorReadings;
+using exorehab::sim::Simulator;
+using exorehab::sim::SimulatorConfig;
+
+constexpr double kPeriod = 0.001;  // [s], the default control period
+constexpr int kTicks = 400;        // 0.4 s: every window below opens and closes within it
+constexpr int kLeftKnee = 3;       // model joint order: left hip x3, knee, ankle x2
+
+/// Readings of `ticks` steps of a plant of `config`, standing at rest, exoskeleton torques zero.
+std::vector<SensorReadings> readings(const SimulatorConfig& config, int ticks = kTicks) {
+  const exorehab::model::ModelParameters parameters;
+  Simulator plant(parameters, config);
+  plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
+              Eigen::VectorXd::Zero(18));
+  std::vector<SensorReadings> out{plant.sensors()};
+  for (int k = 0; k < ticks; ++k) {
+    plant.step();
+    out.push_back(plant.sensors());
+  }
+  return out;
+}
+
+bool sameReadings(const SensorReadings& a, const SensorReadings& b) {
+  return a.time == b.time && a.joint_position == b.joint_position &&
+         a.joint_velocity == b.joint_velocity &&
+         a.imu_orientation.coeffs() == b.imu_orientation.coeffs() &&
+         a.imu_angular_velocity == b.imu_angular_velocity &&
+         a.imu_linear_acceleration == b.imu_linear_acceleration &&
+         a.sole[0].force == b.sole[0].force && a.sole[0].torque == b.sole[0].torque &&
+         a.sole[1].force == b.sole[1].force && a.sole[1].torque == b.sole[1].torque;
+}
+
+const std::vector<SensorReadings>& reference() {
+  static const std::vector<SensorReadings> fault_free = readings(SimulatorConfig{});
+  return fault_free;
+}
+
+TEST(SensorFaults, ForceDropoutZeroesOneSoleDuringItsWindowOnly) {
+  SimulatorConfig config;
+  config.faults.sensors.force_dropout = {1, {0.1, 0.05}};
+  const std::vector<SensorReadings> faulty = readings(config);
+  int zeroed = 0;
+  for (std::size_t k = 0; k < faulty.size(); ++k) {
+    const SensorReadings& r = faulty[k];
+    const SensorReadings& ref = reference()[k];
+    EXPECT_EQ(r.sole[0].force, ref.sole[0].force) << "the other sole is untouched";
+    if (r.time >= 0.1 && r.time < 0.15) {
+      EXPECT_EQ(r.sole[1].force, Eigen::Vector3d::Zero());
+      EXPECT_EQ(r.sole[1].torque, Eigen::Vector3d::Zero());
+      ++zeroed;
+    } else {
+      EXPECT_TRUE(sameReadings(r, ref)) << "tick " << k;
+    }
+  }
+  EXPECT_NEAR(zeroed, 50, 1) << "0.05 s of 1 ms ticks";
+}
+
+TEST(SensorFaults, ImuBiasAndDriftTurnTheOrientationAboutTheirAxes) {
+  SimulatorConfig config;
+  config.faults.sensors.imu_bias = {0.05, exorehab::sim::FaultAxis::y, 0.1};
+  config.faults.sensors.imu_drift = {0.2, exorehab::sim::FaultAxis::x, 0.2};
+  const std::vector<SensorReadings> faulty = readings(config);
+  for (std::size_t k = 0; k < faulty.size(); ++k) {
+    const double t = faulty[k].time;
+    Eigen::Quaterniond expected = reference()[k].imu_orientation;
+    if (t >= 0.1) expected = expected * Eigen::AngleAxisd(0.05, Eigen::Vector3d::UnitY());
+    if (t >= 0.2)
+      expected = expected * Eigen::AngleAxisd(0.2 * (t - 0.2), Eigen::Vector3d::UnitX());
+    EXPECT_NEAR(faulty[k].imu_orientation.angularDistance(expected), 0.0, 1e-12) << "t " << t;
+    // The angle between faulty and true attitude is the bias, then bias and drift combined.
+    if (t < 0.1) {
+      EXPECT_TRUE(sameReadings(faulty[k], reference()[k]));
+    }
+    if (t >= 0.1 && t < 0.2) {
+      EXPECT_NEAR(faulty[k].imu_orientation.angularDistance(reference()[k].imu_orientation), 0.05,
+                  1e-9);
+    }
+    EXPECT_EQ(faulty[k].imu_angular_velocity, reference()[k].imu_angular_velocity);
+  }
+}
+
+TEST(SensorFaults, StuckEncoderHoldsItsLastReadingBeforeTheWindow) {
+  SimulatorConfig config;
+  config.faults.sensors.encoder.joint = kLeftKnee;
+  config.faults.sensors.encoder.window = {0.1, 0.1};
+  const std::vector<SensorReadings> faulty = readings(config);
+  // The last tick before 0.1 s (about tick 99) in the fault-free list.
+  std::size_t before = 0;
+  while (reference()[before + 1].time < 0.1) ++before;
+  const SensorReadings& last = reference()[before];
+  int held = 0;
+  for (std::size_t k = 0; k < faulty.size(); ++k) {
+    const SensorReadings& r = faulty[k];
+    if (r.time >= 0.1 && r.time < 0.2) {
+      EXPECT_EQ(r.joint_position[kLeftKnee], last.joint_position[kLeftKnee]);
+      EXPECT_EQ(r.joint_velocity[kLeftKnee], last.joint_velocity[kLeftKnee]);
+      ++held;
+    } else {
+      EXPECT_EQ(r.joint_position[kLeftKnee], reference()[k].joint_position[kLeftKnee]);
+    }
+    EXPECT_EQ(r.joint_position[kLeftKnee + 1], reference()[k].joint_position[kLeftKnee + 1]);
+  }
+  EXPECT_NEAR(held, 100, 1);
+  // The knee moves meanwhile (the plant sags without torques): holding is visible.
+  EXPECT_NE(reference()[before + 100].joint_position[kLeftKnee], last.joint_position[kLeftKnee]);
+}
+
+TEST(SensorFaults, NoisyEncoderAddsNoiseOfItsStandardDeviation) {
+  SimulatorConfig config;
+  config.faults.sensors.encoder.joint = kLeftKnee;
+  config.faults.sensors.encoder.mode = exorehab::sim::EncoderFaultMode::noisy;
+  config.faults.sensors.encoder.noise = 0.01;
+  config.faults.sensors.encoder.window = {0.0, 1.0};
+  const std::vector<SensorReadings> faulty = readings(config);
+  double sum = 0.0, squares = 0.0;
+  for (std::size_t k = 0; k < faulty.size(); ++k) {
+    const double extra =
+        faulty[k].joint_position[kLeftKnee] - reference()[k].joint_position[kLeftKnee];
+    sum += extra;
+    squares += extra * extra;
+    EXPECT_EQ(faulty[k].joint_velocity, reference()[k].joint_velocity);
+  }
+  const double n = static_cast<double>(faulty.size());
+  // 401 samples: the sample std is within about 3.5 % of sigma (1 sigma), the mean within
+  // sigma / sqrt(n) = 5e-4 (1 sigma); 4 sigma bounds.
+  EXPECT_NEAR(std::sqrt(squares / n), 0.01, 0.0015);
+  EXPECT_NEAR(sum / n, 0.0, 0.002);
+}
+
+TEST(SensorFaults, NanBurstReplacesItsGroupOnly) {
+  SimulatorConfig config;
+  config.faults.sensors.nan_burst.group = exorehab::sim::SensorGroup::imu;
+  config.faults.sensors.nan_burst.window = {0.1, 0.01};
+  const std::vector<SensorReadings> faulty = readings(config);
+  int bursts = 0;
+  for (std::size_t k = 0; k < faulty.size(); ++k) {
+    const SensorReadings& r = faulty[k];
+    if (r.time >= 0.1 && r.time < 0.11) {
+      EXPECT_TRUE(r.imu_orientation.coeffs().array().isNaN().all());
+      EXPECT_TRUE(r.imu_angular_velocity.array().isNaN().all());
+      EXPECT_TRUE(r.imu_linear_acceleration.array().isNaN().all());
+      EXPECT_EQ(r.joint_position, reference()[k].joint_position);
+      EXPECT_EQ(r.sole[0].force, reference()[k].sole[0].force);
+      ++bursts;
+    } else {
+      EXPECT_TRUE(sameReadings(r, reference()[k]));
+    }
+  }
+  EXPECT_NEAR(bursts, 10, 1);
+}
+
+TEST(SensorFaults, LatencyHandsOutTheReadingsOfWholeTicksAgo) {
+  for (const int latency : {1, 2, 3}) {
+    SimulatorConfig config;
+    config.faults.sensors.latency_ticks = latency;
+    const std::vector<SensorReadings> faulty = readings(config);
+    for (std::size_t k = 0; k < faulty.size(); ++k) {
+      const std::size_t source = k >= static_cast<std::size_t>(latency) ? k - latency : 0;
+      EXPECT_TRUE(sameReadings(faulty[k], reference()[source])) << latency << " tick " << k;
+    }
+  }
+}
+
+TEST(SensorFaults, DroppedPacketsRepeatThePreviousReadingsAtTheirRate) {
+  SimulatorConfig config;
+  config.faults.sensors.drop_probability = 0.3;
+  const int ticks = 2000;
+  const std::vector<SensorReadings> faulty = readings(config, ticks);
+  std::vector<SensorReadings> fault_free = readings(SimulatorConfig{}, ticks);
+  int dropped = 0;
+  for (std::size_t k = 1; k < faulty.size(); ++k) {
+    if (sameReadings(faulty[k], fault_free[k])) continue;
+    EXPECT_TRUE(sameReadings(faulty[k], faulty[k - 1])) << "a lost packet repeats, tick " << k;
+    ++dropped;
+  }
+  // Binomial(2000, 0.3): mean 600, std 20.5; 4 std.
+  EXPECT_NEAR(dropped, 600, 82);
+  // Seeded: the same drops again.
+  const std::vector<SensorReadings> again = readings(config, ticks);
+  for (std::size_t k = 0; k < faulty.size(); ++k) EXPECT_TRUE(sameReadings(faulty[k], again[k]));
+}
+
+/// The actuator force MuJoCo applies on each of the 12 joints after one step with `command`.
+Eigen::Matrix<double, 12, 1> appliedAfterStep(const SimulatorConfig& config, double command,
+                                              int steps, double& limit) {
+  const exorehab::model::ModelParameters parameters;
+  Simulator plant(parameters, config);
+  plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
+              Eigen::VectorXd::Zero(18));
+  plant.setExoskeletonTorques(Eigen::Matrix<double, 12, 1>::Constant(command));
+  for (int k = 0; k < steps; ++k) plant.step();
+  Eigen::Matrix<double, 12, 1> applied;
+  for (int i = 0; i < 12; ++i) applied[i] = plant.mujocoData().actuator_force[i];
+  limit = plant.mujocoModel().actuator_ctrlrange[2 * kLeftKnee + 1];
+  return applied;
+}
+
+TEST(ActuatorFaults, ReducedLimitCapsTheAppliedTorque) {
+  SimulatorConfig config;
+  config.faults.actuators.torque_limit = {kLeftKnee, 0.5};
+  double limit = 0.0;
+  const auto applied = appliedAfterStep(config, 1e4, 1, limit);
+  double fault_free_limit = 0.0;
+  const auto fault_free = appliedAfterStep(SimulatorConfig{}, 1e4, 1, fault_free_limit);
+  ASSERT_GT(limit, 0.0);
+  EXPECT_DOUBLE_EQ(fault_free[kLeftKnee], limit) << "without the fault: the actuator's own cap";
+  EXPECT_DOUBLE_EQ(applied[kLeftKnee], 0.5 * limit);
+  for (int i = 0; i < 12; ++i) {
+    if (i != kLeftKnee) {
+      EXPECT_EQ(applied[i], fault_free[i]);
+    }
+  }
+  // A command within the reduced limit passes unchanged.
+  const auto small = appliedAfterStep(config, 0.25 * limit, 1, limit);
+  EXPECT_DOUBLE_EQ(small[kLeftKnee], 0.25 * limit);
+}
+
+TEST(ActuatorFaults, LostTorqueIsZeroDuringItsWindowOnly) {
+  SimulatorConfig config;
+  config.faults.actuators.torque_loss.joint = kLeftKnee;
+  config.faults.actuators.torque_loss.window = {0.0, 0.005};
+  double limit = 0.0;
+  const double command = 10.0;  // [N m], within every actuator's limit
+  EXPECT_EQ(appliedAfterStep(config, command, 3, limit)[kLeftKnee], 0.0);
+  EXPECT_EQ(appliedAfterStep(config, command, 3, limit)[kLeftKnee + 1], command);
+  EXPECT_EQ(appliedAfterStep(config, command, 10, limit)[kLeftKnee], command) << "after 5 ms";
+}
+
+/// The plant's standing configuration lowered by `sink` [m], contacts computed (mj_forward).
+struct GroundScene {
+  exorehab::model::MjModelPtr model;
+  exorehab::model::MjDataPtr data;
+};
+GroundScene standOn(const exorehab::sim::GroundFaults& ground, double lift) {
+  const exorehab::model::ModelParameters parameters;
+  GroundScene scene;
+  scene.model = exorehab::model::loadMjcfString(
+      exorehab::sim::withGroundFaults(exorehab::model::generateMjcf(parameters), ground));
+  scene.data.reset(mj_makeData(scene.model.get()));
+  const Eigen::VectorXd q = exorehab::model::standingConfiguration(parameters);
+  for (int i = 0; i < scene.model->nq; ++i) scene.data->qpos[i] = q[i];
+  scene.data->qpos[2] += lift;
+  mj_forward(scene.model.get(), scene.data.get());
+  return scene;
+}
+
+TEST(GroundFaults, SlopeTiltsTheContactNormalByItsAngle) {
+  for (const double pitch : {3.0, -2.0}) {
+    exorehab::sim::GroundFaults ground;
+    ground.slope_pitch_deg = pitch;
+    const GroundScene scene = standOn(ground, -0.005);  // sunk 5 mm: the soles touch
+    const int floor = mj_name2id(scene.model.get(), mjOBJ_GEOM, "floor");
+    int touching = 0;
+    for (int c = 0; c < scene.data->ncon; ++c) {
+      const mjContact& contact = scene.data->contact[c];
+      if (contact.geom1 != floor && contact.geom2 != floor) continue;
+      Eigen::Vector3d normal(contact.frame[0], contact.frame[1], contact.frame[2]);
+      if (contact.geom2 == floor) normal = -normal;  // from the floor toward the sole
+      const double angle = std::acos(std::clamp(normal.z(), -1.0, 1.0)) * 180.0 / std::numbers::pi;
+      EXPECT_NEAR(angle, std::abs(pitch), 1e-6);
+      // Uphill along +x: the normal leans back, toward -x.
+      EXPECT_LT(normal.x() * pitch, 0.0);
+      EXPECT_NEAR(normal.y(), 0.0, 1e-9);
+      ++touching;
+    }
+    EXPECT_GT(touching, 0);
+  }
+}
+
+/// The lift of the standing robot [m] at which its left sole just touches geom `ground_name`:
+/// the zero of the contact distance, linear in the lift, from two lifts 1 and 2 mm below it
+/// (MuJoCo's box-box contact reports a distance of another scale than box-plane; its zero is
+/// where the surfaces meet). Also whether anything touched geom `untouched_name`.
+double touchingLift(const exorehab::sim::GroundFaults& ground, const char* ground_name,
+                    double guess, const char* untouched_name, bool& touched) {
+  double dist[2] = {0.0, 0.0};
+  const double lifts[2] = {guess - 0.001, guess - 0.002};
+  touched = false;
+  for (int k = 0; k < 2; ++k) {
+    const GroundScene scene = standOn(ground, lifts[k]);
+    const int geom = mj_name2id(scene.model.get(), mjOBJ_GEOM, ground_name);
+    const int untouched = mj_name2id(scene.model.get(), mjOBJ_GEOM, untouched_name);
+    const int plate = mj_name2id(scene.model.get(), mjOBJ_GEOM, "left_sole_plate");
+    dist[k] = 1.0;
+    for (int c = 0; c < scene.data->ncon; ++c) {
+      const mjContact& contact = scene.data->contact[c];
+      touched = touched || contact.geom1 == untouched || contact.geom2 == untouched;
+      if ((contact.geom1 == plate && contact.geom2 == geom) ||
+          (contact.geom2 == plate && contact.geom1 == geom)) {
+        dist[k] = std::min(dist[k], contact.dist);
+      }
+    }
+    EXPECT_LT(dist[k], 0.0) << ground_name << " at lift " << lifts[k];
+  }
+  return lifts[0] - dist[0] * (lifts[1] - lifts[0]) / (dist[1] - dist[0]);
+}
+
+TEST(GroundFaults, SoleRestingOnTheBumpSitsHigherByItsHeight) {
+  const exorehab::model::ModelParameters parameters;
+  constexpr double kHeight = 0.015;  // [m]
+  constexpr double kSink = 0.001;    // [m], so that the contacts exist
+  bool touched = false;
+  // On the flat floor the standing sole touches at lift 0.
+  EXPECT_NEAR(touchingLift({}, "floor", 0.0, "none", touched), 0.0, 1e-9);
+  // A bump under the left sole (its site's x, y standing): the sole touches it lifted by the
+  // bump's height, while nothing touches the floor (the right sole hangs above it).
+  const GroundScene flat = standOn({}, 0.0);
+  const int left_sole_site = mj_name2id(flat.model.get(), mjOBJ_SITE, "left_sole");
+  const double* site = flat.data->site_xpos + 3 * left_sole_site;
+  exorehab::sim::GroundFaults ground;
+  ground.bump = {kHeight, site[0], site[1], 0.4, 0.15};
+  EXPECT_NEAR(touchingLift(ground, exorehab::sim::kBumpGeomName, kHeight, "floor", touched),
+              kHeight, 1e-9);
+  EXPECT_FALSE(touched) << "nothing touches the floor";
+  // The simulator counts the bump as ground: the left sole is in contact.
+  SimulatorConfig config;
+  config.faults.ground = ground;
+  Simulator plant(parameters, config);
+  Eigen::VectorXd q = exorehab::model::standingConfiguration(parameters);
+  q[2] += kHeight - kSink;
+  plant.reset(q, Eigen::VectorXd::Zero(18));
+  EXPECT_TRUE(plant.truth().sole_contact[0]);
+  EXPECT_FALSE(plant.truth().sole_contact[1]);
+  EXPECT_EQ(plant.fallReason(), exorehab::sim::FallReason::none);
+}
+
+TEST(GroundFaults, WithoutFaultsTheMjcfIsUnchanged) {
+  const std::string mjcf = exorehab::model::generateMjcf(exorehab::model::ModelParameters{});
+  EXPECT_EQ(exorehab::sim::withGroundFaults(mjcf, {}), mjcf);
+  exorehab::sim::GroundFaults steep;
+  steep.slope_roll_deg = 12.0;
+  EXPECT_THROW((void)exorehab::sim::withGroundFaults(mjcf, steep), std::invalid_argument);
+}
+
+// Every sensor and actuator fault on at once: step() still allocates nothing.
+TEST(SimulatorFaults, StepWithEveryFaultAllocatesNothing) {
+  SimulatorConfig config;
+  auto& s = config.faults.sensors;
+  s.force_dropout = {0, {0.0, 1.0}};
+  s.imu_bias = {0.02, exorehab::sim::FaultAxis::z, 0.0};
+  s.imu_drift = {0.1, exorehab::sim::FaultAxis::y, 0.0};
+  s.encoder = {kLeftKnee, exorehab::sim::EncoderFaultMode::noisy, 0.01, {0.0, 1.0}};
+  s.nan_burst = {exorehab::sim::SensorGroup::force, {0.05, 0.02}};
+  s.latency_ticks = 3;
+  s.drop_probability = 0.1;
+  config.faults.actuators.torque_limit = {0, 0.5};
+  config.faults.actuators.torque_loss = {1, {0.0, 0.1}};
+  const exorehab::model::ModelParameters parameters;
+  Simulator plant(parameters, config);
+  plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
+              Eigen::VectorXd::Zero(18));
+  exorehab::testing::CountAllocations count;
+  for (int k = 0; k < 200; ++k) plant.step();
+  const long news = count.news();
+  const long mallocs = count.mallocs();
+  count.pause();
+  EXPECT_EQ(news, 0);
+  EXPECT_EQ(mallocs, 0);
+}
+
+}  // namespace
