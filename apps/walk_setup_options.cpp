@@ -38,11 +38,21 @@ void addWalkSetupOptions(CLI::App& sub, WalkSetupOptions& options) {
                  "override a model YAML key for the plant and the controller's model, e.g. "
                  "--set exo.sole.friction=0.8 (repeatable)")
       ->take_all();
+  sub.add_option("--plant-set", options.plant_overrides,
+                 "override a model YAML key for the plant only, after --plant-mass and "
+                 "--plant-height, e.g. --plant-set exo.thigh_length=0.45 (repeatable)")
+      ->take_all();
   sub.add_option("--sim-config", options.sim_config,
                  "simulator YAML: sensor noise, practitioner, fall criteria, pushes (default: " +
                      io::defaultSimulatorConfigPath() + ")");
   sub.add_option("--seed", options.seed, "seed of the sensor noise (default: the simulator YAML)");
   sub.add_flag("--noiseless", options.noiseless, "sensors without noise (every deviation 0)");
+  sub.add_option(
+         "--fault", options.faults,
+         "a fault of the plant, KEY=VALUE with KEY under the simulator YAML's faults: "
+         "(e.g. --fault sensors.latency_ticks=2 --fault actuators.torque_loss.joint=left_knee;"
+         " repeatable, applied after --sim-config)")
+      ->take_all();
   sub.add_option("--step-push", options.step_pushes,
                  "a push on the pelvis timed by a step: STEP,PHASE,DURATION_S,FX_N,FY_N (starts "
                  "PHASE x the nominal single support after step STEP's take-off; repeatable)")

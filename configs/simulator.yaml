@@ -65,5 +65,55 @@ fall:                         # the robot has fallen when
   pelvis_tilt_deg: 30         # or the pelvis tilts more than this [deg]
                               # (or any body other than a sole touches the ground)
 
+faults:                       # faults of the plant (docs/faults.md); all off here. Sensor faults
+                              # change the readings handed to the controller, after the noise;
+                              # times are of the simulated clock [s]; a window of duration 0 is off.
+                              # `exorehab walk --fault KEY=VALUE` sets any of these, e.g.
+                              # --fault sensors.latency_ticks=2
+  sensors:
+    force_dropout:            # one sole's force/torque sensor reads zero force and torque
+      side: none              # none, left or right
+      start_time: 0           # [s]
+      duration: 0             # [s]
+    imu_bias:                 # attitude bias step: the IMU's orientation turned by angle about
+      axis: x                 # its axis x, y or z (the pelvis frame),
+      angle: 0                # [rad] (0: off),
+      start_time: 0           # from this time on [s]
+    imu_drift:                # slow attitude drift: turned by rate x (t - start_time)
+      axis: x                 # about x, y or z
+      rate: 0                 # [rad/s] (0: off)
+      start_time: 0           # [s]
+    encoder:                  # one encoder faulty during the window:
+      joint: none             # none or a joint name (left_knee, right_hip_flexion, ...)
+      mode: stuck             # stuck: position and velocity held at their last values;
+                              # noisy: extra Gaussian noise on the position
+      noise: 0                # noisy: its standard deviation [rad]
+      start_time: 0           # [s]
+      duration: 0             # [s]
+    nan_burst:                # every reading of the group NaN during the window
+      group: all              # all, joints, imu or force
+      start_time: 0           # [s]
+      duration: 0             # [s]
+    latency_ticks: 0          # readings delayed by whole control periods [ticks], 0 to 3
+    drop_probability: 0       # per tick, chance that the packet is lost and the previous
+                              # readings repeated [-] (seeded from noise.seed)
+  actuators:
+    torque_limit:             # one joint's exoskeleton torque limit reduced for the whole walk
+      joint: none             # none or a joint name
+      fraction: 1             # of its actuator's limit [-], in [0, 1]
+    torque_loss:              # one joint's exoskeleton torque zero during the window
+      joint: none
+      start_time: 0           # [s]
+      duration: 0             # [s]
+  ground:                     # the plant's floor only (the controller keeps its flat ground)
+    slope_pitch_deg: 0        # floor tilted about the world origin's y axis, > 0 uphill [deg]
+    slope_roll_deg: 0         # and about x, > 0 rising to the left [deg]; each within +-10
+    bump:                     # a box lying on the floor, e.g. under one foot's landing
+      height: 0               # [m] (0: none), at most 0.1
+      x: 0                    # its centre, world frame [m]
+      y: 0                    # [m] (the left sole walks at y > 0)
+      length: 0.3             # along x [m]
+      width: 0.2              # along y [m]
+
 pushes: []                    # impulses on the pelvis, e.g.
                               # - {start_time: 5.0, duration: 0.1, force: [0, 80, 0]}  # [s, s, N]

@@ -29,6 +29,13 @@ model::ModelParameters plantModel(const WalkSetupOptions& options,
   if (options.plant_height) {
     model::setParameter(parameters, "patient.height", *options.plant_height);
   }
+  for (const std::string& assignment : options.plant_overrides) {
+    try {
+      applyParameterOverride(assignment, parameters);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--plant-set " + assignment + ": " + e.what());
+    }
+  }
   model::validate(parameters);
   return parameters;
 }
@@ -79,6 +86,13 @@ sim::SimulatorConfig simulatorConfig(const WalkSetupOptions& options) {
   if (options.noiseless) {
     const std::uint64_t seed = config.noise.seed;
     config.noise = sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, seed};
+  }
+  for (const std::string& fault : options.faults) {
+    try {
+      config = withSimulatorSetting(config, "faults." + fault);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("--fault " + fault + ": " + e.what());
+    }
   }
   return config;
 }

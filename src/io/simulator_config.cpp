@@ -36,6 +36,20 @@ constexpr double kTorqueCap = 1000.0;
 
 constexpr const char* kTorqueLimitKey = "patient.torque_limit";
 
+/// Largest fault angle, angular rate or encoder noise accepted [rad, rad/s]: about 57 degrees,
+/// far beyond any fault a campaign draws, a guard against degrees given for radians.
+constexpr double kMaxFaultAngle = 1.0;
+/// Ground faults' bounds (sim::withGroundFaults checks the same): slopes [deg], bump [m], and
+/// where a bump may lie, within the floor plane's 20 m half size [m].
+constexpr double kMaxSlopeDeg = 10.0;
+constexpr double kMaxBumpHeight = 0.1;
+constexpr double kGroundExtent = 10.0;
+
+constexpr std::array kFaultAxes{sim::FaultAxis::x, sim::FaultAxis::y, sim::FaultAxis::z};
+constexpr std::array kSensorGroups{sim::SensorGroup::all, sim::SensorGroup::joints,
+                                   sim::SensorGroup::imu, sim::SensorGroup::force};
+constexpr std::array kEncoderModes{sim::EncoderFaultMode::stuck, sim::EncoderFaultMode::noisy};
+
 constexpr std::array kPractitionerModes{sim::PractitionerMode::tipping,
                                         sim::PractitionerMode::nominal_path};
 constexpr std::array kBehaviours{sim::PatientBehaviour::insistent, sim::PatientBehaviour::adaptive};
@@ -80,6 +94,46 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
   };
 }
 
+/// The plain numbers of the `faults:` section (docs/faults.md). Times are of the simulated clock.
+std::vector<NumberEntry> faultNumberTable(sim::SimulatorFaults& f) {
+  sim::SensorFaults& s = f.sensors;
+  sim::ActuatorFaults& a = f.actuators;
+  sim::GroundFaults& g = f.ground;
+  return {
+      {"faults.sensors.force_dropout.start_time", &s.force_dropout.window.start_time, 0.0, kInf,
+       false, "s"},
+      {"faults.sensors.force_dropout.duration", &s.force_dropout.window.duration, 0.0, kInf, false,
+       "s"},
+      {"faults.sensors.imu_bias.angle", &s.imu_bias.angle, -kMaxFaultAngle, kMaxFaultAngle, false,
+       "rad"},
+      {"faults.sensors.imu_bias.start_time", &s.imu_bias.start_time, 0.0, kInf, false, "s"},
+      {"faults.sensors.imu_drift.rate", &s.imu_drift.rate, -kMaxFaultAngle, kMaxFaultAngle, false,
+       "rad/s"},
+      {"faults.sensors.imu_drift.start_time", &s.imu_drift.start_time, 0.0, kInf, false, "s"},
+      {"faults.sensors.encoder.noise", &s.encoder.noise, 0.0, kMaxFaultAngle, false, "rad"},
+      {"faults.sensors.encoder.start_time", &s.encoder.window.start_time, 0.0, kInf, false, "s"},
+      {"faults.sensors.encoder.duration", &s.encoder.window.duration, 0.0, kInf, false, "s"},
+      {"faults.sensors.nan_burst.start_time", &s.nan_burst.window.start_time, 0.0, kInf, false,
+       "s"},
+      {"faults.sensors.nan_burst.duration", &s.nan_burst.window.duration, 0.0, kInf, false, "s"},
+      {"faults.sensors.drop_probability", &s.drop_probability, 0.0, 1.0, false, "-"},
+      {"faults.actuators.torque_limit.fraction", &a.torque_limit.fraction, 0.0, 1.0, false, "-"},
+      {"faults.actuators.torque_loss.start_time", &a.torque_loss.window.start_time, 0.0, kInf,
+       false, "s"},
+      {"faults.actuators.torque_loss.duration", &a.torque_loss.window.duration, 0.0, kInf, false,
+       "s"},
+      {"faults.ground.slope_pitch_deg", &g.slope_pitch_deg, -kMaxSlopeDeg, kMaxSlopeDeg, false,
+       "deg"},
+      {"faults.ground.slope_roll_deg", &g.slope_roll_deg, -kMaxSlopeDeg, kMaxSlopeDeg, false,
+       "deg"},
+      {"faults.ground.bump.height", &g.bump.height, 0.0, kMaxBumpHeight, false, "m"},
+      {"faults.ground.bump.x", &g.bump.x, -kGroundExtent, kGroundExtent, false, "m"},
+      {"faults.ground.bump.y", &g.bump.y, -kGroundExtent, kGroundExtent, false, "m"},
+      {"faults.ground.bump.length", &g.bump.length, 0.0, kGroundExtent, true, "m"},
+      {"faults.ground.bump.width", &g.bump.width, 0.0, kGroundExtent, true, "m"},
+  };
+}
+
 double number(std::string_view key, const YAML::Node& node) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + " must be a number");
   return common::parseFiniteNumber(node.Scalar(), quoted(key));
@@ -113,6 +167,68 @@ std::string unknownJointMessage(const std::string& key) {
          joints;
 }
 
+/// "none" (-1) or the name of one of `names` (its index). Throws naming the key and the names.
+template <typename Names>
+int nameIndex(std::string_view key, const YAML::Node& node, const Names& names) {
+  const std::string text = node.IsScalar() ? common::trimmed(node.Scalar()) : "";
+  if (text == "none") return -1;
+  std::string expected = "none";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (text == names[i]) return static_cast<int>(i);
+    expected += ", " + std::string(names[i]);
+  }
+  throw std::invalid_argument(quoted(key) + ": expected " + expected + ", got '" + text + "'");
+}
+
+/// The joint names of the model, in its order (left leg first).
+std::array<std::string, 12> jointNames() {
+  std::array<std::string, 12> names;
+  for (std::size_t i = 0; i < names.size(); ++i) names[i] = control::jointName(i);
+  return names;
+}
+
+/// Name of a side or joint index (-1: "none").
+std::string indexName(int index, const std::array<std::string, 12>& joints) {
+  return index < 0 ? "none" : joints[static_cast<std::size_t>(index)];
+}
+std::string sideName(int side) {
+  return side < 0 ? "none" : std::string(control::kSideNames[static_cast<std::size_t>(side)]);
+}
+
+/// The fault keys that are words or whole numbers; false if `key` is none of them.
+bool parseFaultWord(const std::string& key, const YAML::Node& node, sim::SimulatorFaults& f) {
+  static const std::array<std::string, 12> joints = jointNames();
+  sim::SensorFaults& s = f.sensors;
+  if (key == "faults.sensors.force_dropout.side") {
+    s.force_dropout.side = nameIndex(key, node, control::kSideNames);
+  } else if (key == "faults.sensors.imu_bias.axis") {
+    s.imu_bias.axis = word(key, node, kFaultAxes);
+  } else if (key == "faults.sensors.imu_drift.axis") {
+    s.imu_drift.axis = word(key, node, kFaultAxes);
+  } else if (key == "faults.sensors.encoder.joint") {
+    s.encoder.joint = nameIndex(key, node, joints);
+  } else if (key == "faults.sensors.encoder.mode") {
+    s.encoder.mode = word(key, node, kEncoderModes);
+  } else if (key == "faults.sensors.nan_burst.group") {
+    s.nan_burst.group = word(key, node, kSensorGroups);
+  } else if (key == "faults.sensors.latency_ticks") {
+    const double ticks = number(key, node);
+    if (!(ticks >= 0.0 && ticks <= sim::kMaxLatencyTicks && std::floor(ticks) == ticks)) {
+      throw std::invalid_argument(quoted(key) +
+                                  ": expected a whole number of control periods "
+                                  "in [0, 3]");
+    }
+    s.latency_ticks = static_cast<int>(ticks);
+  } else if (key == "faults.actuators.torque_limit.joint") {
+    f.actuators.torque_limit.joint = nameIndex(key, node, joints);
+  } else if (key == "faults.actuators.torque_loss.joint") {
+    f.actuators.torque_loss.joint = nameIndex(key, node, joints);
+  } else {
+    return false;
+  }
+  return true;
+}
+
 /// Words of the enumerations and other keys that are not plain numbers; false if `key` is none.
 bool parseSpecialKey(const std::string& key, const YAML::Node& node, sim::SimulatorConfig& c) {
   if (key == "practitioner.mode") {
@@ -121,6 +237,7 @@ bool parseSpecialKey(const std::string& key, const YAML::Node& node, sim::Simula
     c.patient.behaviour = word(key, node, kBehaviours);
   } else if (key == "patient.effort_variation") {
     c.patient.effort_variation = word(key, node, kEffortVariations);
+  } else if (parseFaultWord(key, node, c.faults)) {
   } else if (key == kTorqueLimitKey) {  // a scalar: the same cap on every joint
     const double cap = number(key, node);
     checkRange(key, cap, 0.0, kTorqueCap, false, "N m");
@@ -195,6 +312,44 @@ void validate(sim::SimulatorConfig& config) {
   for (const NumberEntry& e : numberTable(config)) {
     checkRange(e.key, *e.value, e.lower, e.upper, e.lower_exclusive, e.unit);
   }
+  for (const NumberEntry& e : faultNumberTable(config.faults)) {
+    checkRange(e.key, *e.value, e.lower, e.upper, e.lower_exclusive, e.unit);
+  }
+}
+
+/// The `faults:` section's leaves in the order of configs/simulator.yaml (words included).
+std::vector<std::pair<std::string, std::string>> faultLeaves(sim::SimulatorFaults faults) {
+  static const std::array<std::string, 12> joints = jointNames();
+  const sim::SensorFaults& s = faults.sensors;
+  const sim::ActuatorFaults& a = faults.actuators;
+  std::vector<std::pair<std::string, std::string>> words{
+      {"faults.sensors.force_dropout.side", sideName(s.force_dropout.side)},
+      {"faults.sensors.imu_bias.axis", sim::toString(s.imu_bias.axis)},
+      {"faults.sensors.imu_drift.axis", sim::toString(s.imu_drift.axis)},
+      {"faults.sensors.encoder.joint", indexName(s.encoder.joint, joints)},
+      {"faults.sensors.encoder.mode", sim::toString(s.encoder.mode)},
+      {"faults.sensors.nan_burst.group", sim::toString(s.nan_burst.group)},
+      {"faults.sensors.latency_ticks", std::to_string(s.latency_ticks)},
+      {"faults.actuators.torque_limit.joint", indexName(a.torque_limit.joint, joints)},
+      {"faults.actuators.torque_loss.joint", indexName(a.torque_loss.joint, joints)},
+  };
+  std::vector<std::pair<std::string, std::string>> leaves;
+  for (const NumberEntry& e : faultNumberTable(faults)) {
+    const std::string key = e.key;
+    const std::string group = key.substr(0, key.rfind('.'));
+    // The words of a group go first, so that every group's keys stay adjacent.
+    for (auto& w : words) {
+      if (!w.first.empty() && w.first.substr(0, w.first.rfind('.')) == group) {
+        leaves.push_back(w);
+        w.first.clear();
+      }
+    }
+    leaves.emplace_back(key, common::formatNumber(*e.value));
+  }
+  for (const auto& w : words) {
+    if (!w.first.empty()) leaves.push_back(w);  // groups without numbers (latency_ticks' own)
+  }
+  return leaves;
 }
 
 }  // namespace
@@ -211,6 +366,7 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
   const YAML::Node root = common::parseYaml(yaml_text, "simulator configuration");
   sim::SimulatorConfig config;
   std::vector<NumberEntry> table = numberTable(config);
+  std::vector<NumberEntry> fault_table = faultNumberTable(config.faults);
   common::forEachLeaf(
       root, "simulator configuration", "simulator parameter",
       [&](const std::string& key, const YAML::Node& node) {
@@ -246,6 +402,12 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
             return;
           }
         }
+        for (const NumberEntry& e : fault_table) {
+          if (key == e.key) {
+            *e.value = number(key, node);
+            return;
+          }
+        }
         if (key.rfind(std::string(kTorqueLimitKey) + ".", 0) == 0) {
           throw std::invalid_argument(unknownJointMessage(key));
         }
@@ -253,6 +415,39 @@ sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text) {
       });
   validate(config);
   return config;
+}
+
+sim::SimulatorConfig withSimulatorSetting(const sim::SimulatorConfig& config,
+                                          const std::string& assignment) {
+  const std::size_t equals = assignment.find('=');
+  const std::string key = common::trimmed(assignment.substr(0, equals));
+  if (equals == std::string::npos || key.empty()) {
+    throw std::invalid_argument("simulator setting '" + assignment + "': expected KEY=VALUE");
+  }
+  const std::string value = common::trimmed(assignment.substr(equals + 1));
+  if (value.empty()) throw std::invalid_argument(quoted(key) + " has no value");
+  // The whole configuration as YAML (exact), the one leaf replaced, read back: the same checks
+  // and messages as the file's.
+  YAML::Node root = common::parseYaml(simulatorConfigToYaml(config), "simulator configuration");
+  try {
+    YAML::Node node = root;
+    for (std::size_t start = 0;;) {
+      const std::size_t dot = key.find('.', start);
+      const std::string part = key.substr(start, dot - start);
+      if (part.empty() || !node.IsMap()) {
+        throw std::invalid_argument("simulator configuration: unknown key '" + key + "'");
+      }
+      node.reset(node[part]);
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    node = YAML::Load(value);
+  } catch (const YAML::Exception&) {
+    throw std::invalid_argument(quoted(key) + ": malformed value '" + value + "'");
+  }
+  YAML::Emitter out;
+  out << root;
+  return parseSimulatorConfig(out.c_str());
 }
 
 sim::SimulatorConfig loadSimulatorConfig(const std::string& path) {
@@ -286,6 +481,7 @@ std::string simulatorConfigToYaml(const sim::SimulatorConfig& config) {
     }
     leaves.emplace_back(key, common::formatNumber(*e.value));
   }
+  for (auto& leaf : faultLeaves(copy.faults)) leaves.push_back(std::move(leaf));
   std::string out = nestedYaml(leaves);
   out += "pushes:";
   if (copy.pushes.empty()) out += " []";

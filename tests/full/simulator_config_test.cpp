@@ -64,6 +64,7 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
     EXPECT_EQ(a.pushes[i].duration, b.pushes[i].duration);
     EXPECT_EQ(a.pushes[i].force, b.pushes[i].force);
   }
+  EXPECT_TRUE(a.faults == b.faults) << "faults differ";
 }
 
 // The fields expectSame() compares, in the structs' order: a field added to a struct changes its
@@ -91,6 +92,43 @@ struct FallFields {
   double pelvis_height_ratio, pelvis_tilt_deg;
 };
 
+// The faults' structs compare with a defaulted operator== (every field); their sizes are pinned
+// here so that a new field shows up in this test, the YAML reader and writer and the shipped file.
+struct WindowFields {
+  double start_time, duration;
+};
+struct SensorFaultFields {
+  int side;
+  WindowFields dropout;
+  double bias;
+  exorehab::sim::FaultAxis bias_axis;
+  double bias_start, drift;
+  exorehab::sim::FaultAxis drift_axis;
+  double drift_start;
+  int encoder_joint;
+  exorehab::sim::EncoderFaultMode encoder_mode;
+  double encoder_noise;
+  WindowFields encoder_window;
+  exorehab::sim::SensorGroup nan_group;
+  WindowFields nan_window;
+  int latency_ticks;
+  double drop_probability;
+};
+struct ActuatorFaultFields {
+  int limit_joint;
+  double fraction;
+  int loss_joint;
+  WindowFields loss;
+};
+struct GroundFaultFields {
+  double pitch, roll, height, x, y, length, width;
+};
+struct FaultFields {
+  SensorFaultFields sensors;
+  ActuatorFaultFields actuators;
+  GroundFaultFields ground;
+};
+
 TEST(SimulatorConfig, ShippedYamlEqualsStructDefaults) {
   const std::string text = readFile(exorehab::io::defaultSimulatorConfigPath());
   ASSERT_FALSE(text.empty());
@@ -99,10 +137,13 @@ TEST(SimulatorConfig, ShippedYamlEqualsStructDefaults) {
   EXPECT_EQ(sizeof(exorehab::sim::FallCriteria), sizeof(FallFields));
   EXPECT_EQ(sizeof(exorehab::sim::PractitionerHelp), sizeof(PractitionerFields));
   EXPECT_EQ(sizeof(exorehab::sim::SimulatedPatientGains), sizeof(PatientFields));
+  EXPECT_EQ(sizeof(exorehab::sim::SensorFaults), sizeof(SensorFaultFields));
+  EXPECT_EQ(sizeof(exorehab::sim::ActuatorFaults), sizeof(ActuatorFaultFields));
+  EXPECT_EQ(sizeof(exorehab::sim::GroundFaults), sizeof(GroundFaultFields));
   EXPECT_EQ(sizeof(SimulatorConfig), sizeof(double) + sizeof(SensorNoiseFields) +
                                          sizeof(PractitionerFields) + sizeof(PatientFields) +
                                          sizeof(std::vector<exorehab::sim::Push>) +
-                                         sizeof(FallFields));
+                                         sizeof(FallFields) + sizeof(FaultFields));
 }
 
 TEST(SimulatorConfig, YamlWriterRoundTripsWithPushes) {
@@ -147,6 +188,82 @@ TEST(SimulatorConfig, YamlWriterRoundTripsThePatientAndPractitioner) {
   EXPECT_NE(text.find("  torque_limit:\n    hip_flexion: "), std::string::npos) << text;
   c.patient.effort_variation = exorehab::sim::EffortVariation::ramp;
   expectSame(parseSimulatorConfig(exorehab::io::simulatorConfigToYaml(c)), c);
+}
+
+// Every fault away from its default, with values that need all 17 digits, comes back exactly.
+TEST(SimulatorConfig, YamlWriterRoundTripsTheFaults) {
+  SimulatorConfig c;
+  auto& s = c.faults.sensors;
+  s.force_dropout = {1, {1.0 / 3.0, 0.2}};
+  s.imu_bias = {0.05 / 3.0, exorehab::sim::FaultAxis::y, 2.5};
+  s.imu_drift = {-0.002, exorehab::sim::FaultAxis::z, 1.0};
+  s.encoder = {7, exorehab::sim::EncoderFaultMode::noisy, 0.02, {3.0, 0.5}};
+  s.nan_burst = {exorehab::sim::SensorGroup::joints, {4.0, 0.01}};
+  s.latency_ticks = 2;
+  s.drop_probability = 0.1 / 3.0;
+  c.faults.actuators.torque_limit = {9, 0.5};
+  c.faults.actuators.torque_loss = {2, {1.5, 0.02}};
+  c.faults.ground.slope_pitch_deg = -2.0 / 3.0;
+  c.faults.ground.slope_roll_deg = 1.5;
+  c.faults.ground.bump = {0.015, 1.2, 0.1, 0.25, 0.12};
+  const std::string text = exorehab::io::simulatorConfigToYaml(c);
+  expectSame(parseSimulatorConfig(text), c);
+  EXPECT_NE(text.find("joint: right_hip_abduction"), std::string::npos) << text;
+  EXPECT_NE(text.find("side: right"), std::string::npos) << text;
+  // One key set from KEY=VALUE, as `exorehab walk --fault` does.
+  const SimulatorConfig one = exorehab::io::withSimulatorSetting(
+      SimulatorConfig{}, "faults.sensors.encoder.joint=left_knee");
+  EXPECT_EQ(one.faults.sensors.encoder.joint, 3);
+  EXPECT_TRUE(one.faults.actuators == SimulatorConfig{}.faults.actuators);
+  const SimulatorConfig again = exorehab::io::withSimulatorSetting(c, "noise.force=0.5");
+  EXPECT_EQ(again.noise.force, 0.5);
+  EXPECT_TRUE(again.faults == c.faults) << "the rest kept";
+}
+
+TEST(SimulatorConfig, RejectsBadFaultKeysNamingTheKey) {
+  const std::pair<const char*, const char*> cases[] = {
+      {"faults: {sensors: {latency_ticks: 4}}", "faults.sensors.latency_ticks"},
+      {"faults: {sensors: {latency_ticks: 1.5}}", "faults.sensors.latency_ticks"},
+      {"faults: {sensors: {drop_probability: 1.2}}", "faults.sensors.drop_probability"},
+      {"faults: {sensors: {force_dropout: {side: middle}}}", "none, left, right"},
+      {"faults: {sensors: {force_dropout: {duration: -1}}}",
+       "faults.sensors.force_dropout.duration"},
+      {"faults: {sensors: {imu_bias: {axis: w}}}", "faults.sensors.imu_bias.axis"},
+      {"faults: {sensors: {imu_bias: {angle: 3}}}", "faults.sensors.imu_bias.angle"},
+      {"faults: {sensors: {imu_drift: {rate: abc}}}", "faults.sensors.imu_drift.rate"},
+      {"faults: {sensors: {encoder: {joint: left_elbow}}}", "faults.sensors.encoder.joint"},
+      {"faults: {sensors: {encoder: {mode: broken}}}", "stuck or noisy"},
+      {"faults: {sensors: {nan_burst: {group: legs}}}", "all, joints, imu or force"},
+      {"faults: {sensors: {gps: 1}}", "faults.sensors.gps"},
+      {"faults: {actuators: {torque_limit: {fraction: 1.5}}}",
+       "faults.actuators.torque_limit.fraction"},
+      {"faults: {actuators: {torque_loss: {joint: knee}}}", "faults.actuators.torque_loss.joint"},
+      {"faults: {ground: {slope_pitch_deg: 11}}", "faults.ground.slope_pitch_deg"},
+      {"faults: {ground: {bump: {height: 0.2}}}", "faults.ground.bump.height"},
+      {"faults: {ground: {bump: {width: 0}}}", "faults.ground.bump.width"},
+  };
+  for (const auto& [yaml, name] : cases) {
+    try {
+      (void)parseSimulatorConfig(yaml);
+      ADD_FAILURE() << "accepted: " << yaml;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << yaml << " -> " << e.what();
+    }
+  }
+  for (const auto& [setting, name] : std::initializer_list<std::pair<const char*, const char*>>{
+           {"faults.sensors.latency=1", "faults.sensors.latency"},
+           {"faults.sensors.latency_ticks", "expected KEY=VALUE"},
+           {"faults.sensors.latency_ticks=", "faults.sensors.latency_ticks"},
+           {"control_period.x=1", "control_period.x"},
+           {"faults.sensors.latency_ticks=[1", "faults.sensors.latency_ticks"}}) {
+    try {
+      (void)exorehab::io::withSimulatorSetting(SimulatorConfig{}, setting);
+      ADD_FAILURE() << "accepted: " << setting;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(name), std::string::npos)
+          << setting << " -> " << e.what();
+    }
+  }
 }
 
 TEST(SimulatorConfig, TorqueLimitIsOneNumberOrAMapPerJoint) {

@@ -103,6 +103,11 @@ refuse "an unknown flag" --strategy op --speed 2
 refuse "zero steps" --strategy op --steps 0
 refuse "a bad model override" --strategy op --set patient.mas=70
 refuse "an out-of-range mass" --strategy op --mass -5
+refuse "an unknown fault key" --strategy op --fault sensors.gps=1
+grep -q "faults.sensors.gps" "$work/r.err" || { echo "message does not name the fault key:"; cat "$work/r.err"; exit 1; }
+refuse "a fault out of range" --strategy op --fault sensors.latency_ticks=5
+refuse "a fault on no joint" --strategy op --fault actuators.torque_loss.joint=left_elbow
+refuse "a plant override of no key" --strategy op --plant-set exo.thigh=0.4
 printf 'admittance_x:\n  kq: 1\n' >"$work/bad_controller.yaml"
 refuse "an unknown controller key" --strategy op --config "$work/bad_controller.yaml"
 grep -q "admittance_x.kq" "$work/r.err" || { echo "message does not name the key:"; cat "$work/r.err"; exit 1; }

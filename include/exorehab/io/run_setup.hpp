@@ -61,16 +61,23 @@ struct WalkSetupOptions {
   std::string model_config;
   std::string sim_config;
   std::vector<std::string> overrides;
+  /// Model `key=value` overrides of the plant only (e.g. a segment-length fault), applied after
+  /// --plant-mass/--plant-height.
+  std::vector<std::string> plant_overrides;
   std::optional<std::uint64_t> seed;     ///< absent: the simulator YAML's
   std::vector<std::string> step_pushes;  ///< "STEP,PHASE,DURATION_S,FX_N,FY_N" each
   bool noiseless = false;
+  /// "KEY=VALUE" each, KEY under the simulator YAML's `faults:` (e.g. "sensors.latency_ticks=2"),
+  /// applied last, in order.
+  std::vector<std::string> faults;
 };
 
 /// The walk these options describe, for `strategy` ("op" or "tr"): configs/model.yaml (or
 /// --model-config), --mass/--height, each --set (both the controller's model and the plant),
-/// then --plant-mass/--plant-height (the plant only); configs/gait.yaml (or --gait-config),
+/// then --plant-mass/--plant-height and each --plant-set (the plant only); configs/gait.yaml (or
+/// --gait-config),
 /// --steps; configs/controller.yaml (or --config), --planning-start; configs/simulator.yaml (or
-/// --sim-config), --help-force, --seed, --noiseless. Everything validated; throws
+/// --sim-config), --help-force, --seed, --noiseless, each --fault. Everything validated; throws
 /// std::invalid_argument naming the flag or key. The pace is left nominal (sim::parsePace).
 sim::WalkSetup buildWalkSetup(const WalkSetupOptions& options, const std::string& strategy);
 

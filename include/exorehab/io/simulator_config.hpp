@@ -23,9 +23,16 @@ std::string defaultSimulatorConfigPath();
 /// random_walk, reaction delay in [0, 1] s, ramp in [-2, 2], walk intensity in [0, 10]
 /// 1/sqrt(s), sideways and lift torques in [-1000, 1000] N m, adaptive gain in [0, 1000] 1/rad
 /// and time in [0, 10] s; fall ratio in (0, 1), tilt in (0, 90] degrees; pushes with
-/// start_time >= 0, duration > 0 and a finite force. Throws std::invalid_argument naming the key
-/// (unknown key, wrong kind, range; a word outside its set names the allowed words).
+/// start_time >= 0, duration > 0 and a finite force; the `faults:` section as
+/// configs/simulator.yaml documents it (docs/faults.md). Throws std::invalid_argument naming the
+/// key (unknown key, wrong kind, range; a word outside its set names the allowed words).
 sim::SimulatorConfig parseSimulatorConfig(std::string_view yaml_text);
+
+/// `config` with one key set from "KEY=VALUE" (KEY dotted as in the YAML file, e.g.
+/// "faults.sensors.latency_ticks=2"; VALUE a YAML scalar or flow list), then validated as
+/// parseSimulatorConfig() does. Throws std::invalid_argument naming the key.
+sim::SimulatorConfig withSimulatorSetting(const sim::SimulatorConfig& config,
+                                          const std::string& assignment);
 
 /// parseSimulatorConfig() of the file at `path`; messages start with the path.
 sim::SimulatorConfig loadSimulatorConfig(const std::string& path);
