@@ -10,6 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "exorehab/campaign/case_faults.hpp"
 #include "exorehab/common/atomic_file.hpp"
 #include "exorehab/io/walk_log.hpp"
 
@@ -176,7 +177,9 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
          "effort_class,efforts,behaviour,effort_variation,effort_ramp,effort_walk_std,"
          "reaction_delay_s,patient_torque_limit_Nm,sideways_torque_Nm,lift_torque_Nm,noise_seed,"
          "noise_scale,help,help_force_cap_N,pushed,push_force_N,push_direction_deg,push_step,"
-         "push_phase,push_duration_s,friction,outcome,steps_completed,steps_planned,fall_reason,"
+         "push_phase,push_duration_s,friction,"
+      << faultCsvHeader()
+      << ",outcome,steps_completed,steps_planned,fall_reason,"
          "fall_time_s,single_support_min_s,single_support_mean_s,single_support_max_s,"
          "max_help_force_N,max_cop_tracking_error_m,overridden_share,error,solve_p99_us,"
          "wall_time_s\n";
@@ -198,7 +201,8 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
           << ',' << (c.help ? 1 : 0) << ',' << csvNumber(c.help ? c.help_force_cap : 0.0) << ','
           << (c.pushed ? 1 : 0) << ',' << csvNumber(c.push_force) << ','
           << csvNumber(c.push_direction) << ',' << c.push_step << ',' << csvNumber(c.push_phase)
-          << ',' << csvNumber(c.push_duration) << ',' << csvNumber(c.friction);
+          << ',' << csvNumber(c.push_duration) << ',' << csvNumber(c.friction) << ','
+          << faultCsvColumns(c);
     for (const WalkOutcome& w : record.walks) {
       std::string error = w.error;
       std::replace(error.begin(), error.end(), ',', ';');

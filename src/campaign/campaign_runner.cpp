@@ -8,6 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "exorehab/campaign/case_faults.hpp"
 #include "exorehab/campaign/worker_pool.hpp"
 #include "exorehab/common/atomic_file.hpp"
 #include "exorehab/common/yaml_tree.hpp"
@@ -114,6 +115,7 @@ std::string replayCommand(const CampaignSpec& spec, const CampaignCase& c,
                formatNumber(p.duration) + "," + formatNumber(p.force.x()) + "," +
                formatNumber(p.force.y());
   }
+  command += caseFaultReplayOptions(c, setup.plant_model);  // the rest: in simulator.yaml
   if (!spec.model_config.empty()) command += " --model-config " + spec.model_config;
   if (!spec.gait_config.empty()) command += " --gait-config " + spec.gait_config;
   command += " --config " + (run.parent_path().parent_path() / "controller.yaml").string();
@@ -310,6 +312,7 @@ sim::WalkSetup caseWalkSetup(const CampaignBase& base, const CampaignCase& c,
     push.force = Eigen::Vector3d(c.push_force * std::cos(angle), c.push_force * std::sin(angle), 0);
     setup.step_pushes.push_back(push);
   }
+  applyCaseFaults(c, setup);
   return setup;
 }
 

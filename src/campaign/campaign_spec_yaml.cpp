@@ -3,6 +3,7 @@
 #include <cmath>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "exorehab/campaign/campaign_spec.hpp"
 #include "exorehab/common/yaml_tree.hpp"
@@ -172,7 +173,7 @@ bool parseTopLevel(const std::string& key, const YAML::Node& node, CampaignSpec&
 
 void checkRelations(const CampaignSpec& spec) {
   for (const auto& [key, d] : spec.parameters) {
-    if (key != "push.step") continue;
+    if (key != "push.step" && key != "faults.ground.bump_step") continue;
     for (const double step : d.numbers) {
       if (step >= spec.steps) {
         throw std::invalid_argument(quoted(key) + ": step " + common::formatNumber(step) +
@@ -181,6 +182,15 @@ void checkRelations(const CampaignSpec& spec) {
       }
     }
   }
+}
+
+// Whether `key` is a section of drawable keys (e.g. "patient", "faults", "faults.sensor").
+bool isSection(const std::string& key) {
+  const std::string prefix = key + ".";
+  for (const CampaignParameter& p : campaignParameterTable()) {
+    if (std::string(p.key).rfind(prefix, 0) == 0) return true;
+  }
+  return false;
 }
 
 // Walks the document: distributions are maps with one of the three kind keys, so the tree is
@@ -201,8 +211,7 @@ void parseNode(const YAML::Node& node, const std::string& prefix, CampaignSpec& 
       }
       continue;
     }
-    if (value.IsMap() && (key == "configs" || key == "patient" || key == "mismatch" ||
-                          key == "noise" || key == "help" || key == "push" || key == "ground")) {
+    if (value.IsMap() && (key == "configs" || isSection(key))) {
       parseNode(value, key, spec);
       continue;
     }
@@ -261,15 +270,24 @@ std::string campaignSpecToYaml(const CampaignSpec& spec) {
   out += "  simulator: " + path(spec.simulator_config) + "\n";
   out += "  model: " + path(spec.model_config) + "\n";
   out += "  gait: " + path(spec.gait_config) + "\n";
-  std::string section;
+  std::vector<std::string> open;  // the sections the previous key was in
   for (const CampaignParameter& p : campaignParameterTable()) {
     const std::string key = p.key;
-    const std::string prefix = key.substr(0, key.find('.'));
-    if (prefix != section) out += prefix + ":\n";
-    section = prefix;
+    std::vector<std::string> sections;
+    for (std::size_t dot = key.find('.'); dot != std::string::npos; dot = key.find('.', dot + 1))
+      sections.push_back(key.substr(0, dot));
+    std::size_t shared = 0;
+    while (shared < open.size() && shared < sections.size() && open[shared] == sections[shared])
+      ++shared;
+    for (std::size_t level = shared; level < sections.size(); ++level) {
+      const std::string& section = sections[level];
+      out += std::string(2 * level, ' ') + section.substr(section.rfind('.') + 1) + ":\n";
+    }
+    open = sections;
     for (const auto& [k, d] : spec.parameters) {
       if (k != key) continue;
-      std::string line = "  " + key.substr(key.find('.') + 1) + ": " + distributionText(d);
+      std::string line = std::string(2 * sections.size(), ' ') + key.substr(key.rfind('.') + 1) +
+                         ": " + distributionText(d);
       line.resize(std::max<std::size_t>(line.size() + 1, 44), ' ');
       out += line + "# " + (p.unit[0] ? std::string("[") + p.unit + "] " : "") + p.meaning + "\n";
     }

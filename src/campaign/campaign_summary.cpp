@@ -2,9 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "exorehab/campaign/campaign_results.hpp"
+#include "exorehab/campaign/case_faults.hpp"
 
 namespace exorehab::campaign {
 namespace {
@@ -33,36 +36,58 @@ const std::vector<Grouping>& groupings() {
   return list;
 }
 
+// Outcomes counted by their word, so that a new outcome (e.g. stopped_safely) is counted as it
+// comes; completed, stopped_safely, fell and incomplete also have their own key, every other
+// word counts among the errors.
 struct Tally {
-  int walks = 0, completed = 0, fell = 0, incomplete = 0, errors = 0;
+  int walks = 0;
+  std::map<std::string, int> outcomes;
   void add(const WalkOutcome& w) {
     ++walks;
-    if (w.outcome == "completed")
-      ++completed;
-    else if (w.outcome == "fell")
-      ++fell;
-    else if (w.outcome == "incomplete")
-      ++incomplete;
-    else
-      ++errors;
+    ++outcomes[w.outcome];
+  }
+  int count(const std::string& outcome) const {
+    const auto it = outcomes.find(outcome);
+    return it == outcomes.end() ? 0 : it->second;
   }
   Json json() const {
+    const int completed = count("completed");
+    const int stopped = count("stopped_safely");
+    const int fell = count("fell");
+    const int incomplete = count("incomplete");
     const auto ci = wilsonInterval(completed, walks);
+    Json by_word = Json::object();
+    for (const auto& [word, n] : outcomes) by_word[word] = n;
     return {{"walks", walks},
             {"completed", completed},
+            {"stopped_safely", stopped},
             {"fell", fell},
             {"incomplete", incomplete},
-            {"errors", errors},
+            {"errors", walks - completed - stopped - fell - incomplete},
+            {"outcomes", by_word},
             {"completion_rate", walks > 0 ? static_cast<double>(completed) / walks : 0.0},
             {"wilson95", {ci[0], ci[1]}}};
   }
 };
+
+// The fault classes of a case: every family it has a fault of, or "none".
+std::vector<std::string> faultClasses(const CampaignCase& c) {
+  std::vector<std::string> classes;
+  for (const FaultFamily& family : faultFamilies()) {
+    if (family.has(c)) classes.emplace_back(family.name);
+  }
+  if (classes.empty()) classes.emplace_back("none");
+  return classes;
+}
 
 Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& records,
                      const std::vector<CampaignCase>& cases) {
   Tally overall;
   std::vector<std::vector<Tally>> per_class;
   for (const Grouping& g : groupings()) per_class.emplace_back(g.classes.size());
+  std::map<std::string, Tally> per_fault;  // a case counts in each family it has a fault of
+  per_fault["none"];
+  for (const FaultFamily& family : faultFamilies()) per_fault[family.name];
   for (std::size_t r = 0; r < records.size(); ++r) {
     for (const WalkOutcome& w : records[r].walks) {
       if (w.strategy != strategy) continue;
@@ -74,6 +99,7 @@ Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& 
           if (name == grouping.classes[k]) per_class[g][k].add(w);
         }
       }
+      for (const std::string& fault : faultClasses(cases[r])) per_fault[fault].add(w);
     }
   }
   Json classes;
@@ -84,6 +110,11 @@ Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& 
     }
     classes[groupings()[g].name] = group;
   }
+  Json faults;
+  faults["none"] = per_fault["none"].json();
+  for (const FaultFamily& family : faultFamilies())
+    faults[family.name] = per_fault[family.name].json();
+  classes["faults"] = faults;
   return {{"overall", overall.json()}, {"classes", classes}};
 }
 
@@ -100,12 +131,13 @@ Json timingJson(const CampaignTiming& t) {
 }
 
 std::string percent(const Json& tally) {
-  char text[96];
+  char text[128];
   const Json& ci = tally.at("wilson95");
-  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f]",
+  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f] stop %-3d fell %-3d",
                 tally.at("completed").get<int>(), tally.at("walks").get<int>(),
                 100.0 * tally.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
-                100.0 * ci[1].get<double>());
+                100.0 * ci[1].get<double>(), tally.at("stopped_safely").get<int>(),
+                tally.at("fell").get<int>());
   return text;
 }
 
@@ -141,7 +173,7 @@ std::string campaignSummaryTable(const Json& summary) {
   std::snprintf(line, sizeof line, "%-24s", "completed [95 % CI]");
   out += line;
   for (const auto& [name, s] : strategies.items()) {
-    std::snprintf(line, sizeof line, " | %-32s", name.c_str());
+    std::snprintf(line, sizeof line, " | %-50s", name.c_str());
     out += line;
   }
   out += "\n";

@@ -1,9 +1,11 @@
 // Drawing one case of a campaign: every parameter from its own counter-based stream.
+#include <array>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 #include "exorehab/campaign/campaign_spec.hpp"
+#include "exorehab/control/joint_names.hpp"
 
 namespace exorehab::campaign {
 namespace {
@@ -111,6 +113,90 @@ void drawSurroundings(const CampaignSpec& spec, int i, CampaignCase& c) {
   c.friction = drawNumber(spec, "ground.friction", i);
 }
 
+// The enumerator of `all` named `word` (a word the spec's table admits).
+template <typename Enum, std::size_t N>
+Enum fromWord(const std::string& word, const std::array<Enum, N>& all) {
+  for (const Enum e : all) {
+    if (word == sim::toString(e)) return e;
+  }
+  throw std::logic_error("campaign: no fault word '" + word + "'");
+}
+
+int jointIndex(const std::string& name) {
+  for (std::size_t j = 0; j < control::kModelJointCount; ++j) {
+    if (control::jointName(j) == name) return static_cast<int>(j);
+  }
+  throw std::logic_error("campaign: no joint '" + name + "'");
+}
+
+constexpr std::array kAxes{sim::FaultAxis::x, sim::FaultAxis::y, sim::FaultAxis::z};
+constexpr std::array kGroups{sim::SensorGroup::all, sim::SensorGroup::joints, sim::SensorGroup::imu,
+                             sim::SensorGroup::force};
+
+// The sensor fault of faults.sensor.kind, with the parameters that kind uses (only those are
+// drawn, each from its own stream).
+void drawSensorFault(const CampaignSpec& spec, int i, CampaignCase& c) {
+  if (!drawChance(spec, "faults.sensor.probability", i)) return;
+  const std::string kind = drawWord(spec, "faults.sensor.kind", i);
+  c.sensor_fault = kind;
+  sim::SensorFaults& s = c.faults.sensors;
+  const double start = drawNumber(spec, "faults.sensor.start_time", i);
+  const sim::FaultWindow window{start, drawNumber(spec, "faults.sensor.duration", i)};
+  if (kind == "force_dropout") {
+    s.force_dropout = {drawWord(spec, "faults.sensor.side", i) == "left" ? 0 : 1, window};
+  } else if (kind == "imu_bias") {
+    s.imu_bias = {drawNumber(spec, "faults.sensor.imu_bias", i),
+                  fromWord(drawWord(spec, "faults.sensor.axis", i), kAxes), start};
+  } else if (kind == "imu_drift") {
+    s.imu_drift = {drawNumber(spec, "faults.sensor.imu_drift", i),
+                   fromWord(drawWord(spec, "faults.sensor.axis", i), kAxes), start};
+  } else if (kind == "encoder_stuck" || kind == "encoder_noisy") {
+    s.encoder.joint = jointIndex(drawWord(spec, "faults.sensor.joint", i));
+    s.encoder.window = window;
+    if (kind == "encoder_noisy") {
+      s.encoder.mode = sim::EncoderFaultMode::noisy;
+      s.encoder.noise = drawNumber(spec, "faults.sensor.encoder_noise", i);
+    }
+  } else if (kind == "nan_burst") {
+    s.nan_burst = {fromWord(drawWord(spec, "faults.sensor.nan_group", i), kGroups), window};
+  } else if (kind == "latency") {
+    s.latency_ticks = static_cast<int>(drawNumber(spec, "faults.sensor.latency_ticks", i));
+  } else if (kind == "dropped_packets") {
+    s.drop_probability = drawNumber(spec, "faults.sensor.drop_probability", i);
+  }
+}
+
+void drawOtherFaults(const CampaignSpec& spec, int i, CampaignCase& c) {
+  if (drawChance(spec, "faults.actuator.probability", i)) {
+    c.actuator_fault = drawWord(spec, "faults.actuator.kind", i);
+    const int joint = jointIndex(drawWord(spec, "faults.actuator.joint", i));
+    sim::ActuatorFaults& a = c.faults.actuators;
+    if (c.actuator_fault == "torque_limit") {
+      a.torque_limit = {joint, drawNumber(spec, "faults.actuator.fraction", i)};
+    } else {
+      a.torque_loss = {joint,
+                       {drawNumber(spec, "faults.actuator.start_time", i),
+                        drawNumber(spec, "faults.actuator.duration", i)}};
+    }
+  }
+  if (drawChance(spec, "faults.ground.probability", i)) {
+    c.ground_fault = drawWord(spec, "faults.ground.kind", i);
+    sim::GroundFaults& g = c.faults.ground;
+    if (c.ground_fault == "slope") {
+      g.slope_pitch_deg = drawNumber(spec, "faults.ground.slope_pitch_deg", i);
+      g.slope_roll_deg = drawNumber(spec, "faults.ground.slope_roll_deg", i);
+    } else {
+      g.bump.height = drawNumber(spec, "faults.ground.bump_height", i);
+      c.bump_step = static_cast<int>(drawNumber(spec, "faults.ground.bump_step", i));
+    }
+  }
+  c.model_fault = drawChance(spec, "faults.model.probability", i);
+  if (c.model_fault) {
+    c.thigh_length_change = drawNumber(spec, "faults.model.thigh_length", i);
+    c.shank_length_change = drawNumber(spec, "faults.model.shank_length", i);
+  }
+}
+
 }  // namespace
 
 CampaignCase drawCase(const CampaignSpec& spec, int index) {
@@ -122,6 +208,8 @@ CampaignCase drawCase(const CampaignSpec& spec, int index) {
   c.index = index;
   drawPatient(spec, index, c);
   drawSurroundings(spec, index, c);
+  drawSensorFault(spec, index, c);
+  drawOtherFaults(spec, index, c);
   return c;
 }
 

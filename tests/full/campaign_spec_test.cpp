@@ -117,6 +117,93 @@ TEST(CampaignSpec, DrawsFollowTheirDistributions) {
   EXPECT_NEAR(step_one / static_cast<double>(pushed), 0.5, 0.045);
 }
 
+// Fault families are off unless the spec draws them; drawn, every fault is a pure function of
+// (spec, seed, index), each parameter within its range, and the other draws are unchanged.
+TEST(CampaignSpec, FaultsAreOffByDefaultAndDrawnPurely) {
+  const std::string base = "cases: 400\nseed: 4\nsteps: 3\npatient: {mass: {uniform: [60, 90]}}\n";
+  const CampaignSpec plain = parseCampaignSpec(base);
+  const CampaignSpec faulty =
+      parseCampaignSpec(base +
+                        "faults:\n  sensor: {probability: 0.5}\n  actuator: {probability: 0.5}\n"
+                        "  ground: {probability: 0.5}\n  model: {probability: 0.5}\n");
+  std::map<std::string, int> sensor_kinds;
+  int actuators = 0, grounds = 0, models = 0;
+  for (int i = 0; i < plain.cases; ++i) {
+    const CampaignCase a = drawCase(plain, i), b = drawCase(faulty, i);
+    EXPECT_EQ(a.sensor_fault, "none");
+    EXPECT_EQ(a.actuator_fault, "none");
+    EXPECT_EQ(a.ground_fault, "none");
+    EXPECT_FALSE(a.model_fault);
+    EXPECT_TRUE(a.faults == exorehab::sim::SimulatorFaults{});
+    EXPECT_EQ(a.mass, b.mass) << "the faults' draws leave the others alone";
+    EXPECT_EQ(a.noise_seed, b.noise_seed);
+    const CampaignCase again = drawCase(faulty, i);
+    EXPECT_TRUE(again.faults == b.faults);
+    EXPECT_EQ(again.sensor_fault, b.sensor_fault);
+    ++sensor_kinds[b.sensor_fault];
+    const exorehab::sim::SensorFaults& s = b.faults.sensors;
+    EXPECT_EQ(s.any(), b.sensor_fault != "none") << b.sensor_fault;
+    if (b.sensor_fault == "latency") {
+      EXPECT_GE(s.latency_ticks, 1);
+      EXPECT_LE(s.latency_ticks, 3);
+    }
+    if (b.sensor_fault == "imu_bias") {
+      EXPECT_LE(std::abs(s.imu_bias.angle), 0.05);
+    }
+    if (b.sensor_fault == "force_dropout") {
+      EXPECT_GE(s.force_dropout.window.start_time, 1.0);
+      EXPECT_LE(s.force_dropout.window.start_time, 4.0);
+      EXPECT_GE(s.force_dropout.window.duration, 0.01);
+    }
+    actuators += b.actuator_fault != "none";
+    if (b.actuator_fault == "torque_limit") {
+      EXPECT_EQ(b.faults.actuators.torque_limit.fraction, 0.5);
+    }
+    grounds += b.ground_fault != "none";
+    if (b.ground_fault == "slope") {
+      EXPECT_LE(std::abs(b.faults.ground.slope_pitch_deg), 3.0);
+    }
+    if (b.ground_fault == "bump") {
+      EXPECT_GE(b.faults.ground.bump.height, 0.01);
+      EXPECT_LE(b.faults.ground.bump.height, 0.02);
+    }
+    models += b.model_fault;
+    if (b.model_fault) {
+      EXPECT_LE(std::abs(b.thigh_length_change), 0.05);
+    }
+  }
+  const double n = plain.cases;
+  // Binomial(400, 0.5) shares within 4 standard errors (0.1); 8 sensor kinds all drawn.
+  EXPECT_NEAR((n - sensor_kinds["none"]) / n, 0.5, 0.1);
+  EXPECT_EQ(sensor_kinds.size(), 9u);
+  EXPECT_NEAR(actuators / n, 0.5, 0.1);
+  EXPECT_NEAR(grounds / n, 0.5, 0.1);
+  EXPECT_NEAR(models / n, 0.5, 0.1);
+  // The dump parses back to the same spec, faults included.
+  const std::string text = campaignSpecToYaml(faulty);
+  EXPECT_NE(text.find("faults:\n  sensor:\n    probability: 0.5"), std::string::npos) << text;
+  EXPECT_EQ(campaignSpecToYaml(parseCampaignSpec(text)), text);
+}
+
+TEST(CampaignSpec, RefusesBadFaultKeysNamingThem) {
+  EXPECT_NE(errorOf("faults: {sensor: {kind: gps}}\n").find("'faults.sensor.kind'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("faults: {sensor: {probability: 2}}\n").find("'faults.sensor.probability'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("faults: {bogus: 1}\n").find("unknown key 'faults.bogus'"), std::string::npos);
+  EXPECT_NE(errorOf("faults: {sensor: {rate: 1}}\n").find("unknown key 'faults.sensor.rate'"),
+            std::string::npos);
+  EXPECT_NE(errorOf("faults: {actuator: {joint: left_elbow}}\n").find("left_knee"),
+            std::string::npos);
+  EXPECT_NE(errorOf("faults: {sensor: {latency_ticks: 4}}\n").find("faults.sensor.latency_ticks"),
+            std::string::npos);
+  EXPECT_NE(errorOf("steps: 3\nfaults: {ground: {bump_step: 3}}\n").find("faults.ground.bump_step"),
+            std::string::npos);
+  EXPECT_NE(errorOf("faults: {ground: {slope_pitch_deg: {uniform: [3, -3]}}}\n")
+                .find("faults.ground.slope_pitch_deg.uniform"),
+            std::string::npos);
+}
+
 TEST(CampaignSpec, PerCaseEffortIsOneEffortForEveryStep) {
   const CampaignSpec per_step =
       parseCampaignSpec("cases: 50\nsteps: 4\npatient: {effort: {uniform: [0.5, 1.5]}}\n");

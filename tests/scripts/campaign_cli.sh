@@ -41,7 +41,7 @@ s = json.load(open(d + "/summary.json"))
 assert s["cases_done"] == 20 and s["complete"], s
 for name in ("op", "tr"):
     o = s["strategies"][name]["overall"]
-    assert o["walks"] == 20 and o["completed"] + o["fell"] + o["incomplete"] + o["errors"] == 20
+    assert o["walks"] == 20 and o["completed"] + o["stopped_safely"] + o["fell"] + o["incomplete"] + o["errors"] == 20
     lo, hi = o["wilson95"]
     assert lo <= o["completion_rate"] <= hi, o
     effort = s["strategies"][name]["classes"]["effort"]

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "exorehab/control/walk_controller.hpp"
+#include "exorehab/sim/simulator_faults.hpp"
 
 namespace exorehab::campaign {
 
@@ -92,6 +93,16 @@ struct CampaignCase {
   double push_phase = 0.5;      ///< fraction of the nominal single support [-]
   double push_duration = 0.1;   ///< [s]
   double friction = 1.0;        ///< sliding friction of soles and ground [-]
+  // Faults (faults.* of the spec, docs/faults.md): each family drawn with its own probability.
+  std::string sensor_fault = "none";    ///< none or a word of faults.sensor.kind
+  std::string actuator_fault = "none";  ///< none, torque_limit or torque_loss
+  std::string ground_fault = "none";    ///< none, slope or bump
+  bool model_fault = false;             ///< the plant's thigh and shank lengths differ
+  /// The drawn faults of the simulator; the bump's position is set from bump_step by the runner.
+  sim::SimulatorFaults faults;
+  int bump_step = 0;                 ///< the bump lies under the landing of this step [-]
+  double thigh_length_change = 0.0;  ///< plant / belief - 1, with model_fault [-]
+  double shank_length_change = 0.0;  ///< [-]
 
   double meanEffort() const noexcept;
 };
