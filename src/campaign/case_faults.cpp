@@ -80,9 +80,14 @@ void applyCaseFaults(const CampaignCase& c, sim::WalkSetup& setup) {
       throw std::invalid_argument("campaign: faults.ground.bump_step " +
                                   std::to_string(c.bump_step) + " is not a step of the walk");
     }
+    // The footprint is the sole frame, under the ankle: the bump covers the whole sole there,
+    // which reaches `back` behind it and length - back ahead.
     const Eigen::Vector3d& landing = plan.steps[static_cast<std::size_t>(c.bump_step)].swing_end;
-    setup.simulator.faults.ground.bump.x = landing.x();
-    setup.simulator.faults.ground.bump.y = landing.y();
+    const model::SoleParameters& sole = setup.plant_model.exo.sole;
+    sim::GroundBump& bump = setup.simulator.faults.ground.bump;
+    bump.x = landing.x() + 0.5 * sole.length - sole.back;
+    bump.y = landing.y();
+    bump.length = sole.length;
   }
   if (c.model_fault) {
     setup.plant_model.exo.thigh_length *= 1.0 + c.thigh_length_change;

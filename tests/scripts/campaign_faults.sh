@@ -17,7 +17,7 @@ strategies: [op]
 faults:
   sensor: {probability: 1, start_time: {uniform: [0.5, 2]}}
   actuator: {probability: 0.5, start_time: {uniform: [0.5, 2]}}
-  ground: {probability: 0.5, bump_step: {uniform: [0, 1]}}
+  ground: {probability: 0.5, bump_step: {uniform: [1, 2]}}
   model: {probability: 0.5}
 YAML
 "$bin" campaign "$work/spec.yaml" -o "$work/out" --jobs 2 --keep-logs >"$work/out.txt" 2>&1 \

@@ -13,8 +13,9 @@
 namespace exorehab::campaign {
 
 /// Puts the faults of `drawn` into `setup` (after the case's own set-up): the simulator's fault
-/// section; a bump centred under the landing footprint of step drawn.bump_step of the nominal
-/// footstep plan; the plant's exo.thigh_length and exo.shank_length scaled by 1 + change.
+/// section; a bump as long as the plant's sole, under the whole sole at the landing footprint of
+/// step drawn.bump_step of the nominal footstep plan; the plant's exo.thigh_length and
+/// exo.shank_length scaled by 1 + change.
 void applyCaseFaults(const CampaignCase& drawn, sim::WalkSetup& setup);
 
 /// The `exorehab walk` options a replay of `drawn` needs beyond its simulator.yaml (which
