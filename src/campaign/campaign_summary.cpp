@@ -2,9 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
+#include <vector>
 
 #include "exorehab/campaign/campaign_results.hpp"
+#include "exorehab/campaign/case_faults.hpp"
 
 namespace exorehab::campaign {
 namespace {
@@ -33,48 +36,65 @@ const std::vector<Grouping>& groupings() {
   return list;
 }
 
+// Outcomes counted by their word, so that a new outcome (e.g. stopped_safely) is counted as it
+// comes; completed, stopped_safely, fell and incomplete also have their own key, every other
+// word counts among the errors.
 struct Tally {
-  int walks = 0, completed = 0, stopped_safely = 0, fell = 0, incomplete = 0, errors = 0;
+  int walks = 0;
   int falls_warned = 0;  ///< falls with a fall warning at or before them
+  std::map<std::string, int> outcomes;
   void add(const WalkOutcome& w) {
     ++walks;
-    if (w.outcome == "completed") {
-      ++completed;
-    } else if (w.outcome == "stopped_safely") {
-      ++stopped_safely;
-    } else if (w.outcome == "fell") {
-      ++fell;
-      if (w.warnedFall()) ++falls_warned;
-    } else if (w.outcome == "incomplete") {
-      ++incomplete;
-    } else {
-      ++errors;
-    }
+    ++outcomes[w.outcome];
+    if (w.warnedFall()) ++falls_warned;
+  }
+  int count(const std::string& outcome) const {
+    const auto it = outcomes.find(outcome);
+    return it == outcomes.end() ? 0 : it->second;
   }
   Json json() const {
+    const int completed = count("completed");
+    const int stopped = count("stopped_safely");
+    const int fell = count("fell");
+    const int incomplete = count("incomplete");
     const auto ci = wilsonInterval(completed, walks);
-    const int safe = completed + stopped_safely;
-    const auto safe_ci = wilsonInterval(safe, walks);
+    const auto safe_ci = wilsonInterval(completed + stopped, walks);
     const auto rate = [this](int n) { return walks > 0 ? static_cast<double>(n) / walks : 0.0; };
+    Json by_word = Json::object();
+    for (const auto& [word, n] : outcomes) by_word[word] = n;
     return {{"walks", walks},
             {"completed", completed},
-            {"stopped_safely", stopped_safely},
+            {"stopped_safely", stopped},
             {"fell", fell},
             {"falls_warned", falls_warned},
             {"incomplete", incomplete},
-            {"errors", errors},
+            {"errors", walks - completed - stopped - fell - incomplete},
+            {"outcomes", by_word},
             {"completion_rate", rate(completed)},
             {"wilson95", {ci[0], ci[1]}},
-            {"safe_rate", rate(safe)},
+            {"safe_rate", rate(completed + stopped)},
             {"safe_wilson95", {safe_ci[0], safe_ci[1]}}};
   }
 };
+
+// The fault classes of a case: every family it has a fault of, or "none".
+std::vector<std::string> faultClasses(const CampaignCase& c) {
+  std::vector<std::string> classes;
+  for (const FaultFamily& family : faultFamilies()) {
+    if (family.has(c)) classes.emplace_back(family.name);
+  }
+  if (classes.empty()) classes.emplace_back("none");
+  return classes;
+}
 
 Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& records,
                      const std::vector<CampaignCase>& cases) {
   Tally overall;
   std::vector<std::vector<Tally>> per_class;
   for (const Grouping& g : groupings()) per_class.emplace_back(g.classes.size());
+  std::map<std::string, Tally> per_fault;  // a case counts in each family it has a fault of
+  per_fault["none"];
+  for (const FaultFamily& family : faultFamilies()) per_fault[family.name];
   for (std::size_t r = 0; r < records.size(); ++r) {
     for (const WalkOutcome& w : records[r].walks) {
       if (w.strategy != strategy) continue;
@@ -86,6 +106,7 @@ Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& 
           if (name == grouping.classes[k]) per_class[g][k].add(w);
         }
       }
+      for (const std::string& fault : faultClasses(cases[r])) per_fault[fault].add(w);
     }
   }
   Json classes;
@@ -96,6 +117,11 @@ Json strategySummary(control::Strategy strategy, const std::vector<CaseRecord>& 
     }
     classes[groupings()[g].name] = group;
   }
+  Json faults;
+  faults["none"] = per_fault["none"].json();
+  for (const FaultFamily& family : faultFamilies())
+    faults[family.name] = per_fault[family.name].json();
+  classes["faults"] = faults;
   return {{"overall", overall.json()}, {"classes", classes}};
 }
 
@@ -112,23 +138,26 @@ Json timingJson(const CampaignTiming& t) {
 }
 
 std::string percent(const Json& tally) {
-  char text[96];
+  char text[128];
   const Json& ci = tally.at("wilson95");
-  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f]",
+  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f] stop %-3d fell %-3d",
                 tally.at("completed").get<int>(), tally.at("walks").get<int>(),
                 100.0 * tally.at("completion_rate").get<double>(), 100.0 * ci[0].get<double>(),
-                100.0 * ci[1].get<double>());
+                100.0 * ci[1].get<double>(), tally.at("stopped_safely").get<int>(),
+                tally.at("fell").get<int>());
   return text;
 }
 
-// "completed + stopped safely out of walks, rate [CI]; falls (warned)".
+// Completed or stopped safely out of the walks, its rate [95 % CI], and the falls the
+// controller warned of out of the falls.
 std::string safePercent(const Json& tally) {
-  char text[96];
+  char text[128];
   const Json& ci = tally.at("safe_wilson95");
-  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f]",
+  std::snprintf(text, sizeof text, "%4d/%-4d %5.1f %% [%5.1f, %5.1f] warned %d/%d",
                 tally.at("completed").get<int>() + tally.at("stopped_safely").get<int>(),
                 tally.at("walks").get<int>(), 100.0 * tally.at("safe_rate").get<double>(),
-                100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>());
+                100.0 * ci[0].get<double>(), 100.0 * ci[1].get<double>(),
+                tally.at("falls_warned").get<int>(), tally.at("fell").get<int>());
   return text;
 }
 
@@ -164,7 +193,7 @@ std::string campaignSummaryTable(const Json& summary) {
   std::snprintf(line, sizeof line, "%-24s", "completed [95 % CI]");
   out += line;
   for (const auto& [name, s] : strategies.items()) {
-    std::snprintf(line, sizeof line, " | %-32s", name.c_str());
+    std::snprintf(line, sizeof line, " | %-50s", name.c_str());
     out += line;
   }
   out += "\n";
