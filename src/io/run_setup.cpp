@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "exorehab/common/atomic_file.hpp"
+#include "exorehab/common/yaml_tree.hpp"
 #include "exorehab/io/controller_config.hpp"
 #include "exorehab/io/model_config.hpp"
 #include "exorehab/io/replay_log.hpp"
@@ -193,7 +194,7 @@ sim::WalkSetup buildWalkSetup(const WalkSetupOptions& options, const std::string
   if (options.stop_at) {
     if (!(*options.stop_at >= 0.0) || !std::isfinite(*options.stop_at)) {
       throw std::invalid_argument("--stop-at: expected a time >= 0 [s], got " +
-                                  std::to_string(*options.stop_at));
+                                  common::formatNumber(*options.stop_at));
     }
     setup.stop_at = *options.stop_at;
   }

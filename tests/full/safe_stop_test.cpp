@@ -64,4 +64,44 @@ TEST(SafeStop, AStopPressedInTheFourthStepEndsItAndTheRobotStandsOnBothFeet) {
   }
 }
 
+/// A 6-step OP walk at the nominal pace with the sensor faults `faults`.
+sim::WalkResult faultyWalk(const sim::SensorFaults& faults) {
+  sim::WalkSetup setup;
+  setup.gait.footsteps.steps = 6;
+  setup.pace = sim::parsePace("nominal");
+  setup.keep_log = false;
+  setup.simulator.faults.sensors = faults;
+  return sim::runWalk(setup);
+}
+
+// NaN readings: a burst shorter than safety.sensor_hold_time is bridged by the last safe
+// torques and the walk completes; a longer one loses the sensors, warns of a fall, and the walk
+// stops once the readings are back. A tilted IMU attitude (0.25 rad, past the 10 deg the
+// support sole may tilt) disagrees with the leg odometry and stops the walk.
+TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
+  constexpr double kStart = 3.0;  // [s], the second single support
+  const control::SafetyConfig safety;
+  sim::SensorFaults brief;
+  brief.nan_burst.window = {kStart, 0.5 * safety.sensor_hold_time};
+  const sim::WalkResult bridged = faultyWalk(brief);
+  EXPECT_TRUE(bridged.completed);
+  EXPECT_EQ(bridged.hazards_seen, control::bit(control::Hazard::sensor_invalid));
+
+  sim::SensorFaults lasting;
+  lasting.nan_burst.window = {kStart, 2.5 * safety.sensor_hold_time};
+  const sim::WalkResult lost = faultyWalk(lasting);
+  EXPECT_TRUE(lost.stopped_safely) << "fell: " << sim::toString(lost.fall);
+  EXPECT_EQ(lost.stop_reason, control::Hazard::sensors_lost);
+  EXPECT_NEAR(lost.stop_time, kStart + safety.sensor_hold_time, 2.5e-3);
+  EXPECT_NEAR(lost.fall_warning_time, lost.stop_time, 1e-9);
+
+  sim::SensorFaults tilted;
+  tilted.imu_bias = {0.25, sim::FaultAxis::x, kStart};
+  const sim::WalkResult disagreeing = faultyWalk(tilted);
+  EXPECT_TRUE(disagreeing.stopped_safely) << "fell: " << sim::toString(disagreeing.fall);
+  EXPECT_EQ(disagreeing.stop_reason, control::Hazard::imu_odometry_disagreement);
+  EXPECT_GT(disagreeing.stop_time, kStart + safety.imu_disagreement_time);
+  EXPECT_LT(disagreeing.stop_time, kStart + 0.2);
+}
+
 }  // namespace

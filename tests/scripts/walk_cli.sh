@@ -108,6 +108,7 @@ grep -q "faults.sensors.gps" "$work/r.err" || { echo "message does not name the 
 refuse "a fault out of range" --strategy op --fault sensors.latency_ticks=5
 refuse "a fault on no joint" --strategy op --fault actuators.torque_loss.joint=left_elbow
 refuse "a plant override of no key" --strategy op --plant-set exo.thigh=0.4
+refuse "a stop before the walk" --strategy op --stop-at -1
 printf 'admittance_x:\n  kq: 1\n' >"$work/bad_controller.yaml"
 refuse "an unknown controller key" --strategy op --config "$work/bad_controller.yaml"
 grep -q "admittance_x.kq" "$work/r.err" || { echo "message does not name the key:"; cat "$work/r.err"; exit 1; }
