@@ -57,11 +57,15 @@ if(TARGET exorehab_python AND TARGET exorehab)
   set_tests_properties(python_module PROPERTIES ENVIRONMENT
     "PYTHONPATH=$<TARGET_FILE_DIR:exorehab_python>;PYTHONDONTWRITEBYTECODE=1;EXOREHAB_BIN=$<TARGET_FILE:exorehab>;EXOREHAB_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   # A sanitized module loads into an unsanitized Python: ASan's runtime must come first in the
-  # process, and Python's own allocations at exit are not ours to report (leaks off there only).
+  # process, with the C++ runtime right after it (ASan's exception interceptor looks for
+  # __cxa_throw when it starts, before Python loads any C++); Python's own allocations at exit
+  # are not ours to report (leaks off there only).
   if(EXOREHAB_SANITIZE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
       OUTPUT_VARIABLE asan_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6
+      OUTPUT_VARIABLE cxx_runtime OUTPUT_STRIP_TRAILING_WHITESPACE)
     set_property(TEST python_module APPEND PROPERTY ENVIRONMENT
-      "LD_PRELOAD=${asan_runtime}" "ASAN_OPTIONS=detect_leaks=0")
+      "LD_PRELOAD=${asan_runtime}:${cxx_runtime}" "ASAN_OPTIONS=detect_leaks=0")
   endif()
 endif()
