@@ -167,7 +167,7 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   controlFootForces();
   integrateTargets(now);
   computeTorques(sensors);
-  monitorTick(sensors, now);
+  monitorTick(now);
   writeLog();
   return data_.joint_torques;
 }
@@ -182,13 +182,12 @@ void WalkController::reportTickTime(double seconds) noexcept {
 }
 
 void WalkController::beginStop(Hazard reason, double now) noexcept {
-  if (data_.stopping || data_.finished || !model_.config.safety.safe_stop) return;
-  data_.stopping = true;
+  if (stopping() || data_.finished || !model_.config.safety.safe_stop) return;
   data_.stop_reason = reason;
   data_.stop_time = now;
 }
 
-void WalkController::monitorTick(const SensorReadings& /*sensors*/, double now) noexcept {
+void WalkController::monitorTick(double now) noexcept {
   const SafetyConfig& safety = model_.config.safety;
   const EstimatedState& s = data_.estimator.state;
   const int anchor = static_cast<int>(data_.estimator.anchor_side);
@@ -259,7 +258,7 @@ double WalkController::nominalTime(double now) const noexcept {
 
 void WalkController::updatePhase(double now) noexcept {
   if (data_.finished) return;
-  if (data_.stopping && !data_.stop_transfer && !inSingleSupport()) startStopTransfer(now);
+  if (stopping() && !data_.stop_transfer && !inSingleSupport()) startStopTransfer(now);
   const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   const double elapsed = now - data_.phase_start;
   const bool done = phase.kind == PhaseKind::single_support
@@ -348,7 +347,7 @@ void WalkController::startPhase(int index, double now) noexcept {
     data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
     data_.landing_waited = 0.0;
     data_.feet_hull = feetHull();
-    if (data_.stopping) {
+    if (stopping()) {
       startStopTransfer(now);
     } else {
       double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
@@ -576,8 +575,8 @@ void WalkController::writeLog() noexcept {
   log.polygon = data_.support_polygon;
   log.planner_status = reference.plan.status;
   log.solve_us = reference.plan.solve_us;
-  log.status = data_.finished ? (data_.stopping ? TickStatus::stopped : TickStatus::finished)
-                              : (data_.stopping ? TickStatus::stopping : TickStatus::ok);
+  log.status = data_.finished ? (stopping() ? TickStatus::stopped : TickStatus::finished)
+                              : (stopping() ? TickStatus::stopping : TickStatus::ok);
 }
 
 }  // namespace exorehab::control

@@ -148,7 +148,6 @@ struct WalkControllerData {
 
   // Safety (safety_monitor.hpp, docs/safety.md).
   SafetyMonitorData safety;
-  bool stopping = false;       ///< a safe stop is under way: no step starts any more
   bool stop_transfer = false;  ///< the current double support is the stop's transfer to rest
   Hazard stop_reason = Hazard::stop_requested;  ///< what started the stop
   double stop_time = -1.0;                      ///< when the stop was decided [s]; < 0: no stop
@@ -203,9 +202,9 @@ class WalkController {
   /// reports every tick; without reports the detector stays silent).
   void reportTickTime(double seconds) noexcept;
   /// Whether a safe stop is under way or over.
-  bool stopping() const noexcept { return data_.stopping; }
+  bool stopping() const noexcept { return data_.stop_time >= 0.0; }
   /// Whether the safe stop is over: the robot stands, short of its steps.
-  bool stopped() const noexcept { return data_.stopping && data_.finished; }
+  bool stopped() const noexcept { return stopping() && data_.finished; }
   /// What started the safe stop (meaningful when stopping()).
   Hazard stopReason() const noexcept { return data_.stop_reason; }
   /// When the stop was decided [s]; < 0 without one.
@@ -243,7 +242,7 @@ class WalkController {
   /// Begins a safe stop for `reason` at `now` [s] (once; config.safety.safe_stop).
   void beginStop(Hazard reason, double now) noexcept;
   /// The detectors that need the tick's estimate and reference, then the reaction to them.
-  void monitorTick(const SensorReadings& sensors, double now) noexcept;
+  void monitorTick(double now) noexcept;
   /// Closes the monitor's tick into the log, and begins a safe stop on a stopping hazard.
   void reactToHazards(double now) noexcept;
   /// The box the DCM must stay near: the support and the next step's sole (world) [m].
