@@ -79,7 +79,10 @@ foot_force:               # foot force control (docs/design.md): moves the soles
 
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
-polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
+polygon_margin:           # shrink of the sole for OP's planner, its LIP CoP u* and the transfers:
+                          # the room u_d keeps from the sole's edges for the admittance [m]
+  forward: 0.03           # at the toe and the heel [m] (README: the ablation of this margin)
+  lateral: 0.03           # at the inner and outer edges [m]
 touch_down_force: 60      # vertical sole force that counts as touch-down [N]
 touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
                           # touch-down [s]

@@ -40,8 +40,9 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
   }
   request.goal = step.goal;
   const planning::SupportPolygon& u = step.polygon;
-  const double m = polygon_margin_;
-  request.polygon = {u.x_min + m, u.x_max - m, u.y_min + m, u.y_max - m};
+  const SoleMargin m = polygon_margin_;
+  request.polygon = {u.x_min + m.forward, u.x_max - m.forward, u.y_min + m.lateral,
+                     u.y_max - m.lateral};
   request.target_time = std::max(state.plan.target_time, planning::kMinimumDuration);
   request.remaining_path = remaining_path;
   return request;

@@ -103,9 +103,9 @@ double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& 
 }
 
 planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
-                                    const Eigen::Vector3d& origin, double margin) noexcept {
-  return {origin.x() + sole.x_min + margin, origin.x() + sole.x_max - margin,
-          origin.y() + sole.y_min + margin, origin.y() + sole.y_max - margin};
+                                    const Eigen::Vector3d& origin, SoleMargin margin) noexcept {
+  return {origin.x() + sole.x_min + margin.forward, origin.x() + sole.x_max - margin.forward,
+          origin.y() + sole.y_min + margin.lateral, origin.y() + sole.y_max - margin.lateral};
 }
 
 planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,

@@ -90,8 +90,8 @@ void PlannedTransfer::placeCorridor(const ReferenceInput& input) noexcept {
   const planning::SupportPolygon& sole = nominal_.sole_polygon;
   const Eigen::Vector2d centre_offset(0.5 * (sole.x_min + sole.x_max),
                                       0.5 * (sole.y_min + sole.y_max));
-  const double half_length = 0.5 * (sole.x_max - sole.x_min) - polygon_margin_;
-  const double half_width = 0.5 * (sole.y_max - sole.y_min) - polygon_margin_;
+  const double half_length = 0.5 * (sole.x_max - sole.x_min) - polygon_margin_.forward;
+  const double half_width = 0.5 * (sole.y_max - sole.y_min) - polygon_margin_.lateral;
   const int to = static_cast<int>(input.phase.support);
   const int from = static_cast<int>(opposite(input.phase.support));
   const Eigen::Vector2d a = input.soles[from].position.head<2>() + centre_offset;

@@ -217,7 +217,7 @@ planning::SupportPolygon WalkController::dcmReach() const noexcept {
           ? model_.reference.steps[next].support_sole
           : model_.reference.final_soles[static_cast<int>(opposite(step.support))];
   const Eigen::Vector3d moved = landing + (data_.support_origin - step.support_sole);
-  return boundingBox(data_.support_polygon, placedSole(sole, moved, 0.0));
+  return boundingBox(data_.support_polygon, placedSole(sole, moved, {}));
 }
 
 void WalkController::checkLanding(double now) noexcept {
@@ -477,7 +477,7 @@ void WalkController::referenceSingleSupport(const SensorReadings& sensors, doubl
                                     data_.reference);
   // P(sigma*), T(sigma*) once per tick, for the swing task and the guide's torque.
   path.evaluate(data_.reference.path, data_.swing_set_point);
-  data_.support_polygon = placedSole(step.polygon, data_.support_origin, 0.0);
+  data_.support_polygon = placedSole(step.polygon, data_.support_origin, {});
 }
 
 void WalkController::referenceDoubleSupport(double now) noexcept {
@@ -495,8 +495,8 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
     lip.com_velocity = model_.reference.omega * (lip.dcm - lip.com);
   }
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  data_.support_polygon = boundingBox(placedSole(sole, data_.held_soles[0].position, 0.0),
-                                      placedSole(sole, data_.held_soles[1].position, 0.0));
+  data_.support_polygon = boundingBox(placedSole(sole, data_.held_soles[0].position, {}),
+                                      placedSole(sole, data_.held_soles[1].position, {}));
 }
 
 ReferenceInput WalkController::referenceInput(double now, double target_velocity,

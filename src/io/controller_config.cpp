@@ -103,6 +103,19 @@ void setEntry(const ControllerParameterEntry& entry, const YAML::Node& node) {
       entry.value);
 }
 
+/// "unknown key 'k'", or for a section given a value, the keys it holds (e.g. polygon_margin,
+/// a single number before it had a forward and a lateral margin).
+std::string unknownKeyMessage(const std::string& key,
+                              const std::vector<ControllerParameterEntry>& table) {
+  std::string members;
+  for (const ControllerParameterEntry& entry : table) {
+    if (entry.key.rfind(key + ".", 0) != 0) continue;
+    members += (members.empty() ? "" : ", ") + entry.key;
+  }
+  if (members.empty()) return "unknown key '" + key + "'";
+  return "'" + key + "' is a section, not a value: give its keys (" + members + ")";
+}
+
 void applyTree(const YAML::Node& root, const std::vector<ControllerParameterEntry>& table) {
   detail::forEachLeaf(
       root, "controller configuration", "controller parameter",
@@ -113,7 +126,7 @@ void applyTree(const YAML::Node& root, const std::vector<ControllerParameterEntr
             return;
           }
         }
-        throw std::invalid_argument("controller configuration: unknown key '" + key + "'");
+        throw std::invalid_argument("controller configuration: " + unknownKeyMessage(key, table));
       });
 }
 
@@ -194,7 +207,8 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
-  t.push_back({"polygon_margin", &c.polygon_margin, 0.0, 0.05, false, "m"});
+  t.push_back({"polygon_margin.forward", &c.polygon_margin.forward, 0.0, 0.1, false, "m"});
+  t.push_back({"polygon_margin.lateral", &c.polygon_margin.lateral, 0.0, 0.05, false, "m"});
   t.push_back({"touch_down_force", &c.touch_down_force, 0.0, 5000.0, false, "N"});
   t.push_back({"touch_down_wait", &c.touch_down_wait, 0.0, 1.0, false, "s"});
   t.push_back({"landing_wait", &c.landing_wait, 0.0, 2.0, false, "s"});

@@ -37,7 +37,7 @@ struct Scene {
             .estimate = estimate,
             .left_share = left_share,
             .cop_command = cop_command,
-            .margin = 0.01};
+            .margin = {.forward = 0.01, .lateral = 0.01}};
   }
 };
 

@@ -11,7 +11,9 @@ namespace {
 
 using exorehab::control::convexHull;
 using exorehab::control::hullContains;
+using exorehab::control::placedSole;
 using exorehab::control::projectOntoHull;
+using exorehab::control::SoleMargin;
 using exorehab::control::SupportHull;
 using exorehab::control::widestRectangleHalfWidth;
 
@@ -106,6 +108,22 @@ TEST(SupportHull, WidestRectangleMatchesAGridSearch) {
   EXPECT_EQ(
       widestRectangleHalfWidth(hull, Eigen::Vector2d(5.0, 5.0), Eigen::Vector2d::UnitX(), 0.1, 0.1),
       0.0);
+}
+
+// A placed sole keeps its length less twice the forward margin and its width less twice the
+// lateral one, each edge moved inward by its own axis's margin.
+TEST(SupportHull, PlacedSoleShrinksEachAxisByItsOwnMargin) {
+  const exorehab::planning::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
+  const Eigen::Vector3d origin(1.0, -0.2, 0.05);
+  const exorehab::planning::SupportPolygon u =
+      placedSole(sole, origin, SoleMargin{.forward = 0.035, .lateral = 0.01});
+  EXPECT_DOUBLE_EQ(u.x_min, 1.0 - 0.057 + 0.035);
+  EXPECT_DOUBLE_EQ(u.x_max, 1.0 + 0.293 - 0.035);
+  EXPECT_DOUBLE_EQ(u.y_min, -0.2 - 0.061 + 0.01);
+  EXPECT_DOUBLE_EQ(u.y_max, -0.2 + 0.061 - 0.01);
+  const exorehab::planning::SupportPolygon whole = placedSole(sole, origin, {});
+  EXPECT_NEAR((whole.x_max - whole.x_min) - (u.x_max - u.x_min), 0.07, 1e-12);
+  EXPECT_NEAR((whole.y_max - whole.y_min) - (u.y_max - u.y_min), 0.02, 1e-12);
 }
 
 }  // namespace

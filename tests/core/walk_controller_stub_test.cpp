@@ -41,6 +41,10 @@ struct StubLoop {
   static WalkControllerConfig configFor(Strategy strategy) {
     WalkControllerConfig config;
     config.strategy = strategy;
+    // The synthetic walk's CoP path was laid out for soles shrunk by 1 cm (the default before
+    // 3 cm): with 3 cm its lateral swing reaches the planner's edges and OP's take-off plans start
+    // further from xi*, which the continuity bounds below are not about.
+    config.polygon_margin = {.forward = 0.01, .lateral = 0.01};
     return config;
   }
   explicit StubLoop(const WalkControllerConfig& config)

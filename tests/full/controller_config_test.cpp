@@ -121,7 +121,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 16 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 816u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 832u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }
@@ -189,7 +189,8 @@ TEST(ControllerConfig, RejectsBadKeysAndValuesNamingTheKey) {
       {"pace_min: [1, 2]\n", "pace_min"},
       {"pace_min: 0\n", "pace_min"},
       {"pace_min: 2\npace_max: 1.5\n", "pace_max"},
-      {"polygon_margin: 0.2\n", "polygon_margin"},
+      {"polygon_margin: {forward: 0.2}\n", "polygon_margin.forward"},
+      {"polygon_margin: {lateral: 0.06}\n", "polygon_margin.lateral"},
       {"max_step_extension: 0.5\n", "max_step_extension"},
       {"touch_down_wait: 1e400\n", "touch_down_wait"},
       {"guide:\n  damping: 0\n", "guide.damping"},
@@ -216,6 +217,20 @@ TEST(ControllerConfig, RejectsBadKeysAndValuesNamingTheKey) {
       EXPECT_NE(std::string(e.what()).find(std::string("'") + c.key + "'"), std::string::npos)
           << "message '" << e.what() << "' does not name " << c.key;
     }
+  }
+}
+
+// A section given a single value (polygon_margin was one number before it had a forward and a
+// lateral margin) is refused with the keys the section holds.
+TEST(ControllerConfig, ASectionGivenAValueNamesItsKeys) {
+  try {
+    (void)parseControllerConfig("polygon_margin: 0.03\n");
+    ADD_FAILURE() << "accepted a number for the section polygon_margin";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'polygon_margin' is a section, not a value: give its "
+                                         "keys (polygon_margin.forward, polygon_margin.lateral)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -50,21 +50,51 @@ TEST(Walk, SlowPaceWithOnlinePlanningCompletes) {
   }
 }
 
-// The patient pushes the leg at 1.3x for the first 0.4 s of every step. With the nominal-profile
-// target time the shorter step it asks for is feasible: OP grants it (nearly no overridden tick,
-// where the paper's target time overrode more than 1000) and walks in shorter steps.
-TEST(Walk, FastPaceWithOnlinePlanningIsGrantedAndCompletes) {
-  const sim::WalkResult r = walk(control::Strategy::online_planning, "square:1.3,400");
-  EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
-                           << " s after " << r.steps_completed << " steps";
-  EXPECT_EQ(r.max_reference_cop_outside, 0.0);
+int overriddenSingleSupportTicks(const sim::WalkResult& r) {
   int overridden = 0;
   for (const sim::TickRow& row : r.rows) {
     overridden += row.log.phase == control::PhaseKind::single_support &&
                   row.log.planner_status == planning::PlanStatus::overridden;
   }
-  EXPECT_LT(overridden, 500) << "a feasible faster pace was fought (5 % of the ticks)";
-  // Shorter steps than the nominal 0.9 s (the nominal-pace walk's last 0.91-0.93 s).
+  return overridden;
+}
+
+sim::WalkResult fastPaceWalk(control::SoleMargin margin) {
+  sim::WalkSetup setup;
+  setup.controller.strategy = control::Strategy::online_planning;
+  setup.controller.polygon_margin = margin;
+  setup.pace = sim::parsePace("square:1.3,400");
+  return sim::runWalk(setup);
+}
+
+// The patient pushes the leg at 1.3x for the first 0.4 s of every step. With the nominal-profile
+// target time the shorter step it asks for is feasible: OP grants it (few overridden ticks,
+// where the paper's target time overrode more than 1000) and walks in shorter steps. With the
+// default 3 cm margin (the sole's rear 3 cm are not planned on) one step is partly overridden:
+// thresholds loosened from "< 500 overridden ticks, every step < 0.85 s" (1 cm margin, pinned
+// in the next test) when the default margin went from 1 to 3 cm (README, the margin ablation).
+TEST(Walk, FastPaceWithOnlinePlanningIsGrantedAndCompletes) {
+  const sim::WalkResult r = fastPaceWalk(control::WalkControllerConfig{}.polygon_margin);
+  EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
+                           << " s after " << r.steps_completed << " steps";
+  EXPECT_EQ(r.max_reference_cop_outside, 0.0);
+  EXPECT_LT(overriddenSingleSupportTicks(r), 1000) << "a feasible faster pace was fought";
+  // Shorter steps than the nominal 0.9 s (the nominal-pace walk's last 0.91-0.93 s), most of
+  // them by more than 5 %.
+  int short_steps = 0;
+  for (std::size_t i = 1; i + 1 < r.single_support_durations.size(); ++i) {
+    EXPECT_LT(r.single_support_durations[i], 0.9);
+    short_steps += r.single_support_durations[i] < 0.85;
+  }
+  EXPECT_GE(short_steps, static_cast<int>(r.single_support_durations.size()) - 3);
+}
+
+// What the polygon margin trades: with 1 cm of it, the same fast pace is granted in every step.
+TEST(Walk, FastPaceWithASmallMarginIsGrantedInEveryStep) {
+  const sim::WalkResult r = fastPaceWalk({.forward = 0.01, .lateral = 0.01});
+  EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
+                           << " s after " << r.steps_completed << " steps";
+  EXPECT_LT(overriddenSingleSupportTicks(r), 500) << "a feasible faster pace was fought";
   for (std::size_t i = 1; i + 1 < r.single_support_durations.size(); ++i) {
     EXPECT_LT(r.single_support_durations[i], 0.85);
   }
@@ -76,6 +106,10 @@ TEST(Walk, PlannedDoubleSupportFindsPlansAndWalks) {
   sim::WalkSetup setup;
   setup.controller.strategy = control::Strategy::online_planning;
   setup.controller.double_support = control::DoubleSupportReference::planned;
+  // The planned transfer's CoP corridor is the soles inside the margin: at the default 3 cm it
+  // is too narrow for most transfers (1 planned, 9 replayed), so this mode is pinned at the
+  // 1 cm it was measured with (README, Known limits).
+  setup.controller.polygon_margin = {.forward = 0.01, .lateral = 0.01};
   const sim::WalkResult r = sim::runWalk(setup);
   EXPECT_TRUE(r.completed) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time
                            << " s after " << r.steps_completed << " steps";

@@ -79,13 +79,18 @@ foot_force:               # foot force control (docs/design.md): moves the soles
 
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
-polygon_margin: 0.01      # shrink of the sole for the planner and for u_d [m]
+polygon_margin:           # shrink of the sole for OP's planner, its LIP CoP u* and the transfers:
+                          # the room u_d keeps from the sole's edges for the admittance [m]
+  forward: 0.03           # at the toe and the heel [m] (README: the ablation of this margin)
+  lateral: 0.03           # at the inner and outer edges [m]
 touch_down_force: 60      # vertical sole force that counts as touch-down [N]
 touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
                           # touch-down [s]
 landing_wait: 0.0         # a double support that starts before the swing sole carries
                           # touch_down_force holds its transfer's clock until it does, at most
                           # this long [s]; 0: the clock runs from the phase start
+com_height_from_support: false  # the CoM height target above the support sole's estimated
+                          # height (the odometry's anchor), not above the ground at the start
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
@@ -99,3 +104,25 @@ com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM vel
 imu_orientation_filter_time: 0.02  # estimator: complementary attitude filter (gyroscope + IMU
                           # attitude) time constant [s]; 0 = the IMU attitude as it is
                           # (README's sensor-noise table measures both)
+
+safety:                   # hazard detection and the safe stop (docs/safety.md)
+  safe_stop: true         # a stopping hazard ends the walk by a safe stop (false: log only)
+  sensor_hold_time: 0.02  # NaN or out-of-range readings are bridged by the last safe torques
+                          # this long at most; longer: sensors_lost, a stop and a fall warning [s]
+  max_joint_speed: 30     # an encoder rate above this is out of range [rad/s]
+  max_imu_rate: 20        # a gyroscope rate above this is out of range [rad/s]
+  max_specific_force: 100 # an accelerometer reading above this (about 10 g) [m/s^2]
+  max_sole_force: 5000    # a sole force above this (about 7 body weights) [N]
+  encoder_stuck_time: 0.02     # an encoder repeating its reading this long while the joint
+  encoder_moving_speed: 0.3    # moves faster than this (measured or target rate) is stuck [s],
+                               # [rad/s]
+  imu_disagreement: 0.1745     # the loaded support sole, through the IMU attitude and the
+  imu_disagreement_time: 0.05  # encoders, tilts more than this (10 deg) this long [rad], [s]
+  planner_infeasible_time: 0.15  # OP's planner infeasible this long in single support [s]; 0 off
+  dcm_margin: 0.05        # the DCM further than this outside the box of the support and the
+                          # next sole: a fall warning and a stop [m]
+  touch_down_deadline: 0.3  # the swung sole must carry touch_down_force this long after its
+                          # single support ended, and before the next take-off [s]
+  tick_budget: 0.001      # a tick's wall time above this overruns [s] (only checked when the
+  tick_overruns: 5        # caller reports tick times: a real-time loop; so many in a row [-])
+  stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

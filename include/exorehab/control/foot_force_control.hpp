@@ -9,6 +9,7 @@
 
 #include "exorehab/control/robot_model.hpp"
 #include "exorehab/control/state_estimator.hpp"
+#include "exorehab/control/support_hull.hpp"
 #include "exorehab/lip/support_polygon.hpp"
 
 namespace exorehab::control {
@@ -44,7 +45,7 @@ struct FootForceInput {
   const EstimatedState& estimate;              ///< its normal_force and sole_cop per sole
   double left_share;                           ///< s_L, the left sole's share of the weight [-]
   const Eigen::Vector2d& cop_command;          ///< u_d [m]
-  double margin;                               ///< shrink of the soles for the CoP targets [m]
+  SoleMargin margin;                           ///< shrink of the soles for the CoP targets [m]
 };
 
 /// One control period dt [s] of both admittances; in single support only the leaks act.

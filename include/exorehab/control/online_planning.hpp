@@ -42,12 +42,12 @@ class OnlinePlanningReference final : public ReferenceStrategy {
   void advance(const guide::ArcLengthPath& path, ReferenceState& state) const noexcept;
 
   const WalkReference& nominal_;
-  double period_;          ///< control period dt [s]
-  double polygon_margin_;  ///< shrink of the sole for the planner [m]
+  double period_;              ///< control period dt [s]
+  SoleMargin polygon_margin_;  ///< shrink of the sole for the planner [m]
   PlanningStart planning_start_;
   TargetTime target_time_;
   planning::OnlinePlanner planner_;
-  double plan_age_ = 0.0;  ///< time since the stored plan was solved [s]
+  double plan_age_ = 0.0;       ///< time since the stored plan was solved [s]
   double granted_ratio_ = 1.0;  ///< r_g, tau*'s rate under nominal_profile [-]
 };
 

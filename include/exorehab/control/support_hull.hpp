@@ -31,10 +31,17 @@ bool hullContains(const SupportHull& hull, const Eigen::Vector2d& p) noexcept;
 double widestRectangleHalfWidth(const SupportHull& hull, const Eigen::Vector2d& origin,
                                 const Eigen::Vector2d& axis, double back, double front) noexcept;
 
-/// A sole's rectangle (sole frame) placed at `origin` and shrunk by `margin` on every side
-/// (world-aligned soles on flat ground) [m].
+/// How far a sole's rectangle is shrunk [m]: at the toe and the heel (forward, along x) and at
+/// its inner and outer edges (lateral, along y).
+struct SoleMargin {
+  double forward = 0.0;  ///< [m]
+  double lateral = 0.0;  ///< [m]
+};
+
+/// A sole's rectangle (sole frame) placed at `origin` and shrunk by `margin` (forward at the toe
+/// and the heel, lateral at both edges; world-aligned soles on flat ground) [m].
 planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
-                                    const Eigen::Vector3d& origin, double margin) noexcept;
+                                    const Eigen::Vector3d& origin, SoleMargin margin) noexcept;
 
 /// The smallest rectangle holding both [m].
 planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,

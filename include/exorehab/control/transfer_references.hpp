@@ -87,7 +87,7 @@ class PlannedTransfer final : public ReferenceStrategy {
   Goal goal_;
   double stop_time_;  ///< target duration of a transfer to rest [s]
   planning::PlannerModel planner_model_;
-  double polygon_margin_;       ///< shrink of the soles [m]
+  SoleMargin polygon_margin_;   ///< shrink of the soles [m]
   double corridor_half_width_;  ///< over the sole's half-width inside the margin [-]
   double pace_min_, pace_max_;  ///< saturation of the previous step's mean pace [-]
   MovedNominalTransfer fallback_;

@@ -7,6 +7,7 @@
 #include "exorehab/control/dcm_admittance.hpp"
 #include "exorehab/control/foot_force_control.hpp"
 #include "exorehab/control/safety_monitor.hpp"
+#include "exorehab/control/support_hull.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 
 namespace exorehab::control {
@@ -85,9 +86,11 @@ struct WalkControllerConfig {
   AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
   TaskGains tasks;
   FootForceControlConfig foot_force;  ///< force difference control and foot damping
-  double pace_min = 0.25;          ///< saturation of v_t, fraction of the step's nominal speed [-]
-  double pace_max = 3.0;           ///< [-]
-  double polygon_margin = 0.01;    ///< shrink of the sole for the planner and u_d [m]
+  double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
+  double pace_max = 3.0;   ///< [-]
+  /// Shrink of the sole for the planner, the LIP CoP and the transfers (forward: toe and heel,
+  /// lateral: both edges) [m]: room left to the admittance and the CoP tracking.
+  SoleMargin polygon_margin{.forward = 0.03, .lateral = 0.03};
   double touch_down_force = 60.0;  ///< sole force that counts as touch-down [N]
   double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
   /// A double support that starts before the swing sole carries touch_down_force holds its
