@@ -43,16 +43,20 @@ test-sanitize: deps
 bench: build
 	@$(BUILD_DIR)/exorehab bench plan
 
-# libFuzzer, one target per reader of outside input, FUZZ_SECONDS each (fuzz-quick: 10 s each).
+# libFuzzer, one target per reader of outside input, FUZZ_SECONDS each (fuzz-quick: 10 s each,
+# seed 1: what .ci/run runs).
 # New inputs go to $(FUZZ_DIR)/corpus/NAME; the committed seeds fuzz/corpus/NAME are read only.
 # A finding stops the run with its input in $(FUZZ_DIR)/artifacts/ (replay: the target + file).
 FUZZ_DIR ?= $(BUILD_DIR)-fuzz
 FUZZ_SECONDS ?= 60
+# libFuzzer's seed: 0 draws one per run; fuzz-quick (CI) fixes it, so that CI replays the same inputs.
+FUZZ_SEED ?= 0
 FUZZ_TARGETS := planner plan_line controller_yaml simulator_yaml model_yaml gait_yaml \
   campaign_spec pace set
 fuzz: deps
 	@cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++ -DEXOREHAB_BUILD_FUZZ=ON \
 	  -DEXOREHAB_BUILD_TESTS=OFF -DEXOREHAB_BUILD_BENCH=OFF -DEXOREHAB_BUILD_APPS=OFF \
+	  -DEXOREHAB_BUILD_PYTHON=OFF \
 	  $(CMAKE_FLAGS) >/dev/null
 	@cmake --build $(FUZZ_DIR) -j $(JOBS)
 	@mkdir -p $(FUZZ_DIR)/artifacts
@@ -60,7 +64,7 @@ fuzz: deps
 	  mkdir -p $(FUZZ_DIR)/corpus/$$name; \
 	  seeds=; [ -d fuzz/corpus/$$name ] && seeds=fuzz/corpus/$$name; \
 	  echo "fuzz: $$name for $(FUZZ_SECONDS) s"; \
-	  $(FUZZ_DIR)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 \
+	  $(FUZZ_DIR)/fuzz/fuzz_$$name -max_total_time=$(FUZZ_SECONDS) -seed=$(FUZZ_SEED) -timeout=10 -rss_limit_mb=2048 \
 	    -print_final_stats=1 -artifact_prefix=$(FUZZ_DIR)/artifacts/$$name- \
 	    $(FUZZ_DIR)/corpus/$$name $$seeds 2>$(FUZZ_DIR)/$$name.log \
 	    || { tail -n 40 $(FUZZ_DIR)/$$name.log; exit 1; }; \
@@ -69,7 +73,7 @@ fuzz: deps
 	done
 
 fuzz-quick:
-	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10
+	@$(MAKE) --no-print-directory fuzz FUZZ_SECONDS=10 FUZZ_SEED=1
 
 format:
 	@clang-format -i $$(git ls-files '*.hpp' '*.cpp')

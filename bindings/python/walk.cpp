@@ -37,7 +37,7 @@ py::dict logArrays(const std::vector<sim::TickRow>& rows) {
   const io::WalkLogCells kinds = io::walkLogCells(sim::TickRow{});
   py::dict columns;
   for (std::size_t c = 0; c < names.size(); ++c) {
-    const py::str name(std::string(names[c]));
+    const py::str name{std::string(names[c])};
     switch (kinds[c].kind) {
       case io::WalkLogCell::Kind::number: {
         py::array_t<double> column(static_cast<py::ssize_t>(n));
@@ -300,7 +300,8 @@ void defineWalk(py::module_& m) {
       .def_property_readonly(
           "log", [](const WalkRun& r) { return logArrays(r.result.rows); },
           "log.csv of `exorehab walk` as a dict of column -> array (one element per tick): "
-          "numbers float64, step, fallen, hazards and fall_warning int64, words str; columns and units in "
+          "numbers float64, step, fallen, hazards and fall_warning int64, words str; columns and "
+          "units in "
           "include/exorehab/io/walk_log.hpp (README). Built on each access: keep it.")
       .def(
           "log_records", [](const WalkRun& r) { return logRecords(r.result.rows); },

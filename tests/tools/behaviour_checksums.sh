@@ -5,7 +5,9 @@
 # and compare with tests/tools/behaviour_checksums.txt: a refactoring must leave every line equal.
 # That file holds the shipped defaults' checksums; behaviour_checksums_paper_settings.txt holds
 # those of the controller YAML with the paper's `target_time: path_speed` and no take-off wait
-# (`take_off.max_wait: 0`), recorded before the walk controller was restructured and still equal.
+# (`take_off.max_wait: 0`), recorded before the walk controller was restructured and equal after
+# it, with the 1 cm polygon margin of that time (`polygon_margin: {forward: 0.01, lateral: 0.01}`;
+# not re-checked since the default became 3 cm: the walks read the binary's configs/).
 #
 #   tests/tools/behaviour_checksums.sh [EXOREHAB_BIN] > checksums.txt
 #
