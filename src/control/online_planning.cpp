@@ -48,6 +48,22 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
   return request;
 }
 
+namespace {
+
+/// The band's hull [band_min, band_max], its number of ranges and the gap between the first two
+/// (a band of two ranges is two intervals: the log keeps the gap) [rad/s].
+void reportBand(const planning::VelocityBand& band, PlanReport& plan) noexcept {
+  const bool any = band.count > 0;
+  const bool split = band.count > 1;
+  plan.band_min = any ? band.range[0].lower : 0.0;
+  plan.band_max = any ? band.range[static_cast<std::size_t>(band.count - 1)].upper : 0.0;
+  plan.band_count = band.count;
+  plan.band_gap_min = split ? band.range[0].upper : 0.0;
+  plan.band_gap_max = split ? band.range[1].lower : 0.0;
+}
+
+}  // namespace
+
 const planning::PlanResult& OnlinePlanningReference::solveTimed(
     const planning::PlanRequest& request, PlanReport& plan) noexcept {
   const auto start = std::chrono::steady_clock::now();
@@ -55,8 +71,8 @@ const planning::PlanResult& OnlinePlanningReference::solveTimed(
   const auto end = std::chrono::steady_clock::now();
   plan.solve_us = std::chrono::duration<double, std::micro>(end - start).count();
   plan.status = result.status;
-  plan.band_min = result.band.count > 0 ? result.band.range[0].lower : 0.0;
-  plan.band_max = result.band.count > 0 ? result.band.range[result.band.count - 1].upper : 0.0;
+  plan.planned = true;
+  reportBand(result.band, plan);
   return result;
 }
 

@@ -37,7 +37,9 @@ Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
 }
 
 void MovedNominalTransfer::startPhase(const ReferenceInput& /*input*/,
-                                      ReferenceState& /*state*/) noexcept {}
+                                      ReferenceState& state) noexcept {
+  state.plan = PlanReport{};  // nothing planned in this phase: the log says "none"
+}
 
 void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& state) noexcept {
   const ReferencePhase& phase = input.phase;
@@ -211,6 +213,7 @@ planning::PlanStatus PlannedTransfer::solve(const ReferenceInput& input,
 
 void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& state) noexcept {
   has_plan_ = false;
+  state.plan = PlanReport{};  // until the solve below: nothing planned in this phase
   placeCorridor(input);
   if (input.finished) return;
   // Once per phase: an infeasible start replays the nominal transfer.
@@ -223,6 +226,7 @@ void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& st
     state.phase_duration = stop_time_;  // the rest point held while the DCM is regulated to it
   }
   state.plan.status = status;
+  state.plan.planned = true;
   state.plan.target_time = transfer.target_time;
   state.plan.planned_time = has_plan_ ? plan_.result.time : 0.0;
 }

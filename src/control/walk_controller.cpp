@@ -561,6 +561,9 @@ void WalkController::writeLog() noexcept {
   log.planned_time = reference.plan.planned_time;
   log.band_min = reference.plan.band_min;
   log.band_max = reference.plan.band_max;
+  log.band_count = reference.plan.band_count;
+  log.band_gap_min = reference.plan.band_gap_min;
+  log.band_gap_max = reference.plan.band_gap_max;
   log.com = s.com.head<2>();
   log.com_velocity = s.com_velocity.head<2>();
   log.dcm = data_.dcm;
@@ -574,6 +577,7 @@ void WalkController::writeLog() noexcept {
   log.cop_ref = reference.lip.cop;
   log.polygon = data_.support_polygon;
   log.planner_status = reference.plan.status;
+  log.planned = reference.plan.planned;
   log.solve_us = reference.plan.solve_us;
   log.status = data_.finished ? (stopping() ? TickStatus::stopped : TickStatus::finished)
                               : (stopping() ? TickStatus::stopping : TickStatus::ok);

@@ -46,7 +46,8 @@ const std::vector<std::string_view>& walkLogColumns() {
       "fallen",        "tick_status",    "joint_error",
       "com_truth_x",   "com_truth_y",    "patient_torque",
       "force_left",    "force_right",    "sole_left_z",
-      "sole_right_z",  "hazards",        "fall_warning"};
+      "sole_right_z",  "hazards",        "fall_warning",
+      "band_count",    "band_gap_min",   "band_gap_max"};
   return columns;
 }
 
@@ -87,7 +88,7 @@ WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   for (double v : {log.polygon.x_min, log.polygon.x_max, log.polygon.y_min, log.polygon.y_max}) {
     num(v);
   }
-  word(planning::toString(log.planner_status));
+  word(log.planned ? planning::toString(log.planner_status) : "none");
   num(log.solve_us);
   num(row.tick_us);
   num(row.help_force);
@@ -103,6 +104,9 @@ WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   num(row.sole_truth[1].z());
   whole(static_cast<long>(log.hazards));
   whole(log.fall_warning ? 1 : 0);
+  whole(log.band_count);
+  num(log.band_gap_min);
+  num(log.band_gap_max);
   return cells;
 }
 

@@ -59,6 +59,9 @@ sim::TickRow fakeRow(int k) {
   log.planned_time = b + 0.06;
   log.band_min = b + 0.07;
   log.band_max = b + 0.08;
+  log.band_count = 2;
+  log.band_gap_min = b + 0.071;
+  log.band_gap_max = b + 0.072;
   log.com = {b + 0.09, -(b + 0.10)};
   log.com_velocity = {b + 0.11, -(b + 0.12)};
   log.dcm = {b + 0.13, -(b + 0.14)};
@@ -69,6 +72,7 @@ sim::TickRow fakeRow(int k) {
   log.cop_ref = {b + 0.23, -(b + 0.24)};
   log.polygon = {-0.047 - b, 0.283 + b, -0.051 - b, 0.052 + b};
   log.planner_status = planning::PlanStatus::overridden;
+  log.planned = true;
   log.solve_us = 1.5 + b;
   log.status = control::TickStatus::held_invalid_sensors;
   log.joint_error = 1e-5 * b;
@@ -178,6 +182,7 @@ TEST(WalkLog, RowRoundTrips) {
   // Bits 3 (encoder_stuck) and 6 (dcm_unrecoverable), docs/safety.md.
   EXPECT_EQ(value["hazards"], std::to_string((1 << 3) | (1 << 6)));
   EXPECT_EQ(value["fall_warning"], "1");
+  EXPECT_EQ(value["band_count"], "2");
   const std::map<std::string, double> numbers{
       {"time", log.time},
       {"sigma", log.sigma},
@@ -219,13 +224,29 @@ TEST(WalkLog, RowRoundTrips) {
       {"force_right", log.sole_force[1]},
       {"sole_left_z", row.sole_truth[0].z()},
       {"sole_right_z", row.sole_truth[1].z()},
+      {"band_gap_min", log.band_gap_min},
+      {"band_gap_max", log.band_gap_max},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;
     EXPECT_EQ(toDouble(value[name]), expected) << name << " = " << value[name];
   }
   // Every column is checked above, as a word or as a number.
-  EXPECT_EQ(numbers.size() + 8, columns.size());
+  EXPECT_EQ(numbers.size() + 9, columns.size());
+}
+
+// A phase whose strategy planned nothing (the moved nominal transfer) writes its status as
+// "none", whatever the last plan's status was.
+TEST(WalkLog, AnUnplannedPhaseWritesNoStatus) {
+  sim::TickRow row = fakeRow(1);
+  row.log.planner_status = planning::PlanStatus::infeasible;
+  row.log.planned = false;
+  std::ostringstream out;
+  writeWalkLogRow(out, row);
+  const std::vector<std::string> fields = splitCsv(out.str().substr(0, out.str().size() - 1));
+  const auto& columns = walkLogColumns();
+  const auto at = std::find(columns.begin(), columns.end(), "planner_status") - columns.begin();
+  EXPECT_EQ(fields[static_cast<std::size_t>(at)], "none");
 }
 
 TEST(WalkLog, WholeLogIsAHeaderAndOneLinePerTick) {

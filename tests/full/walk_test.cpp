@@ -16,6 +16,31 @@ sim::WalkResult walk(control::Strategy strategy, const std::string& pace) {
   return sim::runWalk(setup);
 }
 
+// What the log says each phase planned. OP's single supports solve every tick (their status is
+// their own); the default double support replays the moved nominal transfer and plans nothing,
+// so its status is not the last single support's (the log writes "none"). A band of two ranges
+// keeps its gap, inside the band's hull.
+TEST(Walk, TheLogKeepsEachPhasesOwnPlanAndTheBandsGap) {
+  const sim::WalkResult r = walk(control::Strategy::online_planning, "nominal");
+  ASSERT_TRUE(r.completed);
+  int split_bands = 0;
+  for (const sim::TickRow& row : r.rows) {
+    const control::TickLog& log = row.log;
+    const bool single = log.phase == control::PhaseKind::single_support;
+    ASSERT_EQ(log.planned, single) << "t = " << log.time;
+    if (log.band_count < 2) {
+      EXPECT_EQ(log.band_gap_min, 0.0);
+      EXPECT_EQ(log.band_gap_max, 0.0);
+      continue;
+    }
+    ++split_bands;
+    EXPECT_LE(log.band_min, log.band_gap_min) << "t = " << log.time;
+    EXPECT_LT(log.band_gap_min, log.band_gap_max) << "t = " << log.time;
+    EXPECT_LE(log.band_gap_max, log.band_max) << "t = " << log.time;
+  }
+  EXPECT_GT(split_bands, 0) << "no band of two ranges in the nominal walk (98 ticks when written)";
+}
+
 // Nominal-pace 10-step walks with OP and with TR complete without a fall and without the
 // practitioner's help, and end standing still.
 TEST(Walk, NominalPaceTenStepsWithOnlinePlanning) {
@@ -117,6 +142,9 @@ TEST(Walk, PlannedDoubleSupportFindsPlansAndWalks) {
   for (std::size_t i = 1; i < r.rows.size(); ++i) {
     const control::TickLog& now = r.rows[i].log;
     const control::TickLog& before = r.rows[i - 1].log;
+    if (now.phase == control::PhaseKind::double_support) {
+      EXPECT_TRUE(now.planned) << "a planned transfer's status is its own, t = " << now.time;
+    }
     if (now.phase != control::PhaseKind::double_support ||
         before.phase != control::PhaseKind::single_support) {
       continue;  // phase starts only

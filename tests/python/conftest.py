@@ -40,15 +40,15 @@ def run_cli(exorehab_bin):
 
 def read_log_csv(path):
     """log.csv as column -> array, parsed like the module builds them (numbers as float64 from
-    their shortest round-trip text, step, fallen, hazards and fall_warning as int64, words as
-    str)."""
+    their shortest round-trip text, step, fallen, hazards, fall_warning and band_count as int64,
+    words as str)."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     header, body = rows[0], rows[1:]
     columns = {}
     for i, name in enumerate(header):
         cells = [row[i] for row in body]
-        if name in ("step", "fallen", "hazards", "fall_warning"):
+        if name in ("step", "fallen", "hazards", "fall_warning", "band_count"):
             columns[name] = np.array([int(c) for c in cells], dtype=np.int64)
         elif name in ("phase", "support", "planner_status", "tick_status"):
             columns[name] = np.array(cells, dtype=str)

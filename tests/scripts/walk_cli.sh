@@ -44,7 +44,10 @@ for n, row in enumerate(body, start=2):
             float(row[i])  # every other field is a number
     assert row[col["phase"]] in ("single_support", "double_support"), row
     assert row[col["support"]] in ("left", "right"), row
-    assert row[col["planner_status"]] in ("granted", "overridden", "infeasible", "invalid"), row
+    assert row[col["planner_status"]] in ("granted", "overridden", "infeasible", "invalid",
+                                          "none"), row
+    if row[col["phase"]] == "single_support":
+        assert row[col["planner_status"]] != "none", f"line {n}: a single support planned nothing"
     assert row[col["fallen"]] in ("0", "1"), row
 times = [float(r[col["time"]]) for r in body]
 assert all(b > a for a, b in zip(times, times[1:])), "time does not increase"

@@ -32,13 +32,18 @@ struct LipReference {
 };
 
 /// What the planner (or the strategy standing in for it) decided, for the tick log. It persists
-/// between ticks: a phase whose strategy plans nothing leaves it as the last plan left it.
+/// between ticks; a phase whose strategy plans nothing (the moved nominal transfer) resets it
+/// with `planned` false, so that the log says "none" instead of the last plan's status.
 struct PlanReport {
   double target_time = 0.0;   ///< T_t, the duration the patient asks for [s]
   double planned_time = 0.0;  ///< T_opt, the duration granted [s]
-  double band_min = 0.0;      ///< feasible-velocity band, lowest velocity [rad/s]
-  double band_max = 0.0;      ///< and highest [rad/s]
+  double band_min = 0.0;  ///< feasible-velocity band, lowest velocity of its first range [rad/s]
+  double band_max = 0.0;  ///< and highest of its last range [rad/s]
+  int band_count = 0;     ///< number of disjoint ranges of the band [-]
+  double band_gap_min = 0.0;  ///< with two or more ranges: the gap between the first two, from
+  double band_gap_max = 0.0;  ///< the first range's upper to the second's lower bound [rad/s]
   planning::PlanStatus status = planning::PlanStatus::invalid;
+  bool planned = false;   ///< this phase's strategy planned (or, TR, granted): `status` is its own
   double solve_us = 0.0;  ///< cost of this tick's solve [us]; 0 when the tick solved nothing
 };
 

@@ -39,13 +39,15 @@ struct TickLog {
   PhaseKind phase = PhaseKind::double_support;
   Side support = Side::left;
   int step = -1;
-  double sigma = 0.0;                     ///< the patient's progress, int v_t [rad]
-  double sigma_ref = 0.0;                 ///< sigma* [rad]
-  double target_velocity = 0.0;           ///< v_t [rad/s]
-  double granted_velocity = 0.0;          ///< sigma*' [rad/s]
-  double target_time = 0.0;               ///< T_t [s]
-  double planned_time = 0.0;              ///< T_opt [s]
-  double band_min = 0.0, band_max = 0.0;  ///< feasible-velocity band [rad/s] (first range)
+  double sigma = 0.0;                             ///< the patient's progress, int v_t [rad]
+  double sigma_ref = 0.0;                         ///< sigma* [rad]
+  double target_velocity = 0.0;                   ///< v_t [rad/s]
+  double granted_velocity = 0.0;                  ///< sigma*' [rad/s]
+  double target_time = 0.0;                       ///< T_t [s]
+  double planned_time = 0.0;                      ///< T_opt [s]
+  double band_min = 0.0, band_max = 0.0;          ///< feasible-velocity band's hull [rad/s]
+  int band_count = 0;                             ///< its number of disjoint ranges [-]
+  double band_gap_min = 0.0, band_gap_max = 0.0;  ///< gap between its first two ranges [rad/s]
   Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
@@ -57,6 +59,7 @@ struct TickLog {
   Eigen::Vector2d cop_ref = Eigen::Vector2d::Zero();     ///< u* [m]
   planning::SupportPolygon polygon;                      ///< world frame [m]
   planning::PlanStatus planner_status = planning::PlanStatus::invalid;
+  bool planned = false;   ///< this phase's strategy planned: planner_status is its own
   double solve_us = 0.0;  ///< planner solve time [us] (filled by the caller's clock)
   TickStatus status = TickStatus::ok;
   HazardSet hazards = 0;      ///< what the safety monitor found at this tick

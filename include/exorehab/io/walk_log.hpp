@@ -8,20 +8,25 @@
 //   foot, in DS the foot taking the weight); step (the single support's index, -1 in double
 //   support); sigma [rad] (the patient's progress); sigma_ref [rad] (sigma*); v_t [rad/s];
 //   sigma_ref_rate [rad/s] (sigma*', the granted velocity); T_t [s]; T_opt [s]; band_min,
-//   band_max [rad/s] (feasible-velocity band, its first range); com_x, com_y [m], com_vx,
+//   band_max [rad/s] (feasible-velocity band, from its first range's lower to its last range's
+//   upper bound; band_count and the gap at the end); com_x, com_y [m], com_vx,
 //   com_vy [m/s] (estimated CoM state); xi_x, xi_y, xi_ref_x, xi_ref_y [m] (DCM, reference
 //   DCM); com_ref_x, com_ref_y [m] (x*); cop_x, cop_y [m] (measured CoP); u_d_x, u_d_y [m]
 //   (commanded CoP); u_ref_x, u_ref_y [m] (u*); polygon_x_min, polygon_x_max, polygon_y_min,
 //   polygon_y_max [m] (support polygon); planner_status (granted|overridden|infeasible|invalid,
-//   of the last solve); solve_us [us] (planner); tick_us [us] (whole controller tick);
-//   help_force [N] (practitioner, horizontal); fallen (0|1); then tick_status
-//   (ok|held_invalid_sensors|stopping|finished|stopped); joint_error [rad] (largest |q* - q|);
-//   com_truth_x, com_truth_y [m] (the simulator's CoM, never seen by the controller);
+//   of the last solve in this phase; none: the phase's strategy plans nothing, as the moved
+//   nominal transfer of the default double support; TR: granted); solve_us [us] (planner); tick_us
+//   [us] (whole controller tick); help_force [N] (practitioner, horizontal); fallen (0|1); then
+//   tick_status (ok|held_invalid_sensors|stopping|finished|stopped); joint_error [rad] (largest |q*
+//   - q|); com_truth_x, com_truth_y [m] (the simulator's CoM, never seen by the controller);
 //   patient_torque [N m] (largest joint torque of the simulated patient, 0 without one);
 //   force_left, force_right [N] (each sole's measured normal force, as the controller reads it);
 //   sole_left_z, sole_right_z [m] (the simulator's sole frame heights, never seen by the
 //   controller: the landing); hazards (what the safety monitor found at the tick, one bit per
-//   control::Hazard in its declaration order, docs/safety.md; 0: nothing); fall_warning (0|1).
+//   control::Hazard in its declaration order, docs/safety.md; 0: nothing); fall_warning (0|1);
+//   band_count (the band's number of disjoint ranges, 0 when empty or not planned);
+//   band_gap_min, band_gap_max [rad/s] (with two ranges or more, the gap between the first two:
+//   the band is [band_min, band_gap_min] and [band_gap_max, band_max]; 0, 0 otherwise).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
@@ -48,7 +53,7 @@ using Json = nlohmann::ordered_json;
 const std::vector<std::string_view>& walkLogColumns();
 
 /// Number of columns of log.csv.
-inline constexpr std::size_t kWalkLogColumnCount = 48;
+inline constexpr std::size_t kWalkLogColumnCount = 51;
 
 /// One cell of a log.csv row: a number, a whole number (step, fallen) or a word (phase, support,
 /// planner_status, tick_status; a static string).
