@@ -363,6 +363,10 @@ CampaignRunResult runCampaign(const CampaignSpec& spec, const CampaignRunOptions
   timing.wall_time = run.wall_time;
   timing.cpu_time = run.cpu_time;
   timing.walks = finished * static_cast<int>(spec.strategies.size());
+  for (const CaseRecord& r : records) {
+    if (done.count(r.index)) continue;  // finished by an earlier run: not this run's time
+    for (const WalkOutcome& w : r.walks) timing.steps += w.steps_completed;
+  }
   result.summary = writeResults(options.output, spec, records, result.cases_in_shard, timing);
   return result;
 }
@@ -399,6 +403,7 @@ Json mergeCampaigns(const std::vector<std::string>& inputs, const std::string& o
       timing.wall_time = std::max(timing.wall_time, t.at("wall_time_s").get<double>());
       timing.jobs += t.at("jobs").get<int>();
       timing.walks += t.at("walks_run").get<int>();
+      timing.steps += t.value("steps_run", 0);  // summaries of earlier releases lack it
       timing.logs_written += t.at("run_directories_written").get<int>();
       timing.cpu_time += t.at("cpu_time_s").get<double>();
     }

@@ -13,6 +13,8 @@ namespace exorehab::campaign {
 namespace {
 
 constexpr double kSecondsPerMinute = 60.0;
+/// Throughput is also counted in ten-step walks (the standard walk): steps completed / 10.
+constexpr double kStepsPerThroughputWalk = 10.0;
 
 // The class a case falls in for one grouping (e.g. "effort" -> "pushing").
 struct Grouping {
@@ -134,7 +136,10 @@ Json timingJson(const CampaignTiming& t) {
           {"run_directories_written", t.logs_written},
           {"cpu_time_s", t.cpu_time},
           {"walks_per_core_minute", core_minutes > 0 ? t.walks / core_minutes : 0.0},
-          {"walks_per_cpu_minute", cpu_minutes > 0 ? t.walks / cpu_minutes : 0.0}};
+          {"walks_per_cpu_minute", cpu_minutes > 0 ? t.walks / cpu_minutes : 0.0},
+          {"steps_run", t.steps},
+          {"ten_step_walks_per_core_minute",
+           core_minutes > 0 ? t.steps / kStepsPerThroughputWalk / core_minutes : 0.0}};
 }
 
 std::string percent(const Json& tally) {
@@ -222,10 +227,11 @@ std::string campaignSummaryTable(const Json& summary) {
   const Json& t = summary.at("timing");
   std::snprintf(line, sizeof line,
                 "%d walks in %.1f s on %d workers: %.1f walks per core-minute (%.1f per "
-                "CPU-minute)\n",
+                "CPU-minute), %.1f ten-step walks per core-minute (%d steps)\n",
                 t.at("walks_run").get<int>(), t.at("wall_time_s").get<double>(),
                 t.at("jobs").get<int>(), t.at("walks_per_core_minute").get<double>(),
-                t.at("walks_per_cpu_minute").get<double>());
+                t.at("walks_per_cpu_minute").get<double>(),
+                t.at("ten_step_walks_per_core_minute").get<double>(), t.at("steps_run").get<int>());
   out += line;
   return out;
 }

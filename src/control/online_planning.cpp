@@ -39,10 +39,7 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
     request.start.y = {s.com.y() - origin.y(), s.com_velocity.y()};
   }
   request.goal = step.goal;
-  const planning::SupportPolygon& u = step.polygon;
-  const SoleMargin m = polygon_margin_;
-  request.polygon = {u.x_min + m.forward, u.x_max - m.forward, u.y_min + m.lateral,
-                     u.y_max - m.lateral};
+  request.polygon = placedSole(step.polygon, Eigen::Vector3d::Zero(), polygon_margin_);
   request.target_time = std::max(state.plan.target_time, planning::kMinimumDuration);
   request.remaining_path = remaining_path;
   return request;

@@ -70,12 +70,7 @@ void TimeRescalingReference::update(const ReferenceInput& input, ReferenceState&
   clock_ = next_clock;
   state.plan.planned_time = state.plan.target_time;
   state.plan.status = planning::PlanStatus::granted;  // TR grants v_t by construction
-  state.plan.planned = true;
-  state.plan.band_min = 0.0;
-  state.plan.band_max = 0.0;
-  state.plan.band_count = 0;
-  state.plan.band_gap_min = 0.0;
-  state.plan.band_gap_max = 0.0;
+  state.plan.planned = true;  // no band: the report's zeros from the phase's start stay
   state.plan.solve_us = 0.0;
   const guide::ArcLengthPath& path = step.swing_path;
   state.path = std::isfinite(input.patient_time)

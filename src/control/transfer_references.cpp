@@ -37,8 +37,8 @@ Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
 }
 
 void MovedNominalTransfer::startPhase(const ReferenceInput& /*input*/,
-                                      ReferenceState& state) noexcept {
-  state.plan = PlanReport{};  // nothing planned in this phase: the log says "none"
+                                      ReferenceState& /*state*/) noexcept {
+  // Nothing to plan: the controller's reset of the plan report leaves the log's "none".
 }
 
 void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& state) noexcept {
@@ -213,7 +213,6 @@ planning::PlanStatus PlannedTransfer::solve(const ReferenceInput& input,
 
 void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& state) noexcept {
   has_plan_ = false;
-  state.plan = PlanReport{};  // until the solve below: nothing planned in this phase
   placeCorridor(input);
   if (input.finished) return;
   // Once per phase: an infeasible start replays the nominal transfer.

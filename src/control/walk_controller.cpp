@@ -336,6 +336,7 @@ void WalkController::recordStep(const ReferenceStep& step, double elapsed) noexc
 void WalkController::startPhase(int index, double now) noexcept {
   data_.phase_index = index;
   data_.phase_start = now;
+  data_.reference.plan = PlanReport{};  // a phase's plan is its own: "none" until it plans
   const ReferencePhase& phase = model_.reference.phases[index];
   data_.reference.phase_duration = phase.end - phase.start;
   // Re-anchor the odometry and the target model on the support foot at take-off (a foot that
@@ -375,6 +376,7 @@ void WalkController::startStopTransfer(double now) noexcept {
   data_.phase_start = now;
   data_.awaiting_landing = false;  // the stop's clock runs from now, landed or not
   data_.feet_hull = feetHull();
+  data_.reference.plan = PlanReport{};
   stop_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
 }
 

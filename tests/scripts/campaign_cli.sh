@@ -47,6 +47,12 @@ for name in ("op", "tr"):
     effort = s["strategies"][name]["classes"]["effort"]
     assert sum(c["walks"] for c in effort.values()) == 20, effort
 assert s["timing"]["walks_run"] == 40, s["timing"]
+# Throughput in ten-step walks counts the steps the walks completed, from cases.csv.
+t = s["timing"]
+steps = sum(int(r["steps_completed"]) for r in rows)
+assert t["steps_run"] == steps, (t, steps)
+minutes = t["wall_time_s"] * t["jobs"] / 60.0
+assert abs(t["ten_step_walks_per_core_minute"] - steps / 10.0 / minutes) < 1e-6 * (1 + steps), t
 # The balance threshold: OP completes 20 of these 20 walks with the shipped controller YAML
 # (TR 15); fewer than 19 is a regression of the controller, not noise (the walks are
 # deterministic for the spec's seed).

@@ -77,6 +77,7 @@ struct CampaignTiming {
   double wall_time = 0.0;  ///< [s]
   int jobs = 1;            ///< worker processes
   int walks = 0;           ///< walks run
+  int steps = 0;           ///< steps completed by the walks run (a fallen walk counts its own)
   int logs_written = 0;    ///< run directories written (failed walks, or all with --keep-logs)
   double cpu_time = 0.0;   ///< user + system time of the workers [s]
 };
@@ -84,7 +85,8 @@ struct CampaignTiming {
 /// summary.json: the spec's name, the cases expected and done, per strategy the completion
 /// rate with its Wilson interval, overall and per class (effort, mismatch, pushed, behaviour,
 /// help), and `timing` (wall time, jobs, walks per core-minute = walks / (wall minutes x jobs),
-/// walks per CPU-minute).
+/// walks per CPU-minute, and ten-step walks per core-minute = steps completed / 10 / (wall
+/// minutes x jobs): a walk that falls early is cheap, so walks alone overstate throughput).
 Json campaignSummaryJson(const CampaignSpec& spec, const std::vector<CaseRecord>& records,
                          int cases_expected, const CampaignTiming& timing);
 

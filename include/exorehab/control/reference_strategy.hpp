@@ -32,8 +32,9 @@ struct LipReference {
 };
 
 /// What the planner (or the strategy standing in for it) decided, for the tick log. It persists
-/// between ticks; a phase whose strategy plans nothing (the moved nominal transfer) resets it
-/// with `planned` false, so that the log says "none" instead of the last plan's status.
+/// between the ticks of a phase; the controller resets it at every phase's start, so that a
+/// phase whose strategy plans nothing (the moved nominal transfer) logs "none" (`planned`
+/// false) instead of the last plan's status.
 struct PlanReport {
   double target_time = 0.0;   ///< T_t, the duration the patient asks for [s]
   double planned_time = 0.0;  ///< T_opt, the duration granted [s]
@@ -80,7 +81,8 @@ class ReferenceStrategy {
   virtual ~ReferenceStrategy() = default;
 
   /// At the start of a phase the strategy serves, before its first update(); the controller has
-  /// reset `state`'s path, path rate and step time and set the phase's nominal duration.
+  /// reset `state.plan` (and, for a single support, the path, path rate and step time) and set
+  /// the phase's nominal duration.
   virtual void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept = 0;
 
   /// One tick: writes `state.lip` and what the strategy decided.
