@@ -347,7 +347,8 @@ void WalkController::startPhase(int index, double now) noexcept {
     const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];
     data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
     data_.landing_waited = 0.0;
-    data_.feet_hull = feetHull();
+    data_.feet_hull = feetHull(model_.config.polygon_margin);
+    data_.cop_hull = feetHull(SoleMargin{});
     if (stopping()) {
       startStopTransfer(now);
     } else {
@@ -375,7 +376,8 @@ void WalkController::startStopTransfer(double now) noexcept {
   data_.stop_transfer = true;
   data_.phase_start = now;
   data_.awaiting_landing = false;  // the stop's clock runs from now, landed or not
-  data_.feet_hull = feetHull();
+  data_.feet_hull = feetHull(model_.config.polygon_margin);
+  data_.cop_hull = feetHull(SoleMargin{});
   data_.reference.plan = PlanReport{};
   stop_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
 }
@@ -517,12 +519,11 @@ ReferenceInput WalkController::referenceInput(double now, double target_velocity
           .previous_step_pace = data_.previous_step_pace};
 }
 
-SupportHull WalkController::feetHull() const noexcept {
+SupportHull WalkController::feetHull(SoleMargin margin) const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
   std::array<Eigen::Vector2d, 2 * kSoleCorners> corners;
   for (int side = 0; side < 2; ++side) {
-    const planning::SupportPolygon u =
-        placedSole(sole, data_.held_soles[side].position, model_.config.polygon_margin);
+    const planning::SupportPolygon u = placedSole(sole, data_.held_soles[side].position, margin);
     Eigen::Vector2d* sole_corners = corners.data() + kSoleCorners * side;
     sole_corners[0] = {u.x_min, u.y_min};
     sole_corners[1] = {u.x_max, u.y_min};
@@ -543,7 +544,7 @@ void WalkController::commandCop() noexcept {
                             commandedCop(config.admittance_y, omega, lip.cop.y(), lip.dcm.y(),
                                          data_.dcm.y(), dt, data_.admittance_y));
   data_.cop_command = inSingleSupport() ? clampToPolygon(cop, data_.support_polygon)
-                                        : projectOntoHull(data_.feet_hull, cop);
+                                        : projectOntoHull(data_.cop_hull, cop);
 }
 
 void WalkController::writeLog() noexcept {

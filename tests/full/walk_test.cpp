@@ -41,6 +41,38 @@ TEST(Walk, TheLogKeepsEachPhasesOwnPlanAndTheBandsGap) {
   EXPECT_GT(split_bands, 0) << "no band of two ranges in the nominal walk (98 ticks when written)";
 }
 
+// In double support u_d may use the whole soles, as in single support: the polygon margin keeps
+// only the references (u*) off the edges, so that the admittance has that room. The log's
+// polygon in double support is the bounding box of both whole soles (straight walk: the soles
+// are not turned, so the hull of the soles shrunk by the margin lies inside that box shrunk by
+// it). u_d never leaves the box, and the nominal walk's first weight shifts use the room: u_d
+// more than 5 mm beyond the shrunk box (217 ticks when written; 0 while double support clamped
+// u_d into the shrunk hull).
+TEST(Walk, DoubleSupportLetsTheAdmittanceUseTheWholeSoles) {
+  const sim::WalkResult r = walk(control::Strategy::online_planning, "nominal");
+  ASSERT_TRUE(r.completed);
+  const control::SoleMargin margin = control::WalkControllerConfig{}.polygon_margin;
+  constexpr double kUsedRoom = 0.005;  // [m] beyond the shrunk box
+  constexpr double kRounding = 1e-9;   // [m]
+  int beyond_margin = 0;
+  for (const sim::TickRow& row : r.rows) {
+    const control::TickLog& log = row.log;
+    if (log.phase != control::PhaseKind::double_support) continue;
+    const planning::SupportPolygon& box = log.polygon;
+    const Eigen::Vector2d& u = log.cop_cmd;
+    EXPECT_GE(u.x(), box.x_min - kRounding) << "t = " << log.time;
+    EXPECT_LE(u.x(), box.x_max + kRounding) << "t = " << log.time;
+    EXPECT_GE(u.y(), box.y_min - kRounding) << "t = " << log.time;
+    EXPECT_LE(u.y(), box.y_max + kRounding) << "t = " << log.time;
+    const bool beyond = u.x() < box.x_min + margin.forward - kUsedRoom ||
+                        u.x() > box.x_max - margin.forward + kUsedRoom ||
+                        u.y() < box.y_min + margin.lateral - kUsedRoom ||
+                        u.y() > box.y_max - margin.lateral + kUsedRoom;
+    if (beyond) ++beyond_margin;
+  }
+  EXPECT_GT(beyond_margin, 0) << "u_d never used the room the margin leaves in double support";
+}
+
 // Nominal-pace 10-step walks with OP and with TR complete without a fall and without the
 // practitioner's help, and end standing still.
 TEST(Walk, NominalPaceTenStepsWithOnlinePlanning) {

@@ -119,8 +119,11 @@ struct WalkControllerData {
   Eigen::Vector3d support_origin = Eigen::Vector3d::Zero();  ///< the step's frame origin (world)
   std::array<FramePlacement, 2> held_soles{};  ///< where the contact task holds each sole
   FootForceState foot_force;                   ///< the foot force control's offsets of those holds
-  SupportHull feet_hull;     ///< hull of both soles (shrunk by the margin), where u_d may go
-  ReferenceState reference;  ///< what the reference strategies wrote
+  SupportHull feet_hull;  ///< hull of both soles shrunk by the margin: the transfers' u*
+  /// Hull of both whole soles, where u_d may go in double support (as the whole sole in single
+  /// support): the margin keeps u* off the edges so that the admittance has that room.
+  SupportHull cop_hull;
+  ReferenceState reference;          ///< what the reference strategies wrote
   guide::PathPoint swing_set_point;  ///< P(sigma*), T(sigma*) at this tick's sigma*
 
   // DCM admittance, eq. (4).
@@ -278,8 +281,8 @@ class WalkController {
   /// [rad/s] with the pre-recorded pace's clock `patient_time` [s] (NaN without one).
   ReferenceInput referenceInput(double now, double target_velocity,
                                 double patient_time) const noexcept;
-  /// The hull of both held soles, shrunk by the margin.
-  SupportHull feetHull() const noexcept;
+  /// The hull of both held soles, each shrunk by `margin` [m].
+  SupportHull feetHull(SoleMargin margin) const noexcept;
   /// Eq. (4) per axis, then u_d kept in the support.
   void commandCop() noexcept;
   /// The tick log, written from the state (never read back).
