@@ -347,11 +347,10 @@ void WalkController::startPhase(int index, double now) noexcept {
     const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];
     data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
     data_.landing_waited = 0.0;
-    data_.feet_hull = feetHull(model_.config.polygon_margin);
-    data_.cop_hull = feetHull(SoleMargin{});
     if (stopping()) {
       startStopTransfer(now);
     } else {
+      holdFeetHulls();
       double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
                                             data_.reference);
     }
@@ -376,9 +375,8 @@ void WalkController::startStopTransfer(double now) noexcept {
   data_.stop_transfer = true;
   data_.phase_start = now;
   data_.awaiting_landing = false;  // the stop's clock runs from now, landed or not
-  data_.feet_hull = feetHull(model_.config.polygon_margin);
-  data_.cop_hull = feetHull(SoleMargin{});
-  data_.reference.plan = PlanReport{};
+  holdFeetHulls();
+  data_.reference.plan = PlanReport{};  // also when a stop starts within a phase
   stop_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
 }
 
@@ -517,6 +515,11 @@ ReferenceInput WalkController::referenceInput(double now, double target_velocity
           .pace_ratio = data_.patient_ratio,
           .patient_time = patient_time,
           .previous_step_pace = data_.previous_step_pace};
+}
+
+void WalkController::holdFeetHulls() noexcept {
+  data_.feet_hull = feetHull(model_.config.polygon_margin);
+  data_.cop_hull = feetHull(SoleMargin{});
 }
 
 SupportHull WalkController::feetHull(SoleMargin margin) const noexcept {

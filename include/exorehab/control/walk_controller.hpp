@@ -283,6 +283,8 @@ class WalkController {
                                 double patient_time) const noexcept;
   /// The hull of both held soles, each shrunk by `margin` [m].
   SupportHull feetHull(SoleMargin margin) const noexcept;
+  /// At a double support's start: `feet_hull` (shrunk by the margin) and `cop_hull` (whole).
+  void holdFeetHulls() noexcept;
   /// Eq. (4) per axis, then u_d kept in the support.
   void commandCop() noexcept;
   /// The tick log, written from the state (never read back).
