@@ -25,7 +25,7 @@ planned_transfer:         # the planned double support (double_support: planned)
   pace_min: 0.25          # saturation of the previous step's mean pace (nominal / actual single
                           # support), the divisor of the transfer's nominal duration [-]; 0.25 =
                           # 1 / max_step_extension, the slowest a single support can end
-  pace_max: 4.0           # [-]; above pace_max (3.0): an override may grant a step faster than
+  pace_max: 4.0           # [-]; above pace_max (1.4): an override may grant a step faster than
                           # the fastest v_t
 take_off:                 # when a double support before a step may end
   max_wait: 0.3           # longest wait past its planned duration for the DCM [s]; 0: none
@@ -78,7 +78,10 @@ foot_force:               # foot force control (docs/design.md): moves the soles
   max_tilt: 0.08          # largest tilt of a sole [rad]
 
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
-pace_max: 3.0             # upper saturation of v_t, fraction of the step's nominal speed [-]
+pace_max: 1.4             # upper saturation of v_t, fraction of the step's mean nominal speed [-]:
+                          # a little under the nominal profile's peak, so the fastest swings are
+                          # slowed (README: above it the fastest swings landed late and fell in
+                          # the transfer after them; 3.0 before)
 polygon_margin:           # shrink of the sole for OP's planner, its LIP CoP u* and the transfers:
                           # the room u_d keeps from the sole's edges for the admittance [m]
   forward: 0.03           # at the toe and the heel [m] (README: the ablation of this margin)

@@ -116,12 +116,37 @@ int overriddenSingleSupportTicks(const sim::WalkResult& r) {
   return overridden;
 }
 
-sim::WalkResult fastPaceWalk(control::SoleMargin margin) {
+/// The planner's side of a fast pace: v_t saturated at 3x the mean nominal speed, as these
+/// tests were written for (the default 1.4 slows the swing at mid-path, next test).
+constexpr double kUncappedPaceMax = 3.0;
+
+sim::WalkResult fastPaceWalk(control::SoleMargin margin, double pace_max = kUncappedPaceMax) {
   sim::WalkSetup setup;
   setup.controller.strategy = control::Strategy::online_planning;
   setup.controller.polygon_margin = margin;
+  setup.controller.pace_max = pace_max;
   setup.pace = sim::parsePace("square:1.3,400");
   return sim::runWalk(setup);
+}
+
+// The default saturation of v_t (pace_max 1.4 x the step's mean nominal speed) lies below the
+// 1.3x request at mid-path, where the nominal speed profile peaks at about 1.8x its mean: the
+// same walk completes, in steps longer than the uncapped walk's (0.84-0.87 s against 0.78-0.81
+// s when measured) and still shorter than the nominal 0.9 s.
+TEST(Walk, DefaultPaceSaturationSlowsTheFastestSwings) {
+  const control::WalkControllerConfig defaults;
+  ASSERT_LT(defaults.pace_max, kUncappedPaceMax);
+  const sim::WalkResult capped = fastPaceWalk(defaults.polygon_margin, defaults.pace_max);
+  const sim::WalkResult uncapped = fastPaceWalk(defaults.polygon_margin);
+  ASSERT_TRUE(capped.completed) << "fell: " << sim::toString(capped.fall) << " at "
+                                << capped.fall_time << " s";
+  ASSERT_TRUE(uncapped.completed);
+  ASSERT_EQ(capped.single_support_durations.size(), uncapped.single_support_durations.size());
+  for (std::size_t i = 2; i + 1 < capped.single_support_durations.size(); ++i) {
+    EXPECT_GT(capped.single_support_durations[i], uncapped.single_support_durations[i] + 0.02)
+        << "step " << i;
+    EXPECT_LT(capped.single_support_durations[i], 0.9) << "step " << i;
+  }
 }
 
 // The patient pushes the leg at 1.3x for the first 0.4 s of every step. With the nominal-profile

@@ -151,4 +151,23 @@ test ! -e "$work/bad" || fail "a refused campaign wrote $work/bad"
 # Resuming into a directory of another campaign is refused.
 sed 's/^seed: 7/seed: 8/' "$spec" >"$work/other.yaml"
 expect_refused "holds another campaign" campaign "$work/other.yaml" -o "$work/ref"
+# python/plot_campaign_heights.py: its bands count every OP case of the run, its Wilson interval
+# matches the closed form at a known point, and a missing campaign is refused.
+"$python" - "$source_dir/python" "$work/ref" <<'PY' || fail "plot_campaign_heights.py bands"
+import csv, sys
+sys.path.insert(0, sys.argv[1])
+import plot_campaign_heights as p
+bands = p.read_bands(sys.argv[2], "op", 0.05)
+rows = [r for r in csv.DictReader(open(sys.argv[2] + "/cases.csv")) if r["strategy"] == "op"]
+assert sum(n for _, n in bands.values()) == len(rows), bands
+assert sum(c for c, _ in bands.values()) == sum(r["outcome"] == "completed" for r in rows)
+low, high = p.wilson(8, 10)  # 8 of 10: [0.490, 0.943] (Wilson 1927, z = 1.96)
+assert abs(low - 0.4902) < 1e-3 and abs(high - 0.9433) < 1e-3, (low, high)
+PY
+"$python" "$source_dir/python/plot_campaign_heights.py" "$work/ref=smoke" -o "$work/h.png" >/dev/null \
+  || fail "plot_campaign_heights.py"
+test -s "$work/h.png" || fail "plot_campaign_heights.py wrote no PNG"
+if "$python" "$source_dir/python/plot_campaign_heights.py" "$work/nowhere" -o "$work/x.png" 2>/dev/null; then
+  fail "plot_campaign_heights.py accepted a missing campaign"
+fi
 echo "campaign_cli: ok"

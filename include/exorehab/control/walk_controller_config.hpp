@@ -87,7 +87,7 @@ struct WalkControllerConfig {
   TaskGains tasks;
   FootForceControlConfig foot_force;  ///< force difference control and foot damping
   double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
-  double pace_max = 3.0;   ///< [-]
+  double pace_max = 1.4;   ///< [-] (README: above it the fastest swings landed late)
   /// Shrink of the sole for the planner, the LIP CoP and the transfers (forward: toe and heel,
   /// lateral: both edges) [m]: room left to the admittance and the CoP tracking.
   SoleMargin polygon_margin{.forward = 0.03, .lateral = 0.03};
