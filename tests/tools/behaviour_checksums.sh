@@ -7,7 +7,8 @@
 # those of the controller YAML with the paper's `target_time: path_speed` and no take-off wait
 # (`take_off.max_wait: 0`), recorded before the walk controller was restructured and equal after
 # it, with the 1 cm polygon margin of that time (`polygon_margin: {forward: 0.01, lateral: 0.01}`;
-# not re-checked since the default became 3 cm: the walks read the binary's configs/).
+# not re-checked since the default became 3 cm, nor since `pace_max` became 1.4 (it was 3.0):
+# the walks read the binary's configs/).
 #
 #   tests/tools/behaviour_checksums.sh [EXOREHAB_BIN] > checksums.txt
 #
