@@ -10,15 +10,16 @@ band's completion rate is drawn with its 95 % Wilson interval as an error bar an
 case count under it. Used for README's diagnosis of who fell (tall patients after fast swings).
 
 Exit status: 0 on success, 2 on a usage error (no cases.csv, a missing column, no case of the
-strategy). Needs Debian's python3-matplotlib; Agg backend; the PNG is written atomically (a
-temporary file in the output directory, then renamed).
+strategy, no output directory). Needs Debian's python3-matplotlib and python3-numpy (through
+walk_data); Agg backend; the PNG is written atomically (walk_data.save_atomically).
 """
 import argparse
 import csv
 import math
 import os
 import sys
-import tempfile
+
+from walk_data import UsageError, save_atomically
 
 COLUMNS = ["strategy", "height_m", "outcome"]
 WILSON_Z = 1.959963984540054  # two-sided 95 % normal quantile
@@ -39,12 +40,12 @@ def read_bands(path, strategy, band):
     """{band start [m]: [completed, cases]} of one campaign's cases.csv."""
     name = os.path.join(path, "cases.csv")
     if not os.path.isfile(name):
-        raise ValueError(f"{name}: no such file (a campaign directory holds cases.csv)")
+        raise UsageError(f"{name}: no such file (a campaign directory holds cases.csv)")
     with open(name, newline="") as f:
         reader = csv.DictReader(f)
         missing = [c for c in COLUMNS if c not in (reader.fieldnames or [])]
         if missing:
-            raise ValueError(f"{name}: missing column(s) {', '.join(missing)}")
+            raise UsageError(f"{name}: missing column(s) {', '.join(missing)}")
         bands = {}
         for row in reader:
             if row["strategy"] != strategy:
@@ -54,7 +55,7 @@ def read_bands(path, strategy, band):
             counts[0] += row["outcome"] == "completed"
             counts[1] += 1
     if not bands:
-        raise ValueError(f"{name}: no case of strategy '{strategy}'")
+        raise UsageError(f"{name}: no case of strategy '{strategy}'")
     return bands
 
 
@@ -81,15 +82,7 @@ def plot(campaigns, band, strategy, output):
     ax.grid(alpha=0.3)
     ax.legend(loc="center left")
     fig.tight_layout()
-    directory = os.path.dirname(os.path.abspath(output))
-    handle, temporary = tempfile.mkstemp(suffix=".png", dir=directory)
-    os.close(handle)
-    try:
-        fig.savefig(temporary, dpi=110)
-        os.replace(temporary, output)
-    finally:
-        if os.path.exists(temporary):
-            os.unlink(temporary)
+    save_atomically(fig, output)
 
 
 def main(argv):
@@ -107,10 +100,10 @@ def main(argv):
         for item in args.campaigns:
             path, _, label = item.partition("=")
             campaigns.append((label or path, read_bands(path, args.strategy, args.band)))
-    except (ValueError, OSError) as error:
+        plot(campaigns, args.band, args.strategy, args.output)
+    except (UsageError, ValueError, OSError) as error:
         print(error, file=sys.stderr)
         return 2
-    plot(campaigns, args.band, args.strategy, args.output)
     print(f"wrote {args.output}")
     return 0
 
