@@ -12,11 +12,11 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   const std::string text = exorehab::fuzz::textOf(bytes, size);
   exorehab::fuzz::expectAcceptOrReject(text, [&] {
     const auto spec = exorehab::campaign::parseCampaignSpec(text);
-    const std::string yaml = exorehab::campaign::campaignSpecToYaml(spec);
-    if (exorehab::campaign::campaignSpecToYaml(exorehab::campaign::parseCampaignSpec(yaml)) !=
-        yaml) {
-      exorehab::fuzz::finding("accepted spec does not read back from its YAML", text);
-    }
+    exorehab::fuzz::expectReadsBack(text, exorehab::campaign::campaignSpecToYaml(spec),
+                                    [](const std::string& yaml) {
+                                      return exorehab::campaign::campaignSpecToYaml(
+                                          exorehab::campaign::parseCampaignSpec(yaml));
+                                    });
   });
   return 0;
 }

@@ -13,10 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   const std::string text = exorehab::fuzz::textOf(bytes, size);
   exorehab::fuzz::expectAcceptOrReject(text, [&] {
     const auto config = exorehab::io::parseControllerConfig(text);
-    const std::string yaml = exorehab::io::controllerConfigToYaml(config);
-    if (exorehab::io::controllerConfigToYaml(exorehab::io::parseControllerConfig(yaml)) != yaml) {
-      exorehab::fuzz::finding("accepted configuration does not read back from its YAML", text);
-    }
+    exorehab::fuzz::expectReadsBack(
+        text, exorehab::io::controllerConfigToYaml(config), [](const std::string& yaml) {
+          return exorehab::io::controllerConfigToYaml(exorehab::io::parseControllerConfig(yaml));
+        });
   });
   return 0;
 }

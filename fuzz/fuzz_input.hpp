@@ -51,4 +51,18 @@ void expectAcceptOrReject(std::string_view input, Read&& read) {
   }
 }
 
+/// What a writer owes its reader: `yaml`, written from an accepted input, is accepted again and
+/// written back unchanged by `reread` (parse, then write). Called inside expectAcceptOrReject's
+/// `read`, where a rejection would pass as the input's own: here it is a finding.
+template <class Reread>
+void expectReadsBack(std::string_view input, const std::string& yaml, Reread&& reread) {
+  std::string again;
+  try {
+    again = reread(yaml);
+  } catch (const std::exception& e) {
+    finding(std::string("accepted input's own YAML is rejected: ") + e.what(), input);
+  }
+  if (again != yaml) finding("accepted input does not read back from its YAML", input);
+}
+
 }  // namespace exorehab::fuzz

@@ -12,10 +12,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* bytes, std::size_t siz
   const std::string text = exorehab::fuzz::textOf(bytes, size);
   exorehab::fuzz::expectAcceptOrReject(text, [&] {
     const auto config = exorehab::io::parseSimulatorConfig(text);
-    const std::string yaml = exorehab::io::simulatorConfigToYaml(config);
-    if (exorehab::io::simulatorConfigToYaml(exorehab::io::parseSimulatorConfig(yaml)) != yaml) {
-      exorehab::fuzz::finding("accepted configuration does not read back from its YAML", text);
-    }
+    exorehab::fuzz::expectReadsBack(
+        text, exorehab::io::simulatorConfigToYaml(config), [](const std::string& yaml) {
+          return exorehab::io::simulatorConfigToYaml(exorehab::io::parseSimulatorConfig(yaml));
+        });
   });
   return 0;
 }

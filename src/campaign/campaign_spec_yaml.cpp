@@ -142,7 +142,7 @@ std::vector<control::Strategy> parseStrategies(const YAML::Node& node) {
 
 std::string scalarText(const YAML::Node& node, const std::string& key) {
   if (!node.IsScalar()) throw std::invalid_argument(quoted(key) + ": expected a text");
-  return common::trimmed(node.Scalar());
+  return common::printableText(node.Scalar(), quoted(key));
 }
 
 // The keys that are not distributions.
@@ -256,7 +256,7 @@ CampaignSpec loadCampaignSpec(const std::string& path) {
 }
 
 std::string campaignSpecToYaml(const CampaignSpec& spec) {
-  std::string out = "name: " + spec.name + "\n";
+  std::string out = "name: " + common::yamlQuoted(spec.name) + "\n";
   out += "cases: " + std::to_string(spec.cases) + "\n";
   out += "seed: " + std::to_string(spec.seed) + "\n";
   out += "steps: " + std::to_string(spec.steps) + "\n";
@@ -265,11 +265,10 @@ std::string campaignSpecToYaml(const CampaignSpec& spec) {
     out += (i ? ", " : "") + std::string(control::toString(spec.strategies[i]));
   }
   out += "]\nconfigs:\n";
-  const auto path = [](const std::string& p) { return p.empty() ? std::string("\"\"") : p; };
-  out += "  controller: " + path(spec.controller_config) + "\n";
-  out += "  simulator: " + path(spec.simulator_config) + "\n";
-  out += "  model: " + path(spec.model_config) + "\n";
-  out += "  gait: " + path(spec.gait_config) + "\n";
+  out += "  controller: " + common::yamlQuoted(spec.controller_config) + "\n";
+  out += "  simulator: " + common::yamlQuoted(spec.simulator_config) + "\n";
+  out += "  model: " + common::yamlQuoted(spec.model_config) + "\n";
+  out += "  gait: " + common::yamlQuoted(spec.gait_config) + "\n";
   std::vector<std::string> open;  // the sections the previous key was in
   for (const CampaignParameter& p : campaignParameterTable()) {
     const std::string key = p.key;

@@ -1,8 +1,10 @@
 #include "exorehab/common/yaml_tree.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -42,6 +44,76 @@ std::string trimmed(std::string_view text) {
   if (first == std::string_view::npos) return {};
   const auto last = text.find_last_not_of(" \t\r\n");
   return std::string(text.substr(first, last - first + 1));
+}
+
+namespace {
+
+// Length of the UTF-8 sequence that starts with `lead` (0 for a byte that cannot start one),
+// and the smallest code point such a sequence may carry (anything below is overlong).
+struct Utf8Lead {
+  int length;
+  std::uint32_t smallest;
+};
+
+Utf8Lead utf8Lead(unsigned char lead) {
+  if (lead < 0x80) return {1, 0};
+  if ((lead & 0xE0) == 0xC0) return {2, 0x80};
+  if ((lead & 0xF0) == 0xE0) return {3, 0x800};
+  if ((lead & 0xF8) == 0xF0) return {4, 0x10000};
+  return {0, 0};
+}
+
+constexpr std::uint32_t kLargestCodePoint = 0x10FFFF;
+constexpr std::uint32_t kFirstSurrogate = 0xD800;
+constexpr std::uint32_t kLastSurrogate = 0xDFFF;
+constexpr unsigned char kFirstPrintable = 0x20;  // below: C0 control characters
+constexpr unsigned char kDelete = 0x7F;
+
+// Why the UTF-8 sequence at text[i] is not printable ("" when it is); `length` its length.
+std::string utf8Fault(std::string_view text, std::size_t i, int& length) {
+  const auto lead = static_cast<unsigned char>(text[i]);
+  const Utf8Lead form = utf8Lead(lead);
+  length = std::max(form.length, 1);
+  if (form.length == 1) {
+    return (lead < kFirstPrintable || lead == kDelete) ? "a control character" : "";
+  }
+  if (form.length == 0 || i + form.length > text.size()) return "malformed UTF-8";
+  std::uint32_t code = lead & (0x7F >> form.length);
+  for (int k = 1; k < form.length; ++k) {
+    const auto next = static_cast<unsigned char>(text[i + k]);
+    if ((next & 0xC0) != 0x80) return "malformed UTF-8";
+    code = (code << 6) | (next & 0x3F);
+  }
+  if (code < form.smallest || code > kLargestCodePoint ||
+      (code >= kFirstSurrogate && code <= kLastSurrogate)) {
+    return "malformed UTF-8";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::string printableText(std::string_view text, const std::string& what) {
+  const std::string value = trimmed(text);
+  for (std::size_t i = 0; i < value.size();) {
+    int length = 1;
+    const std::string fault = utf8Fault(value, i, length);
+    if (!fault.empty()) {
+      throw std::invalid_argument(what + ": expected printable UTF-8 text, got " + fault +
+                                  " at byte " + std::to_string(i));
+    }
+    i += static_cast<std::size_t>(length);
+  }
+  return value;
+}
+
+std::string yamlQuoted(std::string_view text) {
+  std::string out = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
 }
 
 std::string formatNumber(double value) {

@@ -62,6 +62,26 @@ TEST(CampaignSpec, DumpParsesBackToTheSameSpec) {
   }
 }
 
+// A fuzz finding: a name holding 0xFF and NUL was accepted and written back as bytes that did
+// not read back. Texts are printable UTF-8, and the dump quotes them.
+TEST(CampaignSpec, TextsArePrintableAndQuotedInTheDump) {
+  const std::string fuzzed = std::string("name: a\xff") + '\0' + "b\n";
+  EXPECT_NE(errorOf(fuzzed).find("'name': expected printable UTF-8 text"), std::string::npos);
+  EXPECT_NE(errorOf("name: \"a\\tb\"\n").find("a control character at byte 1"), std::string::npos);
+  EXPECT_NE(errorOf("name: \xc0\xaf\n").find("malformed UTF-8 at byte 0"), std::string::npos);
+  EXPECT_NE(errorOf("name: \xed\xa0\x80\n").find("malformed UTF-8"), std::string::npos);
+  EXPECT_NE(errorOf("configs: {gait: \"x\\u0001\"}\n").find("'configs.gait'"), std::string::npos);
+  // Texts YAML gives meaning to, and a non-ASCII one, survive the dump.
+  const std::string name = "a: \"b\" \\ #c [d] \xc3\xa9\xe2\x82\xac\xf0\x9f\x98\x80";
+  CampaignSpec spec = parseCampaignSpec("cases: 3\n");
+  spec.name = name;
+  spec.gait_config = "dir #1/gait: x.yaml";
+  const CampaignSpec again = parseCampaignSpec(campaignSpecToYaml(spec));
+  EXPECT_EQ(again.name, name);
+  EXPECT_EQ(again.gait_config, spec.gait_config);
+  EXPECT_EQ(campaignSpecToYaml(again), campaignSpecToYaml(spec));
+}
+
 TEST(CampaignSpec, CaseIsAPureFunctionOfSpecSeedAndIndex) {
   const std::string yaml =
       "cases: 200\nseed: 5\npatient: {mass: {uniform: [60, 90]}, effort: {uniform: [0.5, 1.5]}}\n"

@@ -16,6 +16,16 @@ namespace exorehab::common {
 /// `text` without leading and trailing white space.
 std::string trimmed(std::string_view text);
 
+/// `text` trimmed, when it is printable UTF-8: no control characters (bytes below 0x20 or 0x7f,
+/// so no NUL, tab or line break inside) and no malformed or overlong UTF-8 sequence. Such a
+/// text survives YAML, JSON and CSV unchanged. Throws std::invalid_argument "<what>: expected
+/// printable UTF-8 text, got <reason> at byte <i>".
+std::string printableText(std::string_view text, const std::string& what);
+
+/// `text` as a YAML double-quoted scalar that reads back as the same text; `text` must be
+/// printable (printableText), so only the quote and the backslash need escaping.
+std::string yamlQuoted(std::string_view text);
+
 /// Shortest text that reads back as the same double ("nan" if it cannot be written).
 std::string formatNumber(double value);
 
