@@ -64,7 +64,7 @@ void printSummary(const gait::NominalGait& gait, const model::ModelParameters& m
   std::printf("CoM height c_z %.4f m (omega %.4f rad/s), swing clearance %.3f m\n",
               gait.com().height(), gait.com().omega(), p.swing.clearance);
   std::printf(
-      "IK: largest task error %.2e, largest CoM error %.2e m, iterations per sample "
+      "IK: largest task error %.2e, largest CoM error %.2e m, iterations per solve "
       "max %d, mean %.2f\n",
       ik.max_task_error, ik.max_com_error, ik.max_iterations, ik.mean_iterations);
   std::printf("%4s %7s %9s %10s %11s   %s\n", "step", "support", "take-off", "touch-down", "L_max",

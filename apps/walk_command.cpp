@@ -78,6 +78,9 @@ void printSummary(const sim::WalkResult& r, const io::WalkRunInfo& info,
               r.max_reference_cop_outside);
   std::printf("controller tick [us]: min %.1f, mean %.1f, p99 %.1f, max %.1f\n", r.tick_min_us,
               r.tick_mean_us, r.tick_p99_us, r.tick_max_us);
+  if (r.plant_load.overflowed) {
+    std::fprintf(stderr, "warning: %s\n", sim::plantOverflowMessage(r.plant_load).c_str());
+  }
   std::printf("simulated %.3f s in %.3f s (%.1fx real time)\n", r.simulated_time, r.wall_time,
               r.wall_time > 0.0 ? r.simulated_time / r.wall_time : 0.0);
   if (info.help_force_cap > 0.0) {

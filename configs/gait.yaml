@@ -48,3 +48,5 @@ ik:                       # whole-body inverse kinematics, damped Gauss-Newton p
   tolerance: 1.0e-9       # largest task error accepted [m, rad]
   max_iterations: 50      # iterations per sample [-]
   damping: 1.0e-6         # Levenberg-Marquardt damping [-]
+  stride: 5               # solve every 5th sample (and each phase boundary); the samples
+                          # between are the cubic Hermite of the solved q and v [samples]

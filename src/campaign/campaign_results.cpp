@@ -71,6 +71,10 @@ WalkOutcome summarizeWalk(control::Strategy strategy, const sim::WalkResult& r) 
   w.overridden_share = r.overridden_share;
   w.solve_p99_us = r.solve_p99_us;
   w.wall_time = r.wall_time;
+  if (r.plant_load.overflowed) {  // dropped contacts: the outcome means nothing
+    w.outcome = "error";
+    w.error = plantOverflowMessage(r.plant_load);
+  }
   return w;
 }
 

@@ -90,6 +90,7 @@ std::vector<GaitParameterEntry> gaitParameterTable(GaitParameters& p) {
   t.push_back({"ik.tolerance", &p.ik.tolerance, 1e-14, 1e-3, "m, rad"});
   t.push_back({"ik.max_iterations", &p.ik.max_iterations, 1, 1000, "-"});
   t.push_back({"ik.damping", &p.ik.damping, 0.0, 1.0, "-"});
+  t.push_back({"ik.stride", &p.ik.stride, 1, 50, "samples"});
   t.push_back({"sole.x_min", &p.sole.x_min, -0.5, 0.0, "m"});
   t.push_back({"sole.x_max", &p.sole.x_max, 0.0, 0.6, "m"});
   t.push_back({"sole.y_min", &p.sole.y_min, -0.3, 0.0, "m"});

@@ -63,6 +63,69 @@ std::string formatTime(double t) {
   return out.str();
 }
 
+// The samples the IK solves: every stride-th, every phase boundary (where the feet's and the
+// CoM's motion change law, so that no interpolation spans one) and the last; increasing.
+std::vector<Eigen::Index> ikKnots(const FootstepPlan& plan, int stride, double rate,
+                                  Eigen::Index count) {
+  std::vector<Eigen::Index> knots;
+  for (Eigen::Index k = 0; k < count; k += stride) knots.push_back(k);
+  for (const GaitPhase& phase : plan.phases) {
+    knots.push_back(std::clamp<Eigen::Index>(std::lround(phase.end * rate), 0, count - 1));
+  }
+  knots.push_back(count - 1);
+  std::sort(knots.begin(), knots.end());
+  knots.erase(std::unique(knots.begin(), knots.end()), knots.end());
+  return knots;
+}
+
+// Samples a+1 .. b-1 from the solved samples a and b, over H = (b - a) h, u = (k - a) / (b - a):
+// pelvis position and joints by the cubic Hermite of (q, v) at both ends,
+//   y(u) = h00 y_a + H h10 m_a + h01 y_b + H h11 m_b,  y'(u) its derivative / H,
+// the pelvis quaternion by the normalised blend (1 - u) q_a + u q_b and its angular velocity
+// by (1 - u) w_a + u w_b (the gait keeps the pelvis level: both are constant up to the IK's
+// tolerance). Columns are q (19) and v (18).
+void interpolateSamples(Eigen::Index a, Eigen::Index b, double h, Eigen::MatrixXd& q,
+                        Eigen::MatrixXd& v) {
+  const double span = static_cast<double>(b - a) * h;
+  for (Eigen::Index k = a + 1; k < b; ++k) {
+    const double u = static_cast<double>(k - a) / static_cast<double>(b - a);
+    const HermiteWeights value = valueWeights(u, span);
+    const HermiteWeights rate = rateWeights(u, span);
+    const auto blend = [&](const HermiteWeights& w, const Eigen::MatrixXd& y, Eigen::Index row_y,
+                           Eigen::Index row_m, Eigen::Index rows) {
+      return Eigen::VectorXd(
+          w.y0 * y.col(a).segment(row_y, rows) + w.m0 * v.col(a).segment(row_m, rows) +
+          w.y1 * y.col(b).segment(row_y, rows) + w.m1 * v.col(b).segment(row_m, rows));
+    };
+    q.col(k).head<3>() = blend(value, q, 0, 0, 3);
+    q.col(k).tail<12>() = blend(value, q, kBaseConfiguration, kBaseVelocity, 12);
+    q.col(k).segment<4>(3) =
+        ((1.0 - u) * q.col(a).segment<4>(3) + u * q.col(b).segment<4>(3)).normalized();
+    const Eigen::VectorXd linear = blend(rate, q, 0, 0, 3);
+    const Eigen::VectorXd joints = blend(rate, q, kBaseConfiguration, kBaseVelocity, 12);
+    v.col(k).head<3>() = linear;
+    v.col(k).tail<12>() = joints;
+    v.col(k).segment<3>(3) = (1.0 - u) * v.col(a).segment<3>(3) + u * v.col(b).segment<3>(3);
+  }
+}
+
+// Every sample's joints within their limits; throws naming the joint and the time.
+void checkJointLimits(const Eigen::MatrixXd& q, const JointLimits& limits, double h) {
+  const auto& names = jointNames();
+  for (Eigen::Index k = 0; k < q.cols(); ++k) {
+    for (int j = 0; j < control::RobotModel::kJointCount; ++j) {
+      const double angle = q(kBaseConfiguration + j, k);
+      if (angle < limits.lower(j) || angle > limits.upper(j)) {
+        throw std::runtime_error("gait: joint " + names[static_cast<std::size_t>(j)] + " at " +
+                                 std::to_string(angle) + " rad leaves its range [" +
+                                 std::to_string(limits.lower(j)) + ", " +
+                                 std::to_string(limits.upper(j)) +
+                                 "] rad at t = " + formatTime(static_cast<double>(k) * h));
+      }
+    }
+  }
+}
+
 }  // namespace
 
 const std::vector<std::string>& jointNames() {
@@ -108,14 +171,21 @@ NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotM
   gait.configurations_.resize(model.configurationSize(), count);
   gait.velocities_.resize(model.velocitySize(), count);
 
+  const std::vector<Eigen::Index> knots =
+      ikKnots(gait.footsteps_, parameters.ik.stride, rate, count);
   Eigen::VectorXd q = standing_q;
   Eigen::VectorXd v = zero_v;
+  Eigen::VectorXd predicted(q.size());
   IkTargets targets;
   IkTargetVelocities rates;
   long total_iterations = 0;
-  const auto& names = jointNames();
-  for (Eigen::Index k = 0; k < count; ++k) {
+  for (std::size_t n = 0; n < knots.size(); ++n) {
+    const Eigen::Index k = knots[n];
     const double t = static_cast<double>(k) * gait.period_;
+    if (n > 0) {  // warm start: the previous solution moved on by its velocity
+      model.integrate(q, v, t - static_cast<double>(knots[n - 1]) * gait.period_, predicted);
+      q = predicted;
+    }
     const ComSample com = gait.com_.sample(t);
     const FeetState feet = gait.feet(t);
     targets.com << com.position, com_height;
@@ -129,30 +199,24 @@ NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotM
                                " iterations): the walk is out of the model's reach; try a "
                                "larger com.lowering or a shorter footsteps.step_length");
     }
-    const double com_error = (model.centerOfMass() - targets.com).norm();
-    for (int j = 0; j < control::RobotModel::kJointCount; ++j) {
-      const double angle = q(kBaseConfiguration + j);
-      if (angle < limits.lower(j) || angle > limits.upper(j)) {
-        throw std::runtime_error("gait: joint " + names[static_cast<std::size_t>(j)] + " at " +
-                                 std::to_string(angle) + " rad leaves its range [" +
-                                 std::to_string(limits.lower(j)) + ", " +
-                                 std::to_string(limits.upper(j)) + "] rad at t = " + formatTime(t));
-      }
-    }
     rates.com << com.velocity, 0.0;
     rates.left_sole = feet.left.velocity;
     rates.right_sole = feet.right.velocity;
     ik.velocityAtSolution(rates, v);  // the Jacobian of solve()'s last update, at this q
     gait.configurations_.col(k) = q;
     gait.velocities_.col(k) = v;
+    if (n > 0)
+      interpolateSamples(knots[n - 1], k, gait.period_, gait.configurations_, gait.velocities_);
     IkStatistics& stats = gait.ik_statistics_;
     stats.max_task_error = std::max(stats.max_task_error, result.error);
-    stats.max_com_error = std::max(stats.max_com_error, com_error);
+    stats.max_com_error =
+        std::max(stats.max_com_error, (model.centerOfMass() - targets.com).norm());
     stats.max_iterations = std::max(stats.max_iterations, result.iterations);
     total_iterations += result.iterations;
   }
   gait.ik_statistics_.mean_iterations =
-      static_cast<double>(total_iterations) / static_cast<double>(count);
+      static_cast<double>(total_iterations) / static_cast<double>(knots.size());
+  checkJointLimits(gait.configurations_, limits, gait.period_);
 
   // Per single-support phase: the swing leg's path and the LIP boundary states.
   for (const Step& step : gait.footsteps_.steps) {

@@ -199,6 +199,9 @@ Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info) {
   summary["realtime_factor"] =
       result.wall_time > 0.0 ? number(result.simulated_time / result.wall_time) : Json(nullptr);
   summary["max_help_force_N"] = number(result.max_help_force);
+  summary["plant"] = {{"max_contacts", result.plant_load.max_contacts},
+                      {"max_constraint_rows", result.plant_load.max_constraint_rows},
+                      {"buffer_overflowed", result.plant_load.overflowed}};
   summary["setup"] = {{"planning_start", info.planning_start},
                       {"seed", info.seed},
                       {"help_force_cap_N", number(info.help_force_cap)},

@@ -208,9 +208,28 @@ void Simulator::reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v) {
   truth_.practitioner_force.setZero();
   truth_.practitioner_acting = false;
   sensor_faults_.reset();
+  load_ = PlantLoad{};
+  updateLoad();
   readSensors();
   updateTruth();
   fall_ = checkFall();
+}
+
+std::string plantOverflowMessage(const PlantLoad& load) {
+  return "plant: MuJoCo's contact or constraint buffer was full (up to " +
+         std::to_string(load.max_contacts) + " contacts and " +
+         std::to_string(load.max_constraint_rows) +
+         " constraint rows in one step), so contacts were dropped and the walk's physics is "
+         "invalid: raise simulation.nconmax / simulation.njmax in the model configuration";
+}
+
+void Simulator::updateLoad() noexcept {
+  const mjData* d = data_.get();
+  load_.max_contacts = std::max(load_.max_contacts, d->ncon);
+  load_.max_constraint_rows = std::max(load_.max_constraint_rows, d->nefc);
+  // MuJoCo counts each warning since mj_resetData; a full buffer drops what did not fit.
+  load_.overflowed =
+      d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0;
 }
 
 Eigen::VectorXd Simulator::placedOnGround(const Eigen::VectorXd& q) {
@@ -273,6 +292,7 @@ void Simulator::step() noexcept {
     for (int i = 0; i < 3; ++i) wrench[i] = force[i];
     mj_step2(m, d);
     mj_step1(m, d);
+    updateLoad();
   }
   readSensors();
   updateTruth();

@@ -453,6 +453,7 @@ WalkResult SteppedWalk::result() const {
     if (started >= 0.0 && result.push_time < 0.0) result.push_time = started;
   }
   result.simulated_time = s.simulator.time();
+  result.plant_load = s.simulator.plantLoad();
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
   result.steps_completed = s.controller.stepsCompleted();

@@ -1,6 +1,7 @@
 // The nominal gait on the MuJoCo model: IK accuracy, joint limits, CoM, feet, per-step paths
 // and LIP boundary states, checked on an independent model instance.
 #include <gtest/gtest.h>
+#include <cstdio>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -208,6 +209,28 @@ TEST(NominalGaitPatients, ShortAndTallPatientsWalkWithinLimits) {
     }) << "height "
        << height;
   }
+}
+
+// The IK solved on every 5th sample (the default) against every sample: the samples between
+// are cubic Hermite interpolants of the solved q and v, so they differ from the IK's own
+// solution by O(h^4) terms, here (5 ms) far below the IK's tolerance on the tasks.
+TEST(NominalGaitPatients, StridedIkMatchesSolvingEverySample) {
+  GaitParameters every;
+  every.ik.stride = 1;
+  const GaitParameters strided;  // default stride 5
+  ASSERT_EQ(strided.ik.stride, 5);
+  model::ModelParameters model_parameters;
+  model_parameters.patient.height = 1.90;
+  const NominalGait reference = buildNominalGait(every, model_parameters);
+  const NominalGait gait = buildNominalGait(strided, model_parameters);
+  ASSERT_EQ(gait.sampleCount(), reference.sampleCount());
+  const Eigen::MatrixXd dq = gait.configurations() - reference.configurations();
+  const Eigen::MatrixXd dv = gait.velocities() - reference.velocities();
+  EXPECT_LT(dq.cwiseAbs().maxCoeff(), 1e-7);  // [m, rad]
+  EXPECT_LT(dv.cwiseAbs().maxCoeff(), 1e-4);  // [m/s, rad/s]
+  EXPECT_LT(gait.ikStatistics().max_com_error, 1e-8);
+  std::printf("stride 5 against 1: max |dq| %.2e, max |dv| %.2e\n", dq.cwiseAbs().maxCoeff(),
+              dv.cwiseAbs().maxCoeff());
 }
 
 TEST(NominalGaitPatients, UnreachableWalkIsRejectedWithAReason) {

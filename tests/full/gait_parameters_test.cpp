@@ -94,6 +94,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadCase{"swing: {lift_peak: 0.95}", "swing.lift_peak"},
                       BadCase{"sole: {x_max: -0.1}", "sole.x_max"},
                       BadCase{"ik: {max_iterations: 0}", "ik.max_iterations"},
+                      BadCase{"ik: {stride: 0}", "ik.stride"},
+                      BadCase{"ik: {stride: 2.5}", "ik.stride"},
                       BadCase{"swing: [1, 2]", "swing"},
                       BadCase{"unknown_section: {a: 1}", "unknown_section.a"}),
     // Test names from the case index and its key (ctest shows them instead of a byte dump).

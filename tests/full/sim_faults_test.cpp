@@ -377,4 +377,29 @@ TEST(SimulatorFaults, StepWithEveryFaultAllocatesNothing) {
   EXPECT_EQ(mallocs, 0);
 }
 
+// The plant's load: standing on both soles, each sole box on the floor plane is 4 contacts of
+// 4 pyramid rows (condim 3), so 8 contacts and at least 32 rows; MuJoCo's constraint buffer
+// of the default size holds them, one of 10 rows cannot, and the plant says so.
+exorehab::sim::PlantLoad standOnPlant(int njmax) {
+  exorehab::model::ModelParameters parameters;
+  parameters.simulation.njmax = njmax;
+  Simulator plant(parameters, SimulatorConfig{});
+  plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
+              Eigen::VectorXd::Zero(18));
+  for (int k = 0; k < 50; ++k) plant.step();
+  return plant.plantLoad();
+}
+
+TEST(PlantLoad, CountsContactsAndRowsAndFlagsAFullBuffer) {
+  const exorehab::sim::PlantLoad standing = standOnPlant(1000);
+  EXPECT_EQ(standing.max_contacts, 8);
+  EXPECT_GE(standing.max_constraint_rows, 4 * standing.max_contacts);
+  EXPECT_FALSE(standing.overflowed);
+  const exorehab::sim::PlantLoad cramped = standOnPlant(10);
+  EXPECT_TRUE(cramped.overflowed);
+  EXPECT_LE(cramped.max_constraint_rows, 10);
+  EXPECT_NE(exorehab::sim::plantOverflowMessage(cramped).find("simulation.njmax"),
+            std::string::npos);
+}
+
 }  // namespace

@@ -297,6 +297,7 @@ TEST(WalkSummary, HasTheDocumentedKeysInOrder) {
                                           "wall_time_s",
                                           "realtime_factor",
                                           "max_help_force_N",
+                                          "plant",
                                           "setup"};
   std::vector<std::string> keys;
   for (const auto& item : summary.items()) keys.push_back(item.key());

@@ -50,12 +50,12 @@ struct StepGait {
   lip::SupportPolygon polygon;  ///< U: the support sole in its frame [m]
 };
 
-/// Quality figures of the inverse kinematics over all samples.
+/// Quality figures of the inverse kinematics over the samples it solved (ik.stride).
 struct IkStatistics {
-  double max_task_error = 0.0;  ///< largest IK task error at a sample [m, rad]
-  double max_com_error = 0.0;   ///< largest |model CoM - planned CoM| at a sample [m]
-  int max_iterations = 0;       ///< most Gauss-Newton iterations a sample took
-  double mean_iterations = 0.0;
+  double max_task_error = 0.0;   ///< largest IK task error at a solved sample [m, rad]
+  double max_com_error = 0.0;    ///< largest |model CoM - planned CoM| at a solved sample [m]
+  int max_iterations = 0;        ///< most Gauss-Newton iterations a solve took
+  double mean_iterations = 0.0;  ///< Gauss-Newton iterations per solve
 };
 
 /// The nominal gait, sampled at the parameters' rate.

@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "exorehab/control/sensor_readings.hpp"
@@ -175,6 +176,20 @@ struct TruthState {
   bool practitioner_acting = false;  ///< the practitioner's hand pushed in this tick's last substep
 };
 
+/// How hard the plant's contact solver worked since the last reset: the most contacts and
+/// constraint rows of one physics step, and whether MuJoCo ran out of room for them (model
+/// simulation.nconmax / njmax), which drops contacts or constraints and so invalidates the
+/// physics from that step on.
+struct PlantLoad {
+  int max_contacts = 0;         ///< [-]
+  int max_constraint_rows = 0;  ///< [-]
+  bool overflowed = false;      ///< MuJoCo's contact or constraint buffer was full
+};
+
+/// What to tell the user of a walk whose plant overflowed (load.overflowed): which buffers, and
+/// the model keys that size them.
+std::string plantOverflowMessage(const PlantLoad& load);
+
 /// MuJoCo plant stepped with mj_step1 / mj_step2 so that efforts set between the two act on
 /// the same step. Construction compiles the model (allocates, may throw); step() and the
 /// accessors allocate nothing.
@@ -222,12 +237,17 @@ class Simulator {
   FallReason fallReason() const noexcept { return fall_; }
   double time() const noexcept;
 
+  /// The contact solver's load since reset() (PlantLoad).
+  const PlantLoad& plantLoad() const noexcept { return load_; }
+
   const mjModel& mujocoModel() const noexcept { return *model_; }
   const mjData& mujocoData() const noexcept { return *data_; }
 
  private:
   void readSensors() noexcept;
   void updateTruth() noexcept;
+  /// Folds the current step's contacts and constraint rows into load_.
+  void updateLoad() noexcept;
   /// Whole-body CoM velocity from the current velocity stage [m/s].
   Eigen::Vector3d comVelocity() const noexcept;
   /// Which soles touch the floor now.
@@ -272,6 +292,7 @@ class Simulator {
   control::SensorReadings readings_;
   TruthState truth_;
   FallReason fall_ = FallReason::none;
+  PlantLoad load_;
 };
 
 }  // namespace exorehab::sim

@@ -172,6 +172,8 @@ struct WalkResult {
   double push_time = -1.0;            ///< when the first step push started [s], -1 without
   double simulated_time = 0.0;        ///< [s]
   double wall_time = 0.0;             ///< [s]
+  /// The plant's contact solver load; overflowed means the physics is invalid from then on.
+  PlantLoad plant_load;
   std::vector<TickRow> rows;
 };
 
