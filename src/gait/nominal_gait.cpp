@@ -47,14 +47,21 @@ SampleInterval sampleInterval(double time, double h, Eigen::Index samples) noexc
   return i;
 }
 
-// w.y0 y_k + w.m0 m_k + w.y1 y_k+1 + w.m1 m_k+1 over N rows, from row `row_y` of the values and
-// row `row_m` of the slopes.
+// w.y0 y_a + w.m0 m_a + w.y1 y_b + w.m1 m_b over N rows, from row `row_y` of the values and
+// row `row_m` of the slopes, between columns a and b (the interval the weights were made for).
 template <int N>
 Eigen::Matrix<double, N, 1> hermite(const HermiteWeights& w, const Eigen::MatrixXd& values,
-                                    const Eigen::MatrixXd& slopes, Eigen::Index k,
+                                    const Eigen::MatrixXd& slopes, Eigen::Index a, Eigen::Index b,
                                     Eigen::Index row_y, Eigen::Index row_m) noexcept {
-  return w.y0 * values.col(k).segment<N>(row_y) + w.m0 * slopes.col(k).segment<N>(row_m) +
-         w.y1 * values.col(k + 1).segment<N>(row_y) + w.m1 * slopes.col(k + 1).segment<N>(row_m);
+  return w.y0 * values.col(a).segment<N>(row_y) + w.m0 * slopes.col(a).segment<N>(row_m) +
+         w.y1 * values.col(b).segment<N>(row_y) + w.m1 * slopes.col(b).segment<N>(row_m);
+}
+
+// The level pelvis's quaternion (q rows 3-6) at u in [0, 1] between columns a and b: the
+// normalised blend (1 - u) q_a + u q_b (both are level up to the IK's tolerance).
+Eigen::Vector4d pelvisQuaternion(const Eigen::MatrixXd& q, Eigen::Index a, Eigen::Index b,
+                                 double u) noexcept {
+  return ((1.0 - u) * q.col(a).segment<4>(3) + u * q.col(b).segment<4>(3)).normalized();
 }
 
 std::string formatTime(double t) {
@@ -91,20 +98,11 @@ void interpolateSamples(Eigen::Index a, Eigen::Index b, double h, Eigen::MatrixX
     const double u = static_cast<double>(k - a) / static_cast<double>(b - a);
     const HermiteWeights value = valueWeights(u, span);
     const HermiteWeights rate = rateWeights(u, span);
-    const auto blend = [&](const HermiteWeights& w, const Eigen::MatrixXd& y, Eigen::Index row_y,
-                           Eigen::Index row_m, Eigen::Index rows) {
-      return Eigen::VectorXd(
-          w.y0 * y.col(a).segment(row_y, rows) + w.m0 * v.col(a).segment(row_m, rows) +
-          w.y1 * y.col(b).segment(row_y, rows) + w.m1 * v.col(b).segment(row_m, rows));
-    };
-    q.col(k).head<3>() = blend(value, q, 0, 0, 3);
-    q.col(k).tail<12>() = blend(value, q, kBaseConfiguration, kBaseVelocity, 12);
-    q.col(k).segment<4>(3) =
-        ((1.0 - u) * q.col(a).segment<4>(3) + u * q.col(b).segment<4>(3)).normalized();
-    const Eigen::VectorXd linear = blend(rate, q, 0, 0, 3);
-    const Eigen::VectorXd joints = blend(rate, q, kBaseConfiguration, kBaseVelocity, 12);
-    v.col(k).head<3>() = linear;
-    v.col(k).tail<12>() = joints;
+    q.col(k).head<3>() = hermite<3>(value, q, v, a, b, 0, 0);
+    q.col(k).segment<4>(3) = pelvisQuaternion(q, a, b, u);
+    q.col(k).tail<12>() = hermite<12>(value, q, v, a, b, kBaseConfiguration, kBaseVelocity);
+    v.col(k).head<3>() = hermite<3>(rate, q, v, a, b, 0, 0);
+    v.col(k).tail<12>() = hermite<12>(rate, q, v, a, b, kBaseConfiguration, kBaseVelocity);
     v.col(k).segment<3>(3) = (1.0 - u) * v.col(a).segment<3>(3) + u * v.col(b).segment<3>(3);
   }
 }
@@ -252,13 +250,13 @@ NominalGait NominalGait::build(const GaitParameters& parameters, control::RobotM
 
 Eigen::Matrix<double, 12, 1> NominalGait::joints(double time) const noexcept {
   const SampleInterval i = sampleInterval(time, period_, configurations_.cols());
-  return hermite<12>(valueWeights(i.u, period_), configurations_, velocities_, i.k,
+  return hermite<12>(valueWeights(i.u, period_), configurations_, velocities_, i.k, i.k + 1,
                      kBaseConfiguration, kBaseVelocity);
 }
 
 Eigen::Matrix<double, 12, 1> NominalGait::jointVelocities(double time) const noexcept {
   const SampleInterval i = sampleInterval(time, period_, configurations_.cols());
-  return hermite<12>(rateWeights(i.u, period_), configurations_, velocities_, i.k,
+  return hermite<12>(rateWeights(i.u, period_), configurations_, velocities_, i.k, i.k + 1,
                      kBaseConfiguration, kBaseVelocity);
 }
 
@@ -267,11 +265,9 @@ Eigen::VectorXd NominalGait::configuration(double time) const {
   const Eigen::Index k = i.k;
   Eigen::VectorXd q = configurations_.col(k);
   // Pelvis position: Hermite on the world-frame linear velocity.
-  q.head<3>() = hermite<3>(valueWeights(i.u, period_), configurations_, velocities_, k, 0, 0);
-  // Pelvis orientation (level throughout, up to the IK tolerance): normalised blend.
-  const Eigen::Vector4d quaternion = (1.0 - i.u) * configurations_.col(k).segment<4>(3) +
-                                     i.u * configurations_.col(k + 1).segment<4>(3);
-  q.segment<4>(3) = quaternion.normalized();
+  q.head<3>() =
+      hermite<3>(valueWeights(i.u, period_), configurations_, velocities_, k, k + 1, 0, 0);
+  q.segment<4>(3) = pelvisQuaternion(configurations_, k, k + 1, i.u);
   q.tail<12>() = joints(i.time);
   return q;
 }

@@ -1,10 +1,10 @@
 // The nominal gait on the MuJoCo model: IK accuracy, joint limits, CoM, feet, per-step paths
 // and LIP boundary states, checked on an independent model instance.
 #include <gtest/gtest.h>
-#include <cstdio>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstdio>
 #include <memory>
 #include <stdexcept>
 #include <string>
