@@ -107,6 +107,15 @@ com_velocity_filter_time: 0.01  # estimator: first-order low-pass of the CoM vel
 imu_orientation_filter_time: 0.02  # estimator: complementary attitude filter (gyroscope + IMU
                           # attitude) time constant [s]; 0 = the IMU attitude as it is
                           # (README's sensor-noise table measures both)
+imu_tilt_correction_time: 0.3  # estimator: the IMU attitude's tilt offset is learned from the
+                          # support sole, flat on level ground while it carries load with its
+                          # CoP inside it, with this time constant [s]; 0 = off (the IMU
+                          # trusted: a drifting or biased IMU then tilts the whole estimate)
+imu_tilt_correction_margin: 0.02  # the CoP that far inside the sole's edges [m]: a sole rolling
+                          # over an edge with the robot is not levelled
+imu_tilt_correction_max_rate: 0.2  # the offset turns at most this fast [rad/s]: well above the
+                          # IMU drifts of the fault campaign (0.02); a large IMU step (which
+                          # the disagreement hazard stops the walk for) is levelled over ~1 s
 
 safety:                   # hazard detection and the safe stop (docs/safety.md)
   safe_stop: true         # a stopping hazard ends the walk by a safe stop (false: log only)

@@ -1,5 +1,6 @@
 #include "exorehab/control/state_estimator.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -45,6 +46,17 @@ void reanchor(EstimatorData& data, Side side) noexcept {
   data.anchor = data.state.sole[static_cast<int>(side)].position;
 }
 
+void learnImuTiltOffset(const Eigen::Matrix3d& sole_rotation, double dt, double time_constant,
+                        double max_rate, Eigen::Quaterniond& imu_offset) noexcept {
+  const Eigen::Quaterniond level =
+      Eigen::Quaterniond::FromTwoVectors(sole_rotation.col(2), Eigen::Vector3d::UnitZ());
+  const double angle = Eigen::AngleAxisd(level).angle();  // theta [rad]
+  if (!(angle > 0.0)) return;
+  const double step = std::min(dt / (time_constant + dt) * angle, max_rate * dt);
+  imu_offset =
+      (Eigen::Quaterniond::Identity().slerp(step / angle, level) * imu_offset).normalized();
+}
+
 bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
               EstimatorData& data) noexcept {
   const bool finite = sensors.joint_position.allFinite() && sensors.joint_velocity.allFinite() &&
@@ -61,6 +73,9 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   const double dt = sensors.time - data.last_time;
   const bool filtering = data.last_time >= 0.0 && dt > 0.0;
   Eigen::Quaterniond orientation = sensors.imu_orientation.normalized();
+  if (estimator.imu_tilt_correction_time > 0.0) {
+    orientation = (data.imu_offset * orientation).normalized();
+  }
   if (estimator.imu_orientation_filter_time > 0.0 && filtering) {
     // Complementary filter: the previous attitude turned by the gyroscope over dt (body rates,
     // q+ = q exp(w dt / 2)), pulled toward the IMU's attitude by a = dt / (T + dt).
@@ -109,6 +124,7 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   // Centre of pressure.
   double total = 0.0;
   Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  bool anchor_flat = false;  // the anchor sole's CoP well inside it (not rolling on an edge)
   for (int side = 0; side < 2; ++side) {
     s.sole[side] = model.framePlacement(estimator.sole_frame[side]);
     s.sole[side].position += base_position;
@@ -121,6 +137,12 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
       const Eigen::Vector3d local((-w.torque.y() - h * w.force.x()) / fz,
                                   (w.torque.x() - h * w.force.y()) / fz, 0.0);
       const Eigen::Vector3d world = s.sole[side].position + s.sole[side].rotation * local;
+      if (side == static_cast<int>(data.anchor_side)) {
+        const double m = estimator.imu_tilt_correction_margin;
+        const lip::SupportPolygon& u = estimator.sole;
+        anchor_flat = local.x() > u.x_min + m && local.x() < u.x_max - m &&
+                      local.y() > u.y_min + m && local.y() < u.y_max - m;
+      }
       s.sole_cop[side] = world.head<2>();
       weighted += fz * s.sole_cop[side];
       total += fz;
@@ -129,6 +151,12 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
     }
   }
   if (total > 1e-6) s.cop = weighted / total;
+  const int anchor_side = static_cast<int>(data.anchor_side);
+  if (estimator.imu_tilt_correction_time > 0.0 && filtering && s.loaded[anchor_side] &&
+      anchor_flat) {
+    learnImuTiltOffset(s.sole[anchor_side].rotation, dt, estimator.imu_tilt_correction_time,
+                       estimator.imu_tilt_correction_max_rate, data.imu_offset);
+  }
   s.valid = true;
   return true;
 }

@@ -52,6 +52,11 @@ void validateConfiguration(const WalkControllerConfig& config, const WalkReferen
   if (!(config.imu_orientation_filter_time >= 0.0)) {
     throw std::invalid_argument("walk controller: imu_orientation_filter_time must be >= 0");
   }
+  if (!(config.imu_tilt_correction_time >= 0.0) || !(config.imu_tilt_correction_margin >= 0.0) ||
+      !(config.imu_tilt_correction_max_rate >= 0.0)) {
+    throw std::invalid_argument(
+        "walk controller: imu_tilt_correction_time, _margin and _max_rate must be >= 0");
+  }
   const PlannedTransferConfig& transfer = config.planned_transfer;
   if (!(transfer.corridor_half_width > 0.0 && transfer.corridor_half_width <= 1.0) ||
       !(transfer.pace_min > 0.0) || !(transfer.pace_max > transfer.pace_min)) {
@@ -93,6 +98,10 @@ WalkControllerModel makeControllerModel(const WalkControllerConfig& config,
   validateRobots(estimation_robot, target_robot, model.estimator);
   model.estimator.com_velocity_filter_time = config.com_velocity_filter_time;
   model.estimator.imu_orientation_filter_time = config.imu_orientation_filter_time;
+  model.estimator.imu_tilt_correction_time = config.imu_tilt_correction_time;
+  model.estimator.imu_tilt_correction_margin = config.imu_tilt_correction_margin;
+  model.estimator.imu_tilt_correction_max_rate = config.imu_tilt_correction_max_rate;
+  model.estimator.sole = reference.sole_polygon;
   return model;
 }
 

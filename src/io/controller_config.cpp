@@ -221,6 +221,10 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"com_velocity_filter_time", &c.com_velocity_filter_time, 0.0, 1.0, false, "s"});
   t.push_back(
       {"imu_orientation_filter_time", &c.imu_orientation_filter_time, 0.0, 10.0, false, "s"});
+  t.push_back({"imu_tilt_correction_time", &c.imu_tilt_correction_time, 0.0, 100.0, false, "s"});
+  t.push_back({"imu_tilt_correction_margin", &c.imu_tilt_correction_margin, 0.0, 0.1, false, "m"});
+  t.push_back(
+      {"imu_tilt_correction_max_rate", &c.imu_tilt_correction_max_rate, 0.0, 1.0, false, "rad/s"});
   addSafety(t, c.safety);
   return t;
 }

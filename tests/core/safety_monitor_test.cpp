@@ -232,6 +232,24 @@ TEST(SafetyMonitor, TickOverrunsInARow) {
   EXPECT_TRUE(found(closeTick(0.0, data), Hazard::tick_over_budget));
 }
 
+// A loaded sole seen tilted past the limit (the robot rolling over its edge, or an IMU that no
+// longer gives the attitude) warns of a fall as it stops the walk.
+TEST(SafetyMonitor, ATiltedLoadedSoleWarnsOfAFall) {
+  const SafetyConfig config;
+  SafetyMonitorData data;
+  const Eigen::Matrix3d tilted =
+      Eigen::AngleAxisd(2.0 * config.imu_disagreement, Eigen::Vector3d::UnitX()).toRotationMatrix();
+  double now = 0.0;
+  while (data.fall_warning_time < 0.0 && now < 1.0) {
+    checkImuOdometry(config, tilted, true, now, data);
+    closeTick(now, data);
+    now += 1e-3;
+  }
+  EXPECT_NEAR(data.fall_warning_time, config.imu_disagreement_time, 1.5e-3);
+  EXPECT_TRUE(found(data.seen, Hazard::imu_odometry_disagreement));
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::imu_odometry_disagreement));
+}
+
 TEST(SafetyMonitor, FallWarningKeepsItsFirstTime) {
   SafetyMonitorData data;
   raise(Hazard::missed_touch_down, data);

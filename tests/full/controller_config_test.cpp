@@ -121,7 +121,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 16 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 832u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 848u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -213,3 +213,48 @@ TEST(EstimatorFilter, AttitudeFilterRemovesIMUNoiseWithoutLag) {
 }
 
 }  // namespace
+
+namespace {
+
+// The IMU tilt offset learned from the flat support soles: a standing robot whose IMU attitude
+// drifts at r = 0.02 rad/s about x. Without the offset the estimated attitude is off by r t
+// (0.1 rad after 5 s); with it the error settles at the first-order lag r T (T = 0.3 s: 6 mrad),
+// the drift being below the offset's turn-rate limit.
+double attitudeErrorAfterDrift(double correction_time) {
+  constexpr double kDriftRate = 0.02;  // [rad/s]
+  constexpr int kTicks = 5000;         // 5 s at 1 kHz
+  model::ModelParameters parameters;
+  const Eigen::VectorXd q0 = model::standingConfiguration(parameters);
+  sim::SimulatorConfig config;
+  config.faults.sensors.imu_drift = {kDriftRate, sim::FaultAxis::x, 0.0};
+  sim::Simulator simulator(parameters, config);
+  simulator.reset(q0, Eigen::VectorXd::Zero(18));
+  model::MujocoRobotModel robot(parameters);
+  control::EstimatorModel em = control::makeEstimatorModel(robot, q0);
+  em.imu_orientation_filter_time = 0.02;
+  em.imu_tilt_correction_time = correction_time;
+  const model::SoleParameters& sole = parameters.exo.sole;
+  em.sole = {.x_min = -sole.back,
+             .x_max = sole.length - sole.back,
+             .y_min = -0.5 * sole.width,
+             .y_max = 0.5 * sole.width};
+  robot.update(q0, Eigen::VectorXd::Zero(18));
+  control::EstimatorData ed = control::makeEstimatorData(
+      robot, control::Side::left, robot.framePlacement(em.sole_frame[0]).position);
+  for (int i = 0; i < kTicks; ++i) {
+    simulator.setExoskeletonTorques(holdPosture(simulator.sensors(), q0));
+    simulator.step();
+    EXPECT_TRUE(control::estimate(em, robot, simulator.sensors(), ed));
+  }
+  const Eigen::VectorXd& q = simulator.truth().q;
+  return Eigen::Quaterniond(q[3], q[4], q[5], q[6]).angularDistance(ed.orientation);
+}
+
+TEST(EstimatorFilter, ImuTiltOffsetFollowsADriftWithinItsLag) {
+  const double uncorrected = attitudeErrorAfterDrift(0.0);
+  const double corrected = attitudeErrorAfterDrift(0.3);
+  EXPECT_NEAR(uncorrected, 0.02 * 5.0, 0.01) << "[rad]: the drift r t, unseen";
+  EXPECT_LT(corrected, 2.0 * 0.02 * 0.3) << "[rad]: within twice the lag r T";
+}
+
+}  // namespace

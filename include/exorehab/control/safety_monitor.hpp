@@ -89,9 +89,13 @@ struct SafetyConfig {
 inline constexpr HazardSet kStoppingHazards =
     ~(bit(Hazard::sensor_invalid) | bit(Hazard::sensor_out_of_range));
 
-/// The hazards that warn of a fall: nothing the controller does can be trusted to stop it.
-inline constexpr HazardSet kFallWarningHazards =
-    bit(Hazard::sensors_lost) | bit(Hazard::dcm_unrecoverable);
+/// The hazards that warn of a fall: nothing the controller does can be trusted to stop it. A
+/// loaded support sole that the estimate sees tilted past imu_disagreement is either the robot
+/// rolling over the sole's edge or an IMU that no longer gives the attitude the balance is
+/// estimated with: either way a fall may follow.
+inline constexpr HazardSet kFallWarningHazards = bit(Hazard::sensors_lost) |
+                                                 bit(Hazard::dcm_unrecoverable) |
+                                                 bit(Hazard::imu_odometry_disagreement);
 
 /// The detectors' memory (fixed size) and what they found.
 struct SafetyMonitorData {

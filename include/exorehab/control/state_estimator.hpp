@@ -8,6 +8,7 @@
 
 #include "exorehab/control/robot_model.hpp"
 #include "exorehab/control/sensor_readings.hpp"
+#include "exorehab/lip/support_polygon.hpp"
 
 namespace exorehab::control {
 
@@ -25,6 +26,16 @@ struct EstimatorModel {
   /// the gyroscope, pulled toward the IMU's attitude by a = dt / (T + dt); 0 takes the IMU's
   /// attitude as it is.
   double imu_orientation_filter_time = 0.0;
+  /// Time constant of the IMU attitude's tilt offset learned from the loaded support sole [s]:
+  /// a sole carrying load lies flat on the (level) ground, so the tilt the estimate gives it is
+  /// the IMU's error (a bias, a drift). 0 = off: the IMU's attitude is trusted as it is.
+  double imu_tilt_correction_time = 0.0;
+  /// The sole in its own frame [m], and how far inside its edges the support sole's CoP must be
+  /// for the tilt offset to learn [m]: a sole whose CoP reaches an edge may be rolling over it
+  /// with the whole robot, and levelling it would hide the tilt of a fall.
+  lip::SupportPolygon sole;
+  double imu_tilt_correction_margin = 0.02;
+  double imu_tilt_correction_max_rate = 0.2;  ///< w_max of learnImuTiltOffset [rad/s]
 };
 
 /// Builds the estimator's model from a RobotModel (frame ids, sensor height from the distance
@@ -57,6 +68,9 @@ struct EstimatorData {
   Side anchor_side = Side::left;
   Eigen::Vector3d raw_com_velocity = Eigen::Vector3d::Zero();       ///< J_com v before the filter
   Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  ///< pelvis attitude used
+  /// World-frame correction of the IMU's attitude, R_imu,corrected = R_offset R_imu: identity
+  /// unless imu_tilt_correction_time > 0 (learnImuTiltOffset).
+  Eigen::Quaterniond imu_offset = Eigen::Quaterniond::Identity();
   double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
 };
 
@@ -69,10 +83,22 @@ EstimatorData makeEstimatorData(const RobotModel& model, Side side,
 /// its position. Call at touch-down, after estimate(). No allocation.
 void reanchor(EstimatorData& data, Side side) noexcept;
 
-/// One tick: base orientation from the IMU quaternion; joints from the encoders; base
-/// position p_b = p_anchor - p_sole(q with the pelvis at the origin); base velocity from the
-/// support sole at rest, J_sole,lin v = 0 with the IMU's angular velocity; CoM and
-/// c' = J_com v from the model; each sole's CoP from its wrench,
+/// The IMU tilt offset's update from a loaded support sole whose estimated orientation is
+/// `sole_rotation` (world): with C the smallest rotation taking the sole's normal n onto the
+/// world's vertical e_z (angle theta = acos(n . e_z) about a horizontal axis: no yaw),
+///   R_offset <- (C^f) R_offset,  f = min(a theta, w_max dt) / theta,  a = dt / (T + dt),
+/// a first-order pull (time constant T [s]) of the IMU's corrected attitude toward the one that
+/// levels the sole, turning at most w_max = `max_rate` [rad/s]: the offset follows a drift of
+/// rate r < w_max within r T, and a large step of the IMU (which the disagreement hazard
+/// reports) does not swing the estimated CoM across the sole in a fraction of a second.
+/// Cost: a few dozen flops.
+void learnImuTiltOffset(const Eigen::Matrix3d& sole_rotation, double dt, double time_constant,
+                        double max_rate, Eigen::Quaterniond& imu_offset) noexcept;
+
+/// One tick: base orientation from the IMU quaternion (times the learned tilt offset); joints from
+/// the encoders; base position p_b = p_anchor - p_sole(q with the pelvis at the origin); base
+/// velocity from the support sole at rest, J_sole,lin v = 0 with the IMU's angular velocity; CoM
+/// and c' = J_com v from the model; each sole's CoP from its wrench,
 ///   p_x = (-tau_y - h f_x) / f_z,  p_y = (tau_x - h f_y) / f_z  (h: sensor height),
 /// mapped to the world and averaged by normal force. With com_velocity_filter_time T > 0, c'
 /// is low-passed over the sensor-time steps (the first estimate starts the filter at J_com v). A

@@ -109,6 +109,9 @@ struct WalkControllerConfig {
   double tr_filter_time = 0.02;            ///< TR: low-pass time constant of tau'' [s]
   double com_velocity_filter_time = 0.01;  ///< estimator: low-pass of the CoM velocity [s], 0 off
   double imu_orientation_filter_time = 0.02;  ///< estimator: complementary attitude filter [s]
+  double imu_tilt_correction_time = 0.3;  ///< estimator: IMU tilt offset from the support sole [s]
+  double imu_tilt_correction_margin = 0.02;   ///< its CoP this far inside the sole's edges [m]
+  double imu_tilt_correction_max_rate = 0.2;  ///< the offset turns at most this fast [rad/s]
   SafetyConfig safety;  ///< hazard detection and the safe stop (docs/safety.md)
 };
 
