@@ -57,21 +57,13 @@ void learnImuTiltOffset(const Eigen::Matrix3d& sole_rotation, double dt, double 
       (Eigen::Quaterniond::Identity().slerp(step / angle, level) * imu_offset).normalized();
 }
 
-bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
-              EstimatorData& data) noexcept {
-  const bool finite = sensors.joint_position.allFinite() && sensors.joint_velocity.allFinite() &&
-                      sensors.imu_orientation.coeffs().allFinite() &&
-                      sensors.imu_angular_velocity.allFinite() &&
-                      sensors.sole[0].force.allFinite() && sensors.sole[0].torque.allFinite() &&
-                      sensors.sole[1].force.allFinite() && sensors.sole[1].torque.allFinite() &&
-                      sensors.imu_orientation.norm() > 0.5;
-  EstimatedState& s = data.state;
-  if (!finite) {
-    s.valid = false;
-    return false;
-  }
-  const double dt = sensors.time - data.last_time;
-  const bool filtering = data.last_time >= 0.0 && dt > 0.0;
+namespace {
+
+/// The pelvis attitude of this tick: the IMU's (times the learned tilt offset when on), through
+/// the complementary filter when on (`filtering`: a previous estimate dt [s] ago).
+Eigen::Quaterniond estimatedAttitude(const EstimatorModel& estimator, const SensorReadings& sensors,
+                                     double dt, bool filtering,
+                                     const EstimatorData& data) noexcept {
   Eigen::Quaterniond orientation = sensors.imu_orientation.normalized();
   if (estimator.imu_tilt_correction_time > 0.0) {
     orientation = (data.imu_offset * orientation).normalized();
@@ -88,6 +80,69 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
     const double blend = dt / (estimator.imu_orientation_filter_time + dt);
     orientation = predicted.slerp(blend, orientation).normalized();
   }
+  return orientation;
+}
+
+/// Whether a CoP at `local` (sole frame) lies more than `margin` inside the sole [m].
+bool insideSole(const Eigen::Vector3d& local, const lip::SupportPolygon& sole,
+                double margin) noexcept {
+  return local.x() > sole.x_min + margin && local.x() < sole.x_max - margin &&
+         local.y() > sole.y_min + margin && local.y() < sole.y_max - margin;
+}
+
+/// The soles' placements, loads and CoPs, and the overall CoP, from the kinematics at the origin
+/// shifted by `base_position` [m]; returns whether the anchor sole's CoP lies
+/// imu_tilt_correction_margin inside it.
+bool estimateSoles(const EstimatorModel& estimator, const RobotModel& model,
+                   const SensorReadings& sensors, const Eigen::Vector3d& base_position, Side anchor,
+                   EstimatedState& s) noexcept {
+  double total = 0.0;
+  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
+  bool anchor_flat = false;  // the anchor sole's CoP well inside it (not rolling on an edge)
+  for (int side = 0; side < 2; ++side) {
+    s.sole[side] = model.framePlacement(estimator.sole_frame[side]);
+    s.sole[side].position += base_position;
+    const SoleWrench& w = sensors.sole[side];
+    const double fz = w.force.z();
+    s.normal_force[side] = fz;
+    s.loaded[side] = fz > estimator.contact_force;
+    if (fz > 1e-6) {
+      const double h = estimator.sensor_height;
+      const Eigen::Vector3d local((-w.torque.y() - h * w.force.x()) / fz,
+                                  (w.torque.x() - h * w.force.y()) / fz, 0.0);
+      const Eigen::Vector3d world = s.sole[side].position + s.sole[side].rotation * local;
+      if (side == static_cast<int>(anchor)) {
+        anchor_flat = insideSole(local, estimator.sole, estimator.imu_tilt_correction_margin);
+      }
+      s.sole_cop[side] = world.head<2>();
+      weighted += fz * s.sole_cop[side];
+      total += fz;
+    } else {
+      s.sole_cop[side] = s.sole[side].position.head<2>();
+    }
+  }
+  if (total > 1e-6) s.cop = weighted / total;
+  return anchor_flat;
+}
+
+}  // namespace
+
+bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
+              EstimatorData& data) noexcept {
+  const bool finite = sensors.joint_position.allFinite() && sensors.joint_velocity.allFinite() &&
+                      sensors.imu_orientation.coeffs().allFinite() &&
+                      sensors.imu_angular_velocity.allFinite() &&
+                      sensors.sole[0].force.allFinite() && sensors.sole[0].torque.allFinite() &&
+                      sensors.sole[1].force.allFinite() && sensors.sole[1].torque.allFinite() &&
+                      sensors.imu_orientation.norm() > 0.5;
+  EstimatedState& s = data.state;
+  if (!finite) {
+    s.valid = false;
+    return false;
+  }
+  const double dt = sensors.time - data.last_time;
+  const bool filtering = data.last_time >= 0.0 && dt > 0.0;
+  const Eigen::Quaterniond orientation = estimatedAttitude(estimator, sensors, dt, filtering, data);
   data.orientation = orientation;
   // Kinematics with the pelvis at the origin: where the support sole is relative to it.
   Eigen::VectorXd& q = data.q_local;
@@ -121,36 +176,8 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
     s.com_velocity = data.raw_com_velocity;
   }
   data.last_time = sensors.time;
-  // Centre of pressure.
-  double total = 0.0;
-  Eigen::Vector2d weighted = Eigen::Vector2d::Zero();
-  bool anchor_flat = false;  // the anchor sole's CoP well inside it (not rolling on an edge)
-  for (int side = 0; side < 2; ++side) {
-    s.sole[side] = model.framePlacement(estimator.sole_frame[side]);
-    s.sole[side].position += base_position;
-    const SoleWrench& w = sensors.sole[side];
-    const double fz = w.force.z();
-    s.normal_force[side] = fz;
-    s.loaded[side] = fz > estimator.contact_force;
-    if (fz > 1e-6) {
-      const double h = estimator.sensor_height;
-      const Eigen::Vector3d local((-w.torque.y() - h * w.force.x()) / fz,
-                                  (w.torque.x() - h * w.force.y()) / fz, 0.0);
-      const Eigen::Vector3d world = s.sole[side].position + s.sole[side].rotation * local;
-      if (side == static_cast<int>(data.anchor_side)) {
-        const double m = estimator.imu_tilt_correction_margin;
-        const lip::SupportPolygon& u = estimator.sole;
-        anchor_flat = local.x() > u.x_min + m && local.x() < u.x_max - m &&
-                      local.y() > u.y_min + m && local.y() < u.y_max - m;
-      }
-      s.sole_cop[side] = world.head<2>();
-      weighted += fz * s.sole_cop[side];
-      total += fz;
-    } else {
-      s.sole_cop[side] = s.sole[side].position.head<2>();
-    }
-  }
-  if (total > 1e-6) s.cop = weighted / total;
+  const bool anchor_flat =
+      estimateSoles(estimator, model, sensors, base_position, data.anchor_side, s);
   const int anchor_side = static_cast<int>(data.anchor_side);
   if (estimator.imu_tilt_correction_time > 0.0 && filtering && s.loaded[anchor_side] &&
       anchor_flat) {
