@@ -61,7 +61,7 @@ void evaluateDual(const lip::AnchoredExponentialCop& cop, double w, const Requir
       j12 += w12;
       j22 += w22;
       const double quad = n1 * n1 * w11 + 2.0 * n1 * n2 * w12 + n2 * n2 * w22;  // omega int p^2
-      cost += quad / w;
+      cost += std::max(quad, 0.0) / w;  // omega int p^2 >= 0 but for rounding
       half_gap -= 0.5 * quad;
     } else {
       const double c = ev.pieces.regime[k] == lip::CopRegime::at_min ? cop.u_min : cop.u_max;
@@ -155,6 +155,104 @@ void bangBangPlan(const AxisProblem& problem, const FeasibilityPolynomials& p, d
               plan.second_level * plan.second_level * (T - switch_time);
 }
 
+/// What double precision can resolve of the moment equations: the moments are sums of O(scale)
+/// terms, and the DCM error is the first moment's residual amplified by e^{omega T}.
+struct NewtonTolerances {
+  double first = 0.0;   ///< on |m1 - moment1| / E [m]
+  double second = 0.0;  ///< on |m2 - moment2| [m]
+  double dual = 0.0;    ///< rounding of the dual D(nu) [m^2]
+};
+
+NewtonTolerances newtonTolerances(const AxisProblem& problem, const RequiredMoments& m, double w,
+                                  double T, double E) noexcept {
+  const double scale = std::max(
+      {std::abs(problem.u_min), std::abs(problem.u_max), std::abs(m.first), std::abs(m.second)});
+  const double floor = kRoundingFactor * kEpsilon * scale;
+  // D = omega int (u^2/2 - u p) dt + nu . m is a sum of terms of order scale^2 omega T.
+  return {std::max(kTerminalTolerance, floor / E), std::max(kTerminalTolerance, floor),
+          kRoundingFactor * kEpsilon * scale * scale * (1.0 + w * T)};
+}
+
+/// The unconstrained minimum-energy multipliers: the Gram system of the two basis functions
+/// e^{-omega t}, e^{-omega (T - t)} on [0, T] solved for the required moments.
+lip::AnchoredExponentialCop unconstrainedStart(const lip::AnchoredExponentialCop& zero, double w,
+                                               const RequiredMoments& m) noexcept {
+  const double T = zero.duration;
+  const double d2 = -std::expm1(-2.0 * w * T);
+  const double g11 = 0.5 * d2;
+  const double g12 = w * T * std::exp(-w * T);
+  const double det = g11 * g11 - g12 * g12;
+  lip::AnchoredExponentialCop cop = zero;
+  cop.start_coefficient = (g11 * m.first - g12 * m.second) / det;
+  cop.end_coefficient = (g11 * m.second - g12 * m.first) / det;
+  return cop;
+}
+
+struct NewtonOutcome {
+  EnergyStatus status = EnergyStatus::not_converged;
+  int iterations = 0;
+};
+
+/// Newton's method on the concave dual from (cop, current), with backtracking: a step is taken
+/// when it raises the dual (Armijo) or, at the rounding floor where the dual no longer resolves
+/// progress, when it halves the terminal error without lowering the dual beyond its rounding.
+/// At most kMaxNewtonIterations iterations; leaves the last iterate in (cop, current).
+NewtonOutcome ascendDual(const RequiredMoments& m, double w, double E,
+                         const NewtonTolerances& tolerances, lip::AnchoredExponentialCop& cop,
+                         DualEvaluation& current) noexcept {
+  const auto reached = [&](const DualEvaluation& ev) {
+    return std::abs(m.first - ev.moment1) / E <= tolerances.first &&
+           std::abs(m.second - ev.moment2) <= tolerances.second;
+  };
+  NewtonOutcome outcome;
+  double error = residualError(m, current, E);
+  int stalls = 0;
+  for (; outcome.iterations < kMaxNewtonIterations; ++outcome.iterations) {
+    if (reached(current)) break;
+    const double r1 = m.first - current.moment1;
+    const double r2 = m.second - current.moment2;
+    // Newton step on the concave dual: (J + mu I) step = r, lightly damped where J is singular.
+    const double mu = 1e-13 * (current.j11 + current.j22) + 1e-300;
+    const double h11 = current.j11 + mu;
+    const double h22 = current.j22 + mu;
+    const double det = h11 * h22 - current.j12 * current.j12;
+    double step1, step2;
+    if (det > 0.0 && std::isfinite(det)) {
+      step1 = (h22 * r1 - current.j12 * r2) / det;
+      step2 = (h11 * r2 - current.j12 * r1) / det;
+    } else {  // no free piece: ascend along the gradient
+      step1 = r1;
+      step2 = r2;
+    }
+    const double slope = r1 * step1 + r2 * step2;
+    double alpha = 1.0;
+    bool accepted = false;
+    DualEvaluation trial;
+    lip::AnchoredExponentialCop trial_cop = cop;
+    for (int back = 0; back < kMaxBacktracks; ++back, alpha *= 0.5) {
+      trial_cop.start_coefficient = cop.start_coefficient + alpha * step1;
+      trial_cop.end_coefficient = cop.end_coefficient + alpha * step2;
+      evaluateDual(trial_cop, w, m, trial);
+      const bool ascends = trial.dual >= current.dual + kArmijo * alpha * slope;
+      const bool closer_at_floor =
+          residualError(m, trial, E) <= 0.5 * error && trial.dual >= current.dual - tolerances.dual;
+      if (ascends || closer_at_floor) {
+        accepted = true;
+        break;
+      }
+    }
+    if (!accepted) break;  // rounding floor reached
+    cop = trial_cop;
+    current = trial;
+    const double previous_error = error;
+    error = residualError(m, current, E);
+    stalls = error > 0.9 * previous_error ? stalls + 1 : 0;
+    if (stalls >= kMaxStalls && error < kStallRegion) break;
+  }
+  if (reached(current)) outcome.status = EnergyStatus::converged;
+  return outcome;
+}
+
 }  // namespace
 
 EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration, const AxisPlan* warm,
@@ -198,103 +296,47 @@ EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration, c
   }
 
   const RequiredMoments m = requiredMoments(problem, T);
-  lip::AnchoredExponentialCop cop{0.0, 0.0, problem.u_min, problem.u_max, T};
+  const lip::AnchoredExponentialCop zero_cop{0.0, 0.0, problem.u_min, problem.u_max, T};
+  const NewtonTolerances tolerances = newtonTolerances(problem, m, w, T, E);
 
   // Start from the previous tick's multipliers when they are given (on a walk they usually
   // solve the new problem already: the tail of an optimal plan is optimal), and otherwise, or
-  // when the unconstrained minimum-energy solution (the Gram system of the two basis functions
-  // on [0, T]) is better for the dual, from that one.
+  // when the unconstrained solution is better for the dual, from that one. A warm start from a
+  // plan of a very different duration can lie where the dual is flat and Newton wanders: when
+  // it does not converge from there, it starts again from the unconstrained solution.
+  lip::AnchoredExponentialCop cop = zero_cop;
   DualEvaluation current;
-  bool have_start = false;
+  bool from_warm = false;
   if (has_warm) {
     cop.start_coefficient = warm_start;
     cop.end_coefficient = warm_end;
     evaluateDual(cop, w, m, current);
-    have_start = residualError(m, current, E) <= kTerminalTolerance;
+    from_warm = true;
   }
-  if (!have_start) {
-    lip::AnchoredExponentialCop gram_cop = cop;
-    const double d2 = -std::expm1(-2.0 * w * T);
-    const double g11 = 0.5 * d2;
-    const double g12 = w * T * E;
-    const double det = g11 * g11 - g12 * g12;
-    gram_cop.start_coefficient = (g11 * m.first - g12 * m.second) / det;
-    gram_cop.end_coefficient = (g11 * m.second - g12 * m.first) / det;
+  if (!(has_warm && residualError(m, current, E) <= kTerminalTolerance)) {
+    lip::AnchoredExponentialCop gram_cop = unconstrainedStart(zero_cop, w, m);
     DualEvaluation gram_eval;
     evaluateDual(gram_cop, w, m, gram_eval);
     if (!has_warm || gram_eval.dual > current.dual) {
       cop = gram_cop;
       current = gram_eval;
+      from_warm = false;
     }
   }
-
-  // What double precision can resolve: the moments are sums of O(scale) terms, and the DCM
-  // error is the first moment's residual amplified by e^{omega T}.
-  const double scale = std::max(
-      {std::abs(problem.u_min), std::abs(problem.u_max), std::abs(m.first), std::abs(m.second)});
-  const double floor = kRoundingFactor * kEpsilon * scale;
-  const double tolerance_first = std::max(kTerminalTolerance, floor / E);
-  const double tolerance_second = std::max(kTerminalTolerance, floor);
-  const auto reached = [&](const DualEvaluation& ev) {
-    return std::abs(m.first - ev.moment1) / E <= tolerance_first &&
-           std::abs(m.second - ev.moment2) <= tolerance_second;
-  };
-  EnergyStatus status = EnergyStatus::not_converged;
-  double error = residualError(m, current, E);
-  int iteration = 0;
-  int stalls = 0;
-  for (; iteration < kMaxNewtonIterations; ++iteration) {
-    if (reached(current)) {
-      status = EnergyStatus::converged;
-      break;
-    }
-    const double r1 = m.first - current.moment1;
-    const double r2 = m.second - current.moment2;
-    // Newton step on the concave dual: (J + mu I) step = r, lightly damped where J is singular.
-    const double mu = 1e-13 * (current.j11 + current.j22) + 1e-300;
-    const double h11 = current.j11 + mu;
-    const double h22 = current.j22 + mu;
-    const double det = h11 * h22 - current.j12 * current.j12;
-    double step1, step2;
-    if (det > 0.0 && std::isfinite(det)) {
-      step1 = (h22 * r1 - current.j12 * r2) / det;
-      step2 = (h11 * r2 - current.j12 * r1) / det;
-    } else {  // no free piece: ascend along the gradient
-      step1 = r1;
-      step2 = r2;
-    }
-    const double slope = r1 * step1 + r2 * step2;
-    double alpha = 1.0;
-    bool accepted = false;
-    DualEvaluation trial;
-    lip::AnchoredExponentialCop trial_cop = cop;
-    for (int back = 0; back < kMaxBacktracks; ++back, alpha *= 0.5) {
-      trial_cop.start_coefficient = cop.start_coefficient + alpha * step1;
-      trial_cop.end_coefficient = cop.end_coefficient + alpha * step2;
-      evaluateDual(trial_cop, w, m, trial);
-      const double trial_error = residualError(m, trial, E);
-      if (trial.dual >= current.dual + kArmijo * alpha * slope || trial_error <= 0.5 * error) {
-        accepted = true;
-        break;
-      }
-    }
-    if (!accepted) break;  // rounding floor reached
-    cop = trial_cop;
-    current = trial;
-    const double previous_error = error;
-    error = residualError(m, current, E);
-    stalls = error > 0.9 * previous_error ? stalls + 1 : 0;
-    if (stalls >= kMaxStalls && error < kStallRegion) break;
+  NewtonOutcome outcome = ascendDual(m, w, E, tolerances, cop, current);
+  if (outcome.status != EnergyStatus::converged && from_warm) {
+    const int warm_iterations = outcome.iterations;
+    cop = unconstrainedStart(zero_cop, w, m);
+    evaluateDual(cop, w, m, current);
+    outcome = ascendDual(m, w, E, tolerances, cop, current);
+    outcome.iterations += warm_iterations;
   }
-  if (status != EnergyStatus::converged && reached(current)) {
-    status = EnergyStatus::converged;
-  }
-  plan.iterations = iteration;
+  plan.iterations = outcome.iterations;
   plan.anchored = cop;
   copyPieces(current.pieces, plan);
   plan.cost = current.cost;
   finalisePlan(problem, plan);
-  return status;
+  return outcome.status;
 }
 
 AxisSample evaluatePlan(const AxisPlan& plan, double t) noexcept {

@@ -220,6 +220,42 @@ TEST(MinimumEnergy, WarmStartGivesTheColdAnswer) {
   }
 }
 
+// The controller's target time can jump by seconds between two ticks (a patient who stops
+// pushing): a warm start from the same problem at a far duration converges to the cold answer.
+// (Found by fuzz_planner: from the plan at 3.49 s, Newton at 2.65 s took steps that halved the
+// terminal error while the dual fell, and ended 1.6 km from x_f with a negative cost.)
+TEST(MinimumEnergy, WarmStartFromAFarDurationGivesTheColdAnswer) {
+  ref::Rng rng(45);
+  int compared = 0;
+  for (int i = 0; i < 200'000; ++i) {
+    // The fuzz target's realistic ranges: wide states, soles off the origin.
+    const double w = rng.uniform(2.5, 4.5);
+    const double u_min = rng.uniform(-0.3, 0.1);
+    const AxisProblem p{w,
+                        {rng.uniform(-0.4, 0.5), rng.uniform(-1.5, 1.5)},
+                        {rng.uniform(-0.4, 0.5), rng.uniform(-1.5, 1.5)},
+                        u_min,
+                        u_min + rng.uniform(0.02, 0.45)};
+    planning::TimeIntervals tt;
+    planning::feasibleTimeSet(p, 6.0, tt);
+    if (tt.empty()) continue;
+    const double target = rng.uniform(2.0, 3.5);
+    const double T1 = tt.nearest(target);
+    const double T2 = tt.nearest(target - rng.uniform(0.5, 1.5));
+    AxisPlan first, warm, cold;
+    if (planning::minimumEnergyControl(p, T1, nullptr, first) != EnergyStatus::converged) continue;
+    const EnergyStatus sc = planning::minimumEnergyControl(p, T2, nullptr, cold);
+    if (sc != EnergyStatus::converged) continue;  // T2 on the boundary: bang-bang, no warm start
+    const EnergyStatus sw = planning::minimumEnergyControl(p, T2, &first, warm);
+    ASSERT_EQ(sw, EnergyStatus::converged)
+        << name(sw) << " warm from T=" << num(T1) << " " << where(p, T2);
+    ASSERT_LE(warm.terminal_error, 1e-6) << where(p, T2);
+    ASSERT_NEAR(warm.cost, cold.cost, 1e-11 + 1e-9 * cold.cost) << where(p, T2);
+    ++compared;
+  }
+  EXPECT_GT(compared, 5'000);
+}
+
 // Durations the reference excludes are reported infeasible; durations it certifies are not.
 TEST(MinimumEnergy, InfeasibleDurationsAreRecognised) {
   ref::Rng rng(45);

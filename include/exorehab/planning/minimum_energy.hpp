@@ -14,7 +14,8 @@ enum class EnergyStatus {
   converged,      ///< terminal state reached to kTerminalTolerance, or to the rounding floor
                   ///< 64 eps |moments| e^{omega T} where that is larger (long horizons)
   bang_bang,      ///< duration on the boundary of TT: the unique control is one-switch bang-bang
-  not_converged,  ///< iteration cap reached; the best iterate is kept
+  not_converged,  ///< iteration cap or rounding floor reached short of x_f; the last iterate
+                  ///< is kept
   infeasible,     ///< the duration is not in TT
 };
 
@@ -70,10 +71,12 @@ struct AxisSample {
 /// planning").
 /// Pontryagin: u(t) = clip(l1 e^{-omega t} + l2 e^{omega t}, u_min, u_max); (l1, l2) solve the
 /// two moment equations, found by Newton's method on the concave dual with backtracking, from
-/// the unconstrained solution or from `warm` (the previous tick's plan) when given.
+/// the unconstrained solution or from `warm` (the previous tick's plan) when given; when Newton
+/// does not converge from `warm` (a plan of a far duration), it starts again from the
+/// unconstrained solution.
 /// Integrals and Jacobians are closed form on the pieces where u is free or saturated.
 /// On the boundary of TT the control is the unique one-switch bang-bang one.
-/// No allocation; at most kMaxNewtonIterations iterations. Writes `plan`.
+/// No allocation; at most 2 kMaxNewtonIterations iterations. Writes `plan`.
 /// Cost: about 20 exponentials per iteration, typically 2-5 iterations warm.
 EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration, const AxisPlan* warm,
                                   AxisPlan& plan) noexcept;
