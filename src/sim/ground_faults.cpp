@@ -56,6 +56,12 @@ bool GroundFaults::any() const noexcept {
   return slope_pitch_deg != 0.0 || slope_roll_deg != 0.0 || bump.height > 0.0;
 }
 
+Eigen::Matrix3d floorRotation(const GroundFaults& ground) noexcept {
+  return (Eigen::AngleAxisd(radians(ground.slope_roll_deg), Eigen::Vector3d::UnitX()) *
+          Eigen::AngleAxisd(-radians(ground.slope_pitch_deg), Eigen::Vector3d::UnitY()))
+      .toRotationMatrix();
+}
+
 double groundHeight(const GroundFaults& ground, double x, double y) noexcept {
   // The plane z = x tan(pitch) + y tan(roll) up to second order; exactly, the rotated normal
   // n = R_x(roll) R_y(-pitch) e_z gives z = -(n_x x + n_y y) / n_z.

@@ -235,11 +235,29 @@ void Simulator::updateLoad() noexcept {
 Eigen::VectorXd Simulator::placedOnGround(const Eigen::VectorXd& q) {
   const mjModel* m = model_.get();
   if (q.size() != m->nq) throw std::invalid_argument("simulator: q must have nq entries");
-  Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
-  mj_kinematics(m, data_.get());
-  const double lowest =
-      std::min(data_->site_xpos[3 * sole_site_[0] + 2], data_->site_xpos[3 * sole_site_[1] + 2]);
   Eigen::VectorXd placed = q;
+  const GroundFaults& ground = config_.faults.ground;
+  if (ground.slope_pitch_deg != 0.0 || ground.slope_roll_deg != 0.0) {
+    // Standing on the slope: the whole robot turned with the floor about the point between its
+    // soles, so that both soles lie flat on it (as a patient is set on a slope, not dropped).
+    Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = q;
+    mj_kinematics(m, data_.get());
+    const Eigen::Vector3d pivot =
+        0.5 * (Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * sole_site_[0]) +
+               Eigen::Map<const Eigen::Vector3d>(data_->site_xpos + 3 * sole_site_[1]));
+    const Eigen::Matrix3d tilt = floorRotation(ground);
+    placed.head<3>() = pivot + tilt * (q.head<3>() - pivot);
+    const Eigen::Quaterniond base(q[3], q[4], q[5], q[6]);
+    const Eigen::Quaterniond turned = (Eigen::Quaterniond(tilt) * base).normalized();
+    placed.segment<4>(3) << turned.w(), turned.x(), turned.y(), turned.z();
+  }
+  Eigen::Map<Eigen::VectorXd>(data_->qpos, m->nq) = placed;
+  mj_kinematics(m, data_.get());
+  double lowest = std::numeric_limits<double>::infinity();
+  for (int side = 0; side < 2; ++side) {
+    const double* site = data_->site_xpos + 3 * sole_site_[side];
+    lowest = std::min(lowest, site[2] - groundHeight(ground, site[0], site[1]));
+  }
   placed[2] -= lowest;
   return placed;
 }

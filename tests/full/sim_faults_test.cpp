@@ -314,6 +314,45 @@ double touchingLift(const exorehab::sim::GroundFaults& ground, const char* groun
   return lifts[0] - dist[0] * (lifts[1] - lifts[0]) / (dist[1] - dist[0]);
 }
 
+// A patient is set on a slope standing, not dropped onto it: placedOnGround turns the robot with
+// the floor, so that every corner of both soles lies on the tilted plane (the plane's equation,
+// independent of the code under test: n . p = 0 with n = R_x(roll) R_y(-pitch) e_z), and
+// leaves the joint angles alone; on flat ground it only lowers the robot onto z = 0.
+TEST(GroundFaults, OnASlopeTheRobotStartsWithBothSolesFlatOnIt) {
+  const exorehab::model::ModelParameters parameters;
+  const Eigen::VectorXd standing = exorehab::model::standingConfiguration(parameters);
+  for (const auto& [pitch, roll] : {std::pair{3.0, 0.0}, {-2.0, 1.5}, {0.0, -3.0}, {0.0, 0.0}}) {
+    SimulatorConfig config;
+    config.faults.ground.slope_pitch_deg = pitch;
+    config.faults.ground.slope_roll_deg = roll;
+    Simulator plant(parameters, config);
+    const Eigen::VectorXd placed = plant.placedOnGround(standing);
+    EXPECT_EQ(placed.tail(12), standing.tail(12));
+    const double r = roll * std::numbers::pi / 180.0, p = -pitch * std::numbers::pi / 180.0;
+    const Eigen::Vector3d normal(std::sin(p), -std::sin(r) * std::cos(p),
+                                 std::cos(r) * std::cos(p));
+    GroundScene scene = standOn({}, 0.0);  // for the model's geometry only
+    mjData* data = scene.data.get();
+    for (int i = 0; i < scene.model->nq; ++i) data->qpos[i] = placed[i];
+    mj_kinematics(scene.model.get(), data);
+    for (const char* sole : {"left_sole_plate", "right_sole_plate"}) {
+      const int g = mj_name2id(scene.model.get(), mjOBJ_GEOM, sole);
+      const Eigen::Map<const Eigen::Vector3d> centre(data->geom_xpos + 3 * g);
+      const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> frame(data->geom_xmat +
+                                                                                 9 * g);
+      const Eigen::Map<const Eigen::Vector3d> half(scene.model->geom_size + 3 * g);
+      for (const double sx : {-1.0, 1.0}) {
+        for (const double sy : {-1.0, 1.0}) {
+          const Eigen::Vector3d corner =
+              centre + frame * Eigen::Vector3d(sx * half.x(), sy * half.y(), -half.z());
+          EXPECT_NEAR(normal.dot(corner), 0.0, 1e-9)
+              << sole << " corner " << sx << "," << sy << " pitch " << pitch << " roll " << roll;
+        }
+      }
+    }
+  }
+}
+
 TEST(GroundFaults, SoleRestingOnTheBumpSitsHigherByItsHeight) {
   const exorehab::model::ModelParameters parameters;
   constexpr double kHeight = 0.015;  // [m]

@@ -3,6 +3,7 @@
 // Configuration time: allocates and throws.
 #pragma once
 
+#include <Eigen/Geometry>
 #include <string>
 
 namespace exorehab::sim {
@@ -28,6 +29,9 @@ struct GroundFaults {
 
 /// Name of the bump's geom in the plant's MJCF (the simulator counts it as ground).
 inline constexpr const char* kBumpGeomName = "ground_bump";
+
+/// The floor's rotation R = R_x(roll) R_y(-pitch): its normal is R e_z (the MJCF's euler angles).
+Eigen::Matrix3d floorRotation(const GroundFaults& ground) noexcept;
 
 /// The ground's height at (x, y) [m]: the floor plane through the origin tilted by the slope.
 double groundHeight(const GroundFaults& ground, double x, double y) noexcept;

@@ -210,8 +210,10 @@ class Simulator {
   /// pelvis height for fall detection is taken from q.
   void reset(const Eigen::VectorXd& q, const Eigen::VectorXd& v);
 
-  /// q with its pelvis height changed so that the lower sole touches the ground plane z = 0
-  /// (the same joint angles on a plant of other segment lengths). Configuration time.
+  /// q with its pelvis height changed so that the lower sole touches the ground (the same joint
+  /// angles on a plant of other segment lengths); on a sloped floor (faults.ground) the whole
+  /// robot is first turned with the floor about the point between its soles, so that both
+  /// soles lie flat on it. Configuration time.
   Eigen::VectorXd placedOnGround(const Eigen::VectorXd& q);
 
   /// Exoskeleton torques for the next step [N m] (clamped by the actuators' limits).
