@@ -30,6 +30,7 @@ struct DualEvaluation {
   double moment2 = 0.0;                    ///< omega int e^{-omega (T - t)} u dt [m]
   double j11 = 0.0, j12 = 0.0, j22 = 0.0;  ///< d moments / d nu (free pieces only)
   double dual = 0.0;                       ///< D(nu) = omega int (u^2/2 - u p) dt + nu . m, concave
+  double dual_magnitude = 0.0;             ///< sum of |terms| of D: what its rounding scales with
   double cost = 0.0;                       ///< int u^2 dt [m^2 s]
 };
 
@@ -43,6 +44,7 @@ void evaluateDual(const lip::AnchoredExponentialCop& cop, double w, const Requir
   const double n1 = cop.start_coefficient;
   const double n2 = cop.end_coefficient;
   double m1 = 0.0, m2 = 0.0, j11 = 0.0, j12 = 0.0, j22 = 0.0, half_gap = 0.0, cost = 0.0;
+  double magnitude = 0.0;
   for (int k = 0; k < ev.pieces.count; ++k) {
     const double t0 = ev.pieces.knot[k];
     const double t1 = ev.pieces.knot[k + 1];
@@ -63,6 +65,8 @@ void evaluateDual(const lip::AnchoredExponentialCop& cop, double w, const Requir
       const double quad = n1 * n1 * w11 + 2.0 * n1 * n2 * w12 + n2 * n2 * w22;  // omega int p^2
       cost += std::max(quad, 0.0) / w;  // omega int p^2 >= 0 but for rounding
       half_gap -= 0.5 * quad;
+      magnitude +=
+          std::abs(n1 * n1 * w11) + std::abs(2.0 * n1 * n2 * w12) + std::abs(n2 * n2 * w22);
     } else {
       const double c = ev.pieces.regime[k] == lip::CopRegime::at_min ? cop.u_min : cop.u_max;
       const double w1 = y0 * d;  // omega int e1
@@ -71,6 +75,7 @@ void evaluateDual(const lip::AnchoredExponentialCop& cop, double w, const Requir
       m2 += c * w2;
       cost += c * c * L;
       half_gap += 0.5 * c * c * w * L - c * (n1 * w1 + n2 * w2);
+      magnitude += 0.5 * c * c * w * L + std::abs(c * n1 * w1) + std::abs(c * n2 * w2);
     }
   }
   ev.moment1 = m1;
@@ -80,6 +85,7 @@ void evaluateDual(const lip::AnchoredExponentialCop& cop, double w, const Requir
   ev.j22 = j22;
   ev.cost = cost;
   ev.dual = half_gap + n1 * m.first + n2 * m.second;
+  ev.dual_magnitude = magnitude + std::abs(n1 * m.first) + std::abs(n2 * m.second);
 }
 
 /// Terminal error [m] implied by a moment residual: xi_f error = r1 / E, zeta_f error = r2.
@@ -160,17 +166,21 @@ void bangBangPlan(const AxisProblem& problem, const FeasibilityPolynomials& p, d
 struct NewtonTolerances {
   double first = 0.0;   ///< on |m1 - moment1| / E [m]
   double second = 0.0;  ///< on |m2 - moment2| [m]
-  double dual = 0.0;    ///< rounding of the dual D(nu) [m^2]
 };
 
-NewtonTolerances newtonTolerances(const AxisProblem& problem, const RequiredMoments& m, double w,
-                                  double T, double E) noexcept {
+NewtonTolerances newtonTolerances(const AxisProblem& problem, const RequiredMoments& m,
+                                  double E) noexcept {
   const double scale = std::max(
       {std::abs(problem.u_min), std::abs(problem.u_max), std::abs(m.first), std::abs(m.second)});
   const double floor = kRoundingFactor * kEpsilon * scale;
-  // D = omega int (u^2/2 - u p) dt + nu . m is a sum of terms of order scale^2 omega T.
-  return {std::max(kTerminalTolerance, floor / E), std::max(kTerminalTolerance, floor),
-          kRoundingFactor * kEpsilon * scale * scale * (1.0 + w * T)};
+  return {std::max(kTerminalTolerance, floor / E), std::max(kTerminalTolerance, floor)};
+}
+
+/// What rounding may change of D between two evaluations [m^2]: kRoundingFactor eps times the
+/// larger sum of the absolute values of their terms (near the boundary of TT the multipliers
+/// grow and D becomes a small difference of large terms).
+double dualRounding(const DualEvaluation& a, const DualEvaluation& b) noexcept {
+  return kRoundingFactor * kEpsilon * std::max(a.dual_magnitude, b.dual_magnitude);
 }
 
 /// The unconstrained minimum-energy multipliers: the Gram system of the two basis functions
@@ -234,8 +244,8 @@ NewtonOutcome ascendDual(const RequiredMoments& m, double w, double E,
       trial_cop.end_coefficient = cop.end_coefficient + alpha * step2;
       evaluateDual(trial_cop, w, m, trial);
       const bool ascends = trial.dual >= current.dual + kArmijo * alpha * slope;
-      const bool closer_at_floor =
-          residualError(m, trial, E) <= 0.5 * error && trial.dual >= current.dual - tolerances.dual;
+      const bool closer_at_floor = residualError(m, trial, E) <= 0.5 * error &&
+                                   trial.dual >= current.dual - dualRounding(trial, current);
       if (ascends || closer_at_floor) {
         accepted = true;
         break;
@@ -297,7 +307,7 @@ EnergyStatus minimumEnergyControl(const AxisProblem& problem, double duration, c
 
   const RequiredMoments m = requiredMoments(problem, T);
   const lip::AnchoredExponentialCop zero_cop{0.0, 0.0, problem.u_min, problem.u_max, T};
-  const NewtonTolerances tolerances = newtonTolerances(problem, m, w, T, E);
+  const NewtonTolerances tolerances = newtonTolerances(problem, m, E);
 
   // Start from the previous tick's multipliers when they are given (on a walk they usually
   // solve the new problem already: the tail of an optimal plan is optimal), and otherwise, or

@@ -22,7 +22,8 @@ enum class EnergyStatus {
 /// Accuracy asked of the open-loop terminal state of a plan [m].
 inline constexpr double kTerminalTolerance = 1e-10;
 
-/// Cap on the Newton iterations of one minimum-energy solve.
+/// Cap on the Newton iterations of one run from a start (a solve runs at most two: from the warm
+/// start, then from the unconstrained solution).
 inline constexpr int kMaxNewtonIterations = 60;
 
 /// One piece of an axis plan on which the CoP is either saturated (constant) or free
