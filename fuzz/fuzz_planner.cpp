@@ -260,7 +260,15 @@ void check(const PlannerModel& m, const PlanRequest& r, const PlannerData& data)
         inside || (T >= interval.lower - time_tolerance && T <= interval.upper + time_tolerance);
   }
   if (!inside) fail("time not inside the reported intervals", m, r, res);
-  if (res.status == PlanStatus::granted && std::abs(T - r.target_time) > time_tolerance) {
+  // Granted: T = T_t, or T_t moved by at most kBoundarySnap onto a boundary of TT.
+  bool on_boundary = false;
+  for (int i = 0; i < res.feasible.count; ++i) {
+    const auto& interval = res.feasible.interval[static_cast<std::size_t>(i)];
+    on_boundary = on_boundary || T == interval.lower || T == interval.upper;
+  }
+  const double granted_slack =
+      on_boundary ? exorehab::planning::kBoundarySnap + time_tolerance : time_tolerance;
+  if (res.status == PlanStatus::granted && std::abs(T - r.target_time) > granted_slack) {
     fail("granted but time differs from the target time", m, r, res);
   }
   if (!std::isfinite(res.cost) || res.cost < 0.0) fail("cost not finite or negative", m, r, res);
