@@ -160,8 +160,9 @@ simulation:
   timestep: 0.001             # MuJoCo integration step [s]
   gravity: 9.81               # along -z [m/s^2]
   ground_friction: 1.0        # sliding friction of the floor [-] (MuJoCo uses the max of the pair)
-  njmax: 1000                 # MuJoCo <size njmax>: constraint rows [-]
-  nconmax: 200                # MuJoCo <size nconmax>: contacts [-]
+  njmax: 200                  # MuJoCo <size njmax>: constraint rows [-] (a walk uses at most
+                              # ~50; an overflow stops the walk with a message naming this key)
+  nconmax: 50                 # MuJoCo <size nconmax>: contacts [-] (a walk uses at most ~10)
   nstack: 200000              # MuJoCo <size nstack>: solver scratch [doubles] (a fall uses ~1.5 k)
 
 standing:

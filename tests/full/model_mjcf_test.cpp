@@ -230,8 +230,8 @@ TEST(ModelMjcf, HasJointsActuatorsFramesAndSensorsOfTheExoskeleton) {
   ASSERT_EQ(m.nu, 12);
   EXPECT_EQ(m.jnt_type[0], mjJNT_FREE);
   EXPECT_DOUBLE_EQ(m.opt.timestep, 0.001);
-  EXPECT_EQ(m.njmax, 1000);
-  EXPECT_EQ(m.nconmax, 200);
+  EXPECT_EQ(m.njmax, 200);
+  EXPECT_EQ(m.nconmax, 50);
   const double limits[6] = {200, 200, 100, 200, 150, 100};
   for (int i = 0; i < 12; ++i) {
     const std::string& name = jointNames()[static_cast<std::size_t>(i)];

@@ -430,7 +430,8 @@ exorehab::sim::PlantLoad standOnPlant(int njmax) {
 }
 
 TEST(PlantLoad, CountsContactsAndRowsAndFlagsAFullBuffer) {
-  const exorehab::sim::PlantLoad standing = standOnPlant(1000);
+  const exorehab::sim::PlantLoad standing =
+      standOnPlant(exorehab::model::SimulationParameters{}.njmax);
   EXPECT_EQ(standing.max_contacts, 8);
   EXPECT_GE(standing.max_constraint_rows, 4 * standing.max_contacts);
   EXPECT_FALSE(standing.overflowed);

@@ -111,8 +111,12 @@ struct SimulationParameters {
   double timestep = 0.001;       ///< integration step [s]
   double gravity = 9.81;         ///< magnitude of gravity, along -z [m/s^2]
   double ground_friction = 1.0;  ///< sliding friction of the ground plane [-]
-  int njmax = 1000;              ///< MuJoCo <size njmax>: max constraint rows [-]
-  int nconmax = 200;             ///< MuJoCo <size nconmax>: max contacts [-]
+  /// MuJoCo <size njmax>: max constraint rows [-]. A walk uses at most about 50 (44 in a
+  /// nominal, pushed, falling, bump or slope walk; 52 in the fault campaign's falls), so 200
+  /// leaves a margin of 4; the buffers scale with it (efc_AR is njmax^2 doubles: 8 MB at 1000,
+  /// cleared at every mjData's creation, a third of a one-step walk process's time).
+  int njmax = 200;
+  int nconmax = 50;  ///< MuJoCo <size nconmax>: max contacts [-] (a walk uses at most 10)
   /// MuJoCo <size nstack>: the solver's scratch stack [doubles]. MuJoCo's default for njmax 1000
   /// is 5.2 M (41 MB, cleared at every mjData's creation: 7 % of a walk's time); a fallen robot
   /// uses about 1.5 k, so 200 k leaves a margin of over 100.
