@@ -137,4 +137,6 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
                           # single support ended, and before the next take-off [s]
   tick_budget: 0.001      # a tick's wall time above this overruns [s] (only checked when the
   tick_overruns: 5        # caller reports tick times: a real-time loop; so many in a row [-])
+  support_tracking_error: 0.08  # a joint of a leg carrying the robot further than this from its
+  support_tracking_time: 0.05   # target this long: the drive cannot hold it [rad], [s]; 0 off
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

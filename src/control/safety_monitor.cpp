@@ -65,6 +65,8 @@ const char* toString(Hazard hazard) noexcept {
       return "tick_over_budget";
     case Hazard::stop_requested:
       return "stop_requested";
+    case Hazard::support_tracking:
+      return "support_tracking";
   }
   return "sensor_invalid";
 }
@@ -135,6 +137,24 @@ void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
   const double dx = std::max({reach.x_min - dcm.x(), 0.0, dcm.x() - reach.x_max});
   const double dy = std::max({reach.y_min - dcm.y(), 0.0, dcm.y() - reach.y_max});
   if (std::hypot(dx, dy) > config.dcm_margin) raise(Hazard::dcm_unrecoverable, data);
+}
+
+void checkSupportTracking(const SafetyConfig& config,
+                          const Eigen::Matrix<double, 12, 1>& target_joint_position,
+                          const Eigen::Matrix<double, 12, 1>& joint_position, unsigned loaded_legs,
+                          double now, SafetyMonitorData& data) noexcept {
+  constexpr int kLegJoints = 6;
+  double largest = 0.0;  // [rad]
+  for (int leg = 0; leg < 2; ++leg) {
+    if ((loaded_legs & (1U << leg)) == 0) continue;
+    const Eigen::Matrix<double, kLegJoints, 1> error =
+        (target_joint_position - joint_position).segment<kLegJoints>(kLegJoints * leg);
+    largest = std::max(largest, error.cwiseAbs().maxCoeff());
+  }
+  const bool lags = config.support_tracking_error > 0.0 && largest > config.support_tracking_error;
+  if (heldFor(lags, now, config.support_tracking_time, data.tracking_since)) {
+    raise(Hazard::support_tracking, data);
+  }
 }
 
 void checkTickTime(const SafetyConfig& config, double tick_seconds,

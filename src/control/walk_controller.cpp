@@ -203,6 +203,12 @@ void WalkController::monitorTick(double now) noexcept {
   checkImuOdometry(safety, s.sole[anchor].rotation, s.loaded[anchor], now, data_.safety);
   checkPlanner(safety, data_.reference.plan.status, inSingleSupport(), now, data_.safety);
   if (!data_.finished) checkDcm(safety, data_.dcm, dcmReach(), data_.safety);
+  const unsigned both_legs = 0b11U;
+  const unsigned loaded_legs =
+      inSingleSupport() ? 1U << static_cast<int>(model_.reference.phases[data_.phase_index].support)
+                        : both_legs;
+  checkSupportTracking(safety, data_.q_target.tail<12>(), s.q.tail<12>(), loaded_legs, now,
+                       data_.safety);
   checkLanding(now);
   reactToHazards(now);
 }
@@ -321,7 +327,9 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
   const bool touched = data_.estimator.state.normal_force[swing] > config.touch_down_force;
   const double nominal = step.touch_down - step.take_off;
   if (path_done && data_.path_end_time < 0.0) data_.path_end_time = now;
-  const bool done = (path_done && touched) ||
+  // During a safe stop a touch-down ends the step wherever the path is: both feet down is the
+  // stop's aim (a sagging body puts the swing sole on the ground early).
+  const bool done = ((path_done || stopping()) && touched) ||
                     (path_done && now - data_.path_end_time > config.touch_down_wait) ||
                     elapsed > config.max_step_extension * nominal;
   if (done) {

@@ -162,6 +162,8 @@ void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& 
   t.push_back({"safety.touch_down_deadline", &c.touch_down_deadline, 0.0, 2.0, true, "s"});
   t.push_back({"safety.tick_budget", &c.tick_budget, 0.0, 1.0, true, "s"});
   t.push_back({"safety.tick_overruns", &c.tick_overruns, 1.0, 1e6, false, "-"});
+  t.push_back({"safety.support_tracking_error", &c.support_tracking_error, 0.0, 1.0, false, "rad"});
+  t.push_back({"safety.support_tracking_time", &c.support_tracking_time, 0.0, 1.0, false, "s"});
   t.push_back({"safety.stop_transfer_time", &c.stop_transfer_time, 0.0, 10.0, true, "s"});
 }
 

@@ -200,6 +200,36 @@ TEST(SafetyMonitor, PlannerInfeasibleForLongInSingleSupport) {
   EXPECT_FALSE(run(config, true, false));  // off
 }
 
+// The loaded legs' tracking: a lag past support_tracking_error on a joint of a leg that carries
+// the robot, held longer than support_tracking_time, is the hazard; the same lag on the swing
+// leg, a smaller one, or one interrupted before the time is up is not.
+TEST(SafetyMonitor, ALaggingJointOfALoadedLegIsFoundOnlyWhenItLasts) {
+  SafetyConfig config;
+  const int ticks = static_cast<int>(std::lround(config.support_tracking_time / kPeriod));
+  constexpr int kRightKnee = 9;  // model order: left leg 0-5, right leg 6-11
+  constexpr unsigned kLeft = 1U, kRight = 2U, kBoth = 3U;
+  const auto run = [&](const SafetyConfig& c, double lag, unsigned loaded, bool interrupted) {
+    SafetyMonitorData data;
+    const Eigen::Matrix<double, 12, 1> target = Eigen::Matrix<double, 12, 1>::Constant(0.3);
+    for (int k = 0; k < ticks + 3; ++k) {
+      Eigen::Matrix<double, 12, 1> measured = target;
+      if (!(interrupted && k == ticks / 2)) measured[kRightKnee] -= lag;
+      checkSupportTracking(c, target, measured, loaded, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::support_tracking);
+  };
+  const double past = 1.2 * config.support_tracking_error;
+  EXPECT_TRUE(run(config, past, kRight, false));
+  EXPECT_TRUE(run(config, past, kBoth, false));
+  EXPECT_TRUE(run(config, -past, kRight, false));  // either sign
+  EXPECT_FALSE(run(config, past, kLeft, false));   // the right leg swings
+  EXPECT_FALSE(run(config, 0.8 * config.support_tracking_error, kBoth, false));
+  EXPECT_FALSE(run(config, past, kBoth, true));  // back on target once: the count starts anew
+  config.support_tracking_error = 0.0;
+  EXPECT_FALSE(run(config, 1.0, kBoth, false));  // off
+}
+
 // The DCM against the box of the reach: its Euclidean distance outside, against the margin.
 TEST(SafetyMonitor, DcmBeyondTheReachByMoreThanTheMargin) {
   const SafetyConfig config;
@@ -277,6 +307,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkImuOdometry(config, Eigen::Matrix3d::Identity(), true, now, data);
     checkPlanner(config, planning::PlanStatus::granted, true, now, data);
     checkDcm(config, Eigen::Vector2d::Zero(), {-0.1, 0.1, -0.1, 0.1}, data);
+    checkSupportTracking(config, target, s.joint_position, 3U, now, data);
     closeTick(now, data);
   }
   EXPECT_EQ(count.news() + count.mallocs(), 0);

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 
+#include "exorehab/control/joint_names.hpp"
 #include "exorehab/sim/walk_runner.hpp"
 
 namespace {
@@ -102,6 +103,47 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
   EXPECT_EQ(disagreeing.stop_reason, control::Hazard::imu_odometry_disagreement);
   EXPECT_GT(disagreeing.stop_time, kStart + safety.imu_disagreement_time);
   EXPECT_LT(disagreeing.stop_time, kStart + 0.2);
+}
+
+/// A 6-step OP walk at the nominal pace with `joint`'s drive limited to half its torque, the
+/// support-tracking detector at `tracking_error` [rad] (0: off).
+sim::WalkResult halfTorqueWalk(int joint, double tracking_error, sim::TickRow& last) {
+  sim::WalkSetup setup;
+  setup.gait.footsteps.steps = 6;
+  setup.pace = sim::parsePace("nominal");
+  setup.keep_log = false;
+  setup.simulator.faults.actuators.torque_limit = {.joint = joint, .fraction = 0.5};
+  setup.controller.safety.support_tracking_error = tracking_error;
+  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
+    last = row;
+    return true;
+  };
+  return sim::runWalk(setup);
+}
+
+// A hip abduction at half its torque cannot hold the pelvis over one leg: with the detector off
+// the walk falls in its first single supports (the swing sole dragged on the ground while the
+// step goes on). With it, the support leg's lag past support_tracking_error stops the walk, the
+// sagging body's touch-down ends that step at once, and the robot stands on both feet: the
+// physics (the simulator's contacts and CoM) says so, for either hip.
+TEST(SafeStop, AHipAbductionAtHalfItsTorqueStopsTheWalkInsteadOfFalling) {
+  const control::SafetyConfig defaults;
+  ASSERT_GT(defaults.support_tracking_error, 0.0);
+  for (const std::size_t side : {std::size_t{0}, std::size_t{1}}) {
+    const int joint = static_cast<int>(side * control::kLegJointNames.size() + 1);
+    const std::string name = control::jointName(static_cast<std::size_t>(joint));
+    ASSERT_NE(name.find("hip_abduction"), std::string::npos);
+    sim::TickRow last;
+    const sim::WalkResult unwatched = halfTorqueWalk(joint, 0.0, last);
+    EXPECT_NE(unwatched.fall, sim::FallReason::none) << name;
+    const sim::WalkResult watched = halfTorqueWalk(joint, defaults.support_tracking_error, last);
+    EXPECT_EQ(watched.fall, sim::FallReason::none) << name << " fell at " << watched.fall_time;
+    EXPECT_TRUE(watched.stopped_safely) << name;
+    EXPECT_EQ(watched.stop_reason, control::Hazard::support_tracking) << name;
+    EXPECT_LT(watched.steps_completed, 3) << name;
+    EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]) << name;
+    EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9) << name;
+  }
 }
 
 }  // namespace

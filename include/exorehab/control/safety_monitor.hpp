@@ -27,10 +27,11 @@ enum class Hazard : int {
   missed_touch_down,          ///< a single support ended without the swing sole's contact
   tick_over_budget,           ///< ticks took longer than their budget, many in a row
   stop_requested,             ///< the caller asked for a stop (a practitioner's button)
+  support_tracking,           ///< a joint of a leg that carries the robot lags its target
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 10;
+inline constexpr int kHazardCount = 11;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -80,6 +81,14 @@ struct SafetyConfig {
   /// outcome does not depend on the machine's load.
   double tick_budget = 0.001;
   double tick_overruns = 5;  ///< so many overruns in a row are a hazard [-]
+  /// A joint of a leg carrying the robot (the support leg, both in double support) lies further
+  /// than this from its target [rad] ... 0: never a hazard. A drive that cannot deliver its
+  /// torque (a reduced limit) lets the body sag through that joint long before the DCM leaves:
+  /// a hip abduction at half its limit passes 0.08 rad about 0.3 s into the first single
+  /// support. No OP walk of the standard campaign (500 cases) or the robustness set comes
+  /// within it; at 0.05 rad a TR walk of a pushing patient in the robustness set stopped.
+  double support_tracking_error = 0.08;
+  double support_tracking_time = 0.05;  ///< ... this long [s]
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -107,6 +116,7 @@ struct SafetyMonitorData {
   std::array<double, 12> unchanged_since{};  ///< per joint, since when it repeats [s]
   double disagreement_since = -1.0;          ///< IMU / odometry [s]; < 0 none
   double infeasible_since = -1.0;            ///< planner [s]; < 0 none
+  double tracking_since = -1.0;              ///< loaded legs' tracking [s]; < 0 none
   int overruns = 0;                          ///< ticks over budget in a row
   double fall_warning_time = -1.0;           ///< first fall warning [s]; < 0 none
 };
@@ -146,6 +156,14 @@ void checkPlanner(const SafetyConfig& config, planning::PlanStatus status, bool 
 void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
               const planning::SupportPolygon& reach, SafetyMonitorData& data) noexcept;
 
+/// The loaded legs' tracking: max_j |q*_j - q_j| [rad] over the six joints of each leg whose bit
+/// is set in `loaded_legs` (bit 0 left, bit 1 right), q* the controller's joint targets and q
+/// the encoders, above support_tracking_error for longer than support_tracking_time. The swing
+/// leg, which the patient moves against the guide, is not checked. Cost: 12 comparisons.
+void checkSupportTracking(const SafetyConfig& config,
+                          const Eigen::Matrix<double, 12, 1>& target_joint_position,
+                          const Eigen::Matrix<double, 12, 1>& joint_position, unsigned loaded_legs,
+                          double now, SafetyMonitorData& data) noexcept;
 /// The previous tick's wall time [s]: over tick_budget for tick_overruns ticks in a row.
 void checkTickTime(const SafetyConfig& config, double tick_seconds,
                    SafetyMonitorData& data) noexcept;
