@@ -63,14 +63,9 @@ Eigen::Matrix3d floorRotation(const GroundFaults& ground) noexcept {
 }
 
 double groundHeight(const GroundFaults& ground, double x, double y) noexcept {
-  // The plane z = x tan(pitch) + y tan(roll) up to second order; exactly, the rotated normal
-  // n = R_x(roll) R_y(-pitch) e_z gives z = -(n_x x + n_y y) / n_z.
-  const double roll = radians(ground.slope_roll_deg);
-  const double pitch = -radians(ground.slope_pitch_deg);
-  const double nx = std::sin(pitch);
-  const double ny = -std::sin(roll) * std::cos(pitch);
-  const double nz = std::cos(roll) * std::cos(pitch);
-  return -(nx * x + ny * y) / nz;
+  // The plane through the origin with the floor's normal n = R e_z: n . (x, y, z) = 0.
+  const Eigen::Vector3d normal = floorRotation(ground).col(2);
+  return -(normal.x() * x + normal.y() * y) / normal.z();
 }
 
 std::string withGroundFaults(const std::string& mjcf, const GroundFaults& ground) {

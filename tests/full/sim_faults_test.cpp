@@ -286,6 +286,32 @@ TEST(GroundFaults, SlopeTiltsTheContactNormalByItsAngle) {
   }
 }
 
+// groundHeight against MuJoCo's own tilted floor: a ray cast straight down at (x, y) from 1 m
+// above hits the floor geom at the height groundHeight gives, on slopes about either axis and
+// both together, near the origin and metres away.
+TEST(GroundFaults, GroundHeightIsWhereTheFloorGeomIs) {
+  const double slopes[][2] = {{3.0, 0.0}, {0.0, -2.5}, {-3.0, 2.0}, {10.0, 10.0}};
+  for (const auto& slope : slopes) {
+    exorehab::sim::GroundFaults ground;
+    ground.slope_pitch_deg = slope[0];
+    ground.slope_roll_deg = slope[1];
+    const GroundScene scene = standOn(ground, 0.5);  // lifted clear: only the floor below
+    const int floor = mj_name2id(scene.model.get(), mjOBJ_GEOM, "floor");
+    for (const double x : {0.0, 0.4, -1.5, 3.0}) {
+      for (const double y : {0.0, -0.2, 2.0}) {
+        const mjtNum start[3] = {x, y, 1.0};
+        const mjtNum down[3] = {0.0, 0.0, -1.0};
+        int hit = -1;
+        const mjtNum distance =
+            mj_ray(scene.model.get(), scene.data.get(), start, down, nullptr, 1, -1, &hit);
+        ASSERT_EQ(hit, floor) << x << ", " << y;
+        EXPECT_NEAR(exorehab::sim::groundHeight(ground, x, y), 1.0 - distance, 1e-9)
+            << "pitch " << slope[0] << " roll " << slope[1] << " at " << x << ", " << y;
+      }
+    }
+  }
+}
+
 /// The lift of the standing robot [m] at which its left sole just touches geom `ground_name`:
 /// the zero of the contact distance, linear in the lift, from two lifts 1 and 2 mm below it
 /// (MuJoCo's box-box contact reports a distance of another scale than box-plane; its zero is

@@ -33,7 +33,8 @@ inline constexpr const char* kBumpGeomName = "ground_bump";
 /// The floor's rotation R = R_x(roll) R_y(-pitch): its normal is R e_z (the MJCF's euler angles).
 Eigen::Matrix3d floorRotation(const GroundFaults& ground) noexcept;
 
-/// The ground's height at (x, y) [m]: the floor plane through the origin tilted by the slope.
+/// The ground's height at (x, y) [m]: the floor plane through the origin with the normal
+/// floorRotation(ground) e_z, z = -(n_x x + n_y y) / n_z.
 double groundHeight(const GroundFaults& ground, double x, double y) noexcept;
 
 /// `mjcf` (model::generateMjcf's text) with its floor plane tilted by the slope (about the world
