@@ -1,6 +1,8 @@
 // Hazard detectors of the walk controller (docs/safety.md).
 #include "exorehab/control/safety_monitor.hpp"
 
+#include "exorehab/control/joint_names.hpp"
+
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -143,13 +145,12 @@ void checkSupportTracking(const SafetyConfig& config,
                           const Eigen::Matrix<double, 12, 1>& target_joint_position,
                           const Eigen::Matrix<double, 12, 1>& joint_position, unsigned loaded_legs,
                           double now, SafetyMonitorData& data) noexcept {
-  constexpr int kLegJoints = 6;
+  constexpr int kLegJoints = static_cast<int>(kLegJointNames.size());
+  const Eigen::Matrix<double, 12, 1> error = (target_joint_position - joint_position).cwiseAbs();
   double largest = 0.0;  // [rad]
-  for (int leg = 0; leg < 2; ++leg) {
+  for (int leg = 0; leg < static_cast<int>(kSideNames.size()); ++leg) {
     if ((loaded_legs & (1U << leg)) == 0) continue;
-    const Eigen::Matrix<double, kLegJoints, 1> error =
-        (target_joint_position - joint_position).segment<kLegJoints>(kLegJoints * leg);
-    largest = std::max(largest, error.cwiseAbs().maxCoeff());
+    largest = std::max(largest, error.segment<kLegJoints>(kLegJoints * leg).maxCoeff());
   }
   const bool lags = config.support_tracking_error > 0.0 && largest > config.support_tracking_error;
   if (heldFor(lags, now, config.support_tracking_time, data.tracking_since)) {
