@@ -77,6 +77,19 @@ foot_force:               # foot force control (docs/design.md): moves the soles
   max_height_difference: 0.02  # largest height difference commanded [m]
   max_tilt: 0.08          # largest tilt of a sole [rad]
 
+step_adaptation:          # the swing sole lands where the DCM error carries the DCM (docs/design.md)
+  enabled: false          # true: on in every single support (README "Push margin": measured on,
+                          # it catches larger forward pushes but is not a campaign win)
+  gain: 1.0               # k: landing offset per metre of DCM error beyond the deadband [-]
+  deadband: 0.03          # |xi - xi*| up to this is left to the admittance [m] (2 cm: a walk of
+                          # the robustness set fell; 4 cm: less push margin)
+  max_forward: 0.10       # largest offset forward [m]
+  max_backward: 0.10      # largest offset backward [m]
+  max_outward: 0.0        # largest offset away from the support sole, sideways [m] (0.08: the
+                          # left push margin fell from 388 to 234 N, so sagittal only)
+  max_inward: 0.0         # largest offset toward the support sole (the legs' clearance) [m]
+  max_rate: 0.5           # the offset moves at most this fast [m/s]
+
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 1.4             # upper saturation of v_t, fraction of the step's mean nominal speed [-]:
                           # a little under the nominal profile's peak, so the fastest swings are

@@ -231,7 +231,8 @@ planning::SupportPolygon WalkController::dcmReach() const noexcept {
       next < model_.reference.steps.size()
           ? model_.reference.steps[next].support_sole
           : model_.reference.final_soles[static_cast<int>(opposite(step.support))];
-  const Eigen::Vector3d moved = landing + (data_.support_origin - step.support_sole);
+  Eigen::Vector3d moved = landing + (data_.support_origin - step.support_sole);
+  moved.head<2>() += data_.landing_offset;  // step adaptation's
   return boundingBox(data_.support_polygon, placedSole(sole, moved, {}));
 }
 
@@ -386,6 +387,9 @@ void WalkController::startPhase(int index, double now) noexcept {
   single_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
   // The new path's start, until the tick.
   step.swing_path.evaluate(data_.reference.path, data_.swing_set_point);
+  // After an adapted step the swing sole starts that far from its nominal relative placement.
+  data_.start_offset = -data_.landing_offset;
+  data_.landing_offset.setZero();
 }
 
 void WalkController::startStopTransfer(double now) noexcept {
@@ -587,6 +591,7 @@ void WalkController::writeLog() noexcept {
   log.band_count = reference.plan.band_count;
   log.band_gap_min = reference.plan.band_gap_min;
   log.band_gap_max = reference.plan.band_gap_max;
+  log.landing_offset = data_.landing_offset;
   log.com = s.com.head<2>();
   log.com_velocity = s.com_velocity.head<2>();
   log.dcm = data_.dcm;

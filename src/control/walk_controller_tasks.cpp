@@ -68,6 +68,7 @@ ContactWrenches splitContactWrench(const ContactJacobian& contact_jacobian, int 
 void WalkController::integrateTargets(double now) noexcept {
   const double dt = model_.config.period;
   target_robot_.update(data_.q_target, data_.v_target);
+  if (model_.config.step_adaptation.enabled && inSingleSupport()) adaptStep();
   const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
   fillContactLevel(inSingleSupport(), phase.support);
   fillComLevel();
@@ -78,6 +79,25 @@ void WalkController::integrateTargets(double now) noexcept {
   if (model_.config.feedforward) computeFeedforward();
   data_.v_target += data_.target_acceleration * dt;
   target_robot_.integrate(data_.q_target, data_.v_target, dt, data_.q_target);
+}
+
+void WalkController::adaptStep() noexcept {
+  const StepAdaptationConfig& config = model_.config.step_adaptation;
+  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const Side swing = opposite(phase.support);
+  const Eigen::Vector2d wanted = landingOffset(config, data_.dcm - data_.reference.lip.dcm, swing);
+  data_.landing_offset =
+      rateLimitedOffset(data_.landing_offset, wanted, config.max_rate, model_.config.period);
+  target_robot_.frameJacobian(model_.estimator.sole_frame[static_cast<int>(swing)],
+                              data_.frame_jacobian);
+  const int leg = kLegJoints * static_cast<int>(swing);
+  const Matrix6 jacobian = data_.frame_jacobian.block<6, 6>(0, kBaseVelocities + leg);
+  const double length = model_.reference.steps[phase.step].swing_path.length();
+  const double weight = adaptationWeight(length > 0.0 ? data_.reference.path / length : 1.0);
+  const Eigen::Vector2d offset =
+      (1.0 - weight) * data_.start_offset + weight * data_.landing_offset;
+  if (offset.isZero(0.0)) return;  // the nominal path, bit for bit
+  data_.swing_set_point.position += legOffset(jacobian, offset);
 }
 
 void WalkController::fillContactLevel(bool single, Side support) noexcept {

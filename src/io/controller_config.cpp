@@ -145,6 +145,18 @@ std::string formatVector(const Vector& vector) {
   return text + "]";
 }
 
+/// The step adaptation's keys (`step_adaptation.*`, docs/design.md "Step adaptation").
+void addStepAdaptation(std::vector<ControllerParameterEntry>& t, control::StepAdaptationConfig& c) {
+  t.push_back({"step_adaptation.enabled", &c.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"step_adaptation.gain", &c.gain, 0.0, 10.0, false, "-"});
+  t.push_back({"step_adaptation.deadband", &c.deadband, 0.0, 1.0, false, "m"});
+  t.push_back({"step_adaptation.max_forward", &c.max_forward, 0.0, 0.5, false, "m"});
+  t.push_back({"step_adaptation.max_backward", &c.max_backward, 0.0, 0.5, false, "m"});
+  t.push_back({"step_adaptation.max_outward", &c.max_outward, 0.0, 0.5, false, "m"});
+  t.push_back({"step_adaptation.max_inward", &c.max_inward, 0.0, 0.2, false, "m"});
+  t.push_back({"step_adaptation.max_rate", &c.max_rate, 0.0, 10.0, true, "m/s"});
+}
+
 /// The safety monitor's keys (`safety.*`, docs/safety.md).
 void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& c) {
   t.push_back({"safety.safe_stop", &c.safe_stop, 0.0, 0.0, false, ""});
@@ -207,6 +219,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"foot_force.max_height_difference", &c.foot_force.max_height_difference, 0.0, 0.1,
                false, "m"});
   t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
+  addStepAdaptation(t, c.step_adaptation);
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"polygon_margin.forward", &c.polygon_margin.forward, 0.0, 0.1, false, "m"});

@@ -47,7 +47,8 @@ const std::vector<std::string_view>& walkLogColumns() {
       "com_truth_x",   "com_truth_y",    "patient_torque",
       "force_left",    "force_right",    "sole_left_z",
       "sole_right_z",  "hazards",        "fall_warning",
-      "band_count",    "band_gap_min",   "band_gap_max"};
+      "band_count",    "band_gap_min",   "band_gap_max",
+      "step_offset_x", "step_offset_y"};
   return columns;
 }
 
@@ -107,6 +108,8 @@ WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   whole(log.band_count);
   num(log.band_gap_min);
   num(log.band_gap_max);
+  num(log.landing_offset.x());
+  num(log.landing_offset.y());
   return cells;
 }
 

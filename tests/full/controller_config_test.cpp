@@ -119,9 +119,12 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::FootForceControlConfig), 6 * sizeof(double))
       << "FootForceControlConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::StepAdaptationConfig), 8 * sizeof(double))
+      << "StepAdaptationConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 18 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 864u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 928u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -28,13 +28,16 @@ struct Loop {
   sim::Simulator simulator{parameters, sim::SimulatorConfig{}};
   control::WalkController controller;
 
-  explicit Loop(control::Strategy strategy)
-      : controller(config(strategy), belief, belief_targets, reference, start) {
+  explicit Loop(control::Strategy strategy, bool adapting_steps = false)
+      : controller(config(strategy, adapting_steps), belief, belief_targets, reference, start) {
     simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
   }
-  static control::WalkControllerConfig config(control::Strategy strategy) {
+  static control::WalkControllerConfig config(control::Strategy strategy, bool adapting_steps) {
     control::WalkControllerConfig c;
     c.strategy = strategy;
+    // Step adaptation with no deadband: its offsets (and their leg Jacobian) act every tick.
+    c.step_adaptation.enabled = adapting_steps;
+    if (adapting_steps) c.step_adaptation.deadband = 0.0;
     return c;
   }
   void run(int ticks) {
@@ -75,6 +78,28 @@ TEST(WalkController, TickAllocatesNothing) {
     EXPECT_EQ(allocations, 1);
     EXPECT_GE(loop.controller.stepsCompleted(), 1) << "the window covers a single support";
   }
+}
+
+// The same with the step adaptation acting in every single-support tick.
+TEST(WalkController, TickWithStepAdaptationAllocatesNothing) {
+  Loop loop(control::Strategy::online_planning, true);
+  loop.run(200);
+  long allocations = 0;
+  bool adapted = false;
+  {
+    exorehab::testing::CountAllocations count;
+    for (int i = 0; i < 2000; ++i) {
+      const control::Vector12& torque = loop.controller.tick(loop.simulator.sensors(), 1.0);
+      count.pause();
+      adapted = adapted || !loop.controller.log().landing_offset.isZero(0.0);
+      loop.simulator.setExoskeletonTorques(torque);
+      loop.simulator.step();
+      count.resume();
+    }
+    allocations = count.news();
+  }
+  EXPECT_EQ(allocations, 0);
+  EXPECT_TRUE(adapted) << "the window never adapted a step";
 }
 
 // A NaN in the readings: the controller holds its last safe torques and says so, then resumes.

@@ -62,6 +62,7 @@ sim::TickRow fakeRow(int k) {
   log.band_count = 2;
   log.band_gap_min = b + 0.071;
   log.band_gap_max = b + 0.072;
+  log.landing_offset = {b + 0.073, -(b + 0.074)};
   log.com = {b + 0.09, -(b + 0.10)};
   log.com_velocity = {b + 0.11, -(b + 0.12)};
   log.dcm = {b + 0.13, -(b + 0.14)};
@@ -226,6 +227,8 @@ TEST(WalkLog, RowRoundTrips) {
       {"sole_right_z", row.sole_truth[1].z()},
       {"band_gap_min", log.band_gap_min},
       {"band_gap_max", log.band_gap_max},
+      {"step_offset_x", log.landing_offset.x()},
+      {"step_offset_y", log.landing_offset.y()},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;

@@ -48,6 +48,7 @@ struct TickLog {
   double band_min = 0.0, band_max = 0.0;          ///< feasible-velocity band's hull [rad/s]
   int band_count = 0;                             ///< its number of disjoint ranges [-]
   double band_gap_min = 0.0, band_gap_max = 0.0;  ///< gap between its first two ranges [rad/s]
+  Eigen::Vector2d landing_offset = Eigen::Vector2d::Zero();  ///< step adaptation's [m]
   Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
@@ -125,6 +126,11 @@ struct WalkControllerData {
   SupportHull cop_hull;
   ReferenceState reference;          ///< what the reference strategies wrote
   guide::PathPoint swing_set_point;  ///< P(sigma*), T(sigma*) at this tick's sigma*
+  /// Step adaptation: where the swing sole will land, from its nominal landing (world) [m].
+  Eigen::Vector2d landing_offset = Eigen::Vector2d::Zero();
+  /// Step adaptation: where the swing sole starts, from its nominal start: minus the last
+  /// step's landing offset (the new support landed there, the swing sole did not move) [m].
+  Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();
 
   // DCM admittance, eq. (4).
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero();  ///< measured xi = c + c'/omega [m]
@@ -291,6 +297,9 @@ class WalkController {
   void writeLog() noexcept;
   // Stack of tasks, feedforward and torques (walk_controller_tasks.cpp).
   void integrateTargets(double now) noexcept;
+  /// Step adaptation (config.step_adaptation): the landing offset from the DCM error, and the
+  /// swing set point moved by it and by the take-off's start offset (after the target update).
+  void adaptStep() noexcept;
   void fillContactLevel(bool single, Side support) noexcept;
   void fillComLevel() noexcept;
   void fillPelvisLevel() noexcept;

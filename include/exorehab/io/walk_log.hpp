@@ -26,7 +26,8 @@
 //   control::Hazard in its declaration order, docs/safety.md; 0: nothing); fall_warning (0|1);
 //   band_count (the band's number of disjoint ranges, 0 when empty or not planned);
 //   band_gap_min, band_gap_max [rad/s] (with two ranges or more, the gap between the first two:
-//   the band is [band_min, band_gap_min] and [band_gap_max, band_max]; 0, 0 otherwise).
+//   the band is [band_min, band_gap_min] and [band_gap_max, band_max]; 0, 0 otherwise);
+//   step_offset_x, step_offset_y [m] (the step adaptation's landing offset; 0 while off).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
@@ -53,7 +54,7 @@ using Json = nlohmann::ordered_json;
 const std::vector<std::string_view>& walkLogColumns();
 
 /// Number of columns of log.csv.
-inline constexpr std::size_t kWalkLogColumnCount = 51;
+inline constexpr std::size_t kWalkLogColumnCount = 53;
 
 /// One cell of a log.csv row: a number, a whole number (step, fallen) or a word (phase, support,
 /// planner_status, tick_status; a static string).
