@@ -205,8 +205,7 @@ void WalkController::monitorTick(double now) noexcept {
   if (!data_.finished) checkDcm(safety, data_.dcm, dcmReach(), data_.safety);
   const unsigned both_legs = 0b11U;
   const unsigned loaded_legs =
-      inSingleSupport() ? 1U << static_cast<int>(model_.reference.phases[data_.phase_index].support)
-                        : both_legs;
+      inSingleSupport() ? 1U << static_cast<int>(currentPhase().support) : both_legs;
   checkSupportTracking(safety, data_.q_target.tail<12>(), s.q.tail<12>(), loaded_legs, now,
                        data_.safety);
   checkLanding(now);
@@ -223,7 +222,7 @@ void WalkController::reactToHazards(double now) noexcept {
 planning::SupportPolygon WalkController::dcmReach() const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
   if (!inSingleSupport()) return data_.support_polygon;  // both soles
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   const ReferenceStep& step = model_.reference.steps[phase.step];
   // The swing sole's nominal landing, moved with the support sole's own landing error.
   const std::size_t next = static_cast<std::size_t>(phase.step) + 1;
@@ -256,13 +255,12 @@ void WalkController::checkLanding(double now) noexcept {
 }
 
 bool WalkController::inSingleSupport() const noexcept {
-  return !data_.finished &&
-         model_.reference.phases[data_.phase_index].kind == PhaseKind::single_support;
+  return !data_.finished && currentPhase().kind == PhaseKind::single_support;
 }
 
 double WalkController::nominalTime(double now) const noexcept {
   if (data_.finished) return model_.reference.duration();
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   if (phase.kind == PhaseKind::single_support) {
     return model_.reference.steps[phase.step].take_off + data_.reference.step_time;
   }
@@ -275,7 +273,7 @@ double WalkController::nominalTime(double now) const noexcept {
 void WalkController::updatePhase(double now) noexcept {
   if (data_.finished) return;
   if (stopping() && !data_.stop_transfer && !inSingleSupport()) startStopTransfer(now);
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   const double elapsed = now - data_.phase_start;
   const bool done = phase.kind == PhaseKind::single_support
                         ? singleSupportDone(model_.reference.steps[phase.step], now, elapsed)
@@ -485,8 +483,7 @@ double WalkController::targetDuration(const guide::ArcLengthPath& path,
 
 void WalkController::referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
                                             double now) noexcept {
-  const ReferenceStep& step =
-      model_.reference.steps[model_.reference.phases[data_.phase_index].step];
+  const ReferenceStep& step = model_.reference.steps[currentPhase().step];
   const guide::ArcLengthPath& path = step.swing_path;
   const PatientPace pace = patientPace(step, sensors, pace_ratio);
   data_.target_velocity = pace.target_velocity;
@@ -524,7 +521,7 @@ void WalkController::referenceDoubleSupport(double now) noexcept {
 
 ReferenceInput WalkController::referenceInput(double now, double target_velocity,
                                               double patient_time) const noexcept {
-  return {.phase = model_.reference.phases[data_.phase_index],
+  return {.phase = currentPhase(),
           .finished = data_.finished,
           .elapsed = now - data_.phase_start,
           .nominal_time = nominalTime(now),
@@ -572,7 +569,7 @@ void WalkController::commandCop() noexcept {
 }
 
 void WalkController::writeLog() noexcept {
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   const bool single = inSingleSupport();
   const EstimatedState& s = data_.estimator.state;
   const ReferenceState& reference = data_.reference;

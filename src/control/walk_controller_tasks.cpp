@@ -69,7 +69,7 @@ void WalkController::integrateTargets(double now) noexcept {
   const double dt = model_.config.period;
   target_robot_.update(data_.q_target, data_.v_target);
   if (model_.config.step_adaptation.enabled && inSingleSupport()) adaptStep();
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   fillContactLevel(inSingleSupport(), phase.support);
   fillComLevel();
   fillPelvisLevel();
@@ -83,7 +83,7 @@ void WalkController::integrateTargets(double now) noexcept {
 
 void WalkController::adaptStep() noexcept {
   const StepAdaptationConfig& config = model_.config.step_adaptation;
-  const ReferencePhase& phase = model_.reference.phases[data_.phase_index];
+  const ReferencePhase& phase = currentPhase();
   const Side swing = opposite(phase.support);
   const Eigen::Vector2d wanted = landingOffset(config, data_.dcm - data_.reference.lip.dcm, swing);
   data_.landing_offset =
@@ -250,8 +250,7 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   if (config.feedforward) data_.joint_torques += data_.feedforward_torques;
   if (!inSingleSupport()) return;
   const guide::PathPoint& point = data_.swing_set_point;
-  const int leg =
-      kLegJoints * static_cast<int>(opposite(model_.reference.phases[data_.phase_index].support));
+  const int leg = kLegJoints * static_cast<int>(opposite(currentPhase().support));
   data_.joint_torques.segment<kLegJoints>(leg) = guide::virtualGuideTorque(
       config.guide, point.position, point.tangent, data_.reference.path_rate,
       sensors.joint_position.segment<kLegJoints>(leg),

@@ -65,12 +65,19 @@ TEST(SafeStop, AStopPressedInTheFourthStepEndsItAndTheRobotStandsOnBothFeet) {
   }
 }
 
-/// A 6-step OP walk at the nominal pace with the sensor faults `faults`.
-sim::WalkResult faultyWalk(const sim::SensorFaults& faults) {
+/// A 6-step OP walk at the nominal pace, without its tick log: the plant's faults are the
+/// caller's to add.
+sim::WalkSetup sixStepWalk() {
   sim::WalkSetup setup;
   setup.gait.footsteps.steps = 6;
   setup.pace = sim::parsePace("nominal");
   setup.keep_log = false;
+  return setup;
+}
+
+/// That walk with the sensor faults `faults`.
+sim::WalkResult faultyWalk(const sim::SensorFaults& faults) {
+  sim::WalkSetup setup = sixStepWalk();
   setup.simulator.faults.sensors = faults;
   return sim::runWalk(setup);
 }
@@ -108,10 +115,7 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
 /// A 6-step OP walk at the nominal pace with `joint`'s drive limited to half its torque, the
 /// support-tracking detector at `tracking_error` [rad] (0: off).
 sim::WalkResult halfTorqueWalk(int joint, double tracking_error, sim::TickRow& last) {
-  sim::WalkSetup setup;
-  setup.gait.footsteps.steps = 6;
-  setup.pace = sim::parsePace("nominal");
-  setup.keep_log = false;
+  sim::WalkSetup setup = sixStepWalk();
   setup.simulator.faults.actuators.torque_limit = {.joint = joint, .fraction = 0.5};
   setup.controller.safety.support_tracking_error = tracking_error;
   setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {

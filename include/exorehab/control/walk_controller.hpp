@@ -240,6 +240,10 @@ class WalkController {
 
   // Phase machine (walk_controller.cpp).
   bool inSingleSupport() const noexcept;
+  /// The phase of the nominal timeline under way (the last one once finished).
+  const ReferencePhase& currentPhase() const noexcept {
+    return model_.reference.phases[data_.phase_index];
+  }
   /// The nominal gait's time at `now` [s]: the step's take-off plus tau in single support, the
   /// phase's nominal clock (scaled to its planned duration) in double support.
   double nominalTime(double now) const noexcept;
