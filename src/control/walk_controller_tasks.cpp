@@ -88,15 +88,15 @@ void WalkController::adaptStep() noexcept {
   const Eigen::Vector2d wanted = landingOffset(config, data_.dcm - data_.reference.lip.dcm, swing);
   data_.landing_offset =
       rateLimitedOffset(data_.landing_offset, wanted, config.max_rate, model_.config.period);
-  target_robot_.frameJacobian(model_.estimator.sole_frame[static_cast<int>(swing)],
-                              data_.frame_jacobian);
-  const int leg = kLegJoints * static_cast<int>(swing);
-  const Matrix6 jacobian = data_.frame_jacobian.block<6, 6>(0, kBaseVelocities + leg);
   const double length = model_.reference.steps[phase.step].swing_path.length();
   const double weight = adaptationWeight(length > 0.0 ? data_.reference.path / length : 1.0);
   const Eigen::Vector2d offset =
       (1.0 - weight) * data_.start_offset + weight * data_.landing_offset;
-  if (offset.isZero(0.0)) return;  // the nominal path, bit for bit
+  if (offset.isZero(0.0)) return;  // the nominal path, bit for bit, and no Jacobian to compute
+  target_robot_.frameJacobian(model_.estimator.sole_frame[static_cast<int>(swing)],
+                              data_.frame_jacobian);
+  const int leg = kLegJoints * static_cast<int>(swing);
+  const Matrix6 jacobian = data_.frame_jacobian.block<6, 6>(0, kBaseVelocities + leg);
   data_.swing_set_point.position += legOffset(jacobian, offset);
 }
 

@@ -3,8 +3,9 @@
 // the error carries the DCM (the capture-point argument: a foot placed under the displaced DCM
 // leaves the next step the relation to its support that it was planned with), within the reach
 // the leg allows. The offset is phased into the swing leg's joint-space path along the path, so
-// that the sole ends at the moved landing; the path's start is likewise moved to where the leg
-// is at the take-off, which after an adapted step is not the nominal relative placement.
+// that the sole ends at the moved landing; after an adapted step the next path starts moved by
+// minus that offset (the new support landed moved, the sole now swinging did not) and blends
+// back to the nominal path.
 #pragma once
 
 #include <Eigen/Core>
