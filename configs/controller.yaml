@@ -90,6 +90,14 @@ step_adaptation:          # the swing sole lands where the DCM error carries the
   max_inward: 0.0         # largest offset toward the support sole (the legs' clearance) [m]
   max_rate: 0.5           # the offset moves at most this fast [m/s]
 
+unexpected_ground:        # a swing sole landing on ground higher than planned (docs/safety.md)
+  enabled: true           # false: the single support goes on to the path's end
+  min_path_share: 0.6     # a touch-down counts as one on higher ground from this share of the
+                          # swing path on [-]
+  min_height: 0.005       # with the sole's lowest corner this far above the support sole [m]
+  press_depth: 0.005      # the landed sole is then held this far below where it stands, so that
+                          # it stays loaded despite the odometry's millimetres of error [m]
+
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 1.4             # upper saturation of v_t, fraction of the step's mean nominal speed [-]:
                           # a little under the nominal profile's peak, so the fastest swings are

@@ -69,6 +69,8 @@ const char* toString(Hazard hazard) noexcept {
       return "stop_requested";
     case Hazard::support_tracking:
       return "support_tracking";
+    case Hazard::unexpected_ground:
+      return "unexpected_ground";
   }
   return "sensor_invalid";
 }

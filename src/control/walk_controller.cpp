@@ -326,9 +326,11 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
   const bool touched = data_.estimator.state.normal_force[swing] > config.touch_down_force;
   const double nominal = step.touch_down - step.take_off;
   if (path_done && data_.path_end_time < 0.0) data_.path_end_time = now;
+  const bool raised = touched && !path_done && !stopping() && raisedLanding(step, swing);
   // During a safe stop a touch-down ends the step wherever the path is: both feet down is the
-  // stop's aim (a sagging body puts the swing sole on the ground early).
-  const bool done = ((path_done || stopping()) && touched) ||
+  // stop's aim (a sagging body puts the swing sole on the ground early). So does one on higher
+  // ground than planned, which stops the walk.
+  const bool done = ((path_done || stopping() || raised) && touched) ||
                     (path_done && now - data_.path_end_time > config.touch_down_wait) ||
                     elapsed > config.max_step_extension * nominal;
   if (done) {
@@ -337,6 +339,18 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
     data_.landing_deadline = now + config.safety.touch_down_deadline;
   }
   return done;
+}
+
+bool WalkController::raisedLanding(const ReferenceStep& step, int swing) noexcept {
+  const UnexpectedGroundConfig& config = model_.config.unexpected_ground;
+  if (!config.enabled) return false;
+  const double share = data_.reference.path / step.swing_path.length();
+  const double lowest =
+      lowestCornerHeight(data_.estimator.state.sole[swing], model_.reference.sole_polygon);
+  if (!raisedTouchDown(config, share, true, lowest, data_.support_origin.z())) return false;
+  data_.raised_landing = true;
+  raise(Hazard::unexpected_ground, data_.safety);
+  return true;
 }
 
 void WalkController::recordStep(const ReferenceStep& step, double elapsed) noexcept {
@@ -375,6 +389,7 @@ void WalkController::startPhase(int index, double now) noexcept {
   const ReferenceStep& step = model_.reference.steps[phase.step];
   data_.patient_path = 0.0;
   data_.path_end_time = -1.0;
+  data_.raised_landing = false;
   data_.patient_clock = 0.0;
   data_.patient_ratio = 1.0;  // nominal until the path moves fast enough to measure it
   data_.support_origin = data_.estimator.anchor;
@@ -415,6 +430,12 @@ void WalkController::anchorOn(Side anchor) noexcept {
     if (estimator.state.valid) {
       placement.position = estimator.state.sole[side].position;
       placement.position.z() = estimator.anchor.z();
+      if (data_.raised_landing && side != static_cast<int>(anchor)) {
+        // Landed on higher ground: held where it stands, pressed onto it.
+        placement.position.z() =
+            lowestCornerHeight(estimator.state.sole[side], model_.reference.sole_polygon) -
+            model_.config.unexpected_ground.press_depth;
+      }
     }
     const double yaw = std::atan2(placement.rotation(1, 0), placement.rotation(0, 0));
     placement.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();

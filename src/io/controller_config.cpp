@@ -157,6 +157,15 @@ void addStepAdaptation(std::vector<ControllerParameterEntry>& t, control::StepAd
   t.push_back({"step_adaptation.max_rate", &c.max_rate, 0.0, 10.0, true, "m/s"});
 }
 
+/// The unexpected ground's keys (`unexpected_ground.*`, docs/safety.md).
+void addUnexpectedGround(std::vector<ControllerParameterEntry>& t,
+                         control::UnexpectedGroundConfig& c) {
+  t.push_back({"unexpected_ground.enabled", &c.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"unexpected_ground.min_path_share", &c.min_path_share, 0.0, 1.0, false, "-"});
+  t.push_back({"unexpected_ground.min_height", &c.min_height, 0.0, 0.1, false, "m"});
+  t.push_back({"unexpected_ground.press_depth", &c.press_depth, 0.0, 0.05, false, "m"});
+}
+
 /// The safety monitor's keys (`safety.*`, docs/safety.md).
 void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& c) {
   t.push_back({"safety.safe_stop", &c.safe_stop, 0.0, 0.0, false, ""});
@@ -220,6 +229,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
                false, "m"});
   t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
   addStepAdaptation(t, c.step_adaptation);
+  addUnexpectedGround(t, c.unexpected_ground);
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"polygon_margin.forward", &c.polygon_margin.forward, 0.0, 0.1, false, "m"});

@@ -122,9 +122,12 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::StepAdaptationConfig), 8 * sizeof(double))
       << "StepAdaptationConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
+      << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 18 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 928u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 960u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -28,10 +28,11 @@ enum class Hazard : int {
   tick_over_budget,           ///< ticks took longer than their budget, many in a row
   stop_requested,             ///< the caller asked for a stop (a practitioner's button)
   support_tracking,           ///< a joint of a leg that carries the robot lags its target
+  unexpected_ground,          ///< the swing sole landed on ground higher than planned
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 11;
+inline constexpr int kHazardCount = 12;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;

@@ -165,7 +165,10 @@ struct WalkControllerData {
   double stop_time = -1.0;                      ///< when the stop was decided [s]; < 0: no stop
   double tick_seconds = 0.0;                    ///< the previous tick's wall time, as reported [s]
   bool tick_reported = false;                   ///< a tick time was reported since the last tick
-  bool landing_pending = false;   ///< the swung sole has not carried touch_down_force yet
+  bool landing_pending = false;  ///< the swung sole has not carried touch_down_force yet
+  /// The last single support ended on a touch-down on higher ground (unexpected_ground): the
+  /// double support holds that sole where it stands.
+  bool raised_landing = false;
   double landing_deadline = 0.0;  ///< by when it must [s]
 
   TickLog log;
@@ -252,6 +255,9 @@ class WalkController {
   /// for long enough), or the step stretched to its longest.
   bool singleSupportDone(const ReferenceStep& step, double now, double elapsed) noexcept;
   void recordStep(const ReferenceStep& step, double elapsed) noexcept;
+  /// Whether the loaded swing sole `swing` has met ground higher than planned before its path's
+  /// end (config.unexpected_ground); if so, raises unexpected_ground and marks the landing.
+  bool raisedLanding(const ReferenceStep& step, int swing) noexcept;
   void startPhase(int index, double now) noexcept;
   /// Starts the stop's transfer to rest in the current double support, from now.
   void startStopTransfer(double now) noexcept;

@@ -9,6 +9,7 @@
 #include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/step_adaptation.hpp"
 #include "exorehab/control/support_hull.hpp"
+#include "exorehab/control/unexpected_ground.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 
 namespace exorehab::control {
@@ -86,8 +87,9 @@ struct WalkControllerConfig {
   Vector12 support_damping = Vector12::Constant(400.0);      ///< Kd_sp [N m s/rad]
   AdmittanceGains admittance_x, admittance_y;                ///< eq. (4) per axis
   TaskGains tasks;
-  FootForceControlConfig foot_force;     ///< force difference control and foot damping
-  StepAdaptationConfig step_adaptation;  ///< the swing sole lands where the DCM error asks
+  FootForceControlConfig foot_force;         ///< force difference control and foot damping
+  StepAdaptationConfig step_adaptation;      ///< the swing sole lands where the DCM error asks
+  UnexpectedGroundConfig unexpected_ground;  ///< a landing on ground higher than planned
   double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
   double pace_max = 1.4;   ///< [-] (README: above it the fastest swings landed late)
   /// Shrink of the sole for the planner, the LIP CoP and the transfers (forward: toe and heel,

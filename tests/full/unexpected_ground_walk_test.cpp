@@ -1,0 +1,70 @@
+// A bump under a landing on the MuJoCo plant (docs/safety.md, `unexpected_ground`): the swing
+// sole meets it before its path ends. Going on to the path's end fells the robot; ending the
+// step at that touch-down and stopping leaves it standing on both feet, one of them on the bump.
+// Physics is the reference: the simulator's contacts, sole frames and CoM.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "exorehab/sim/walk_runner.hpp"
+
+namespace {
+
+using namespace exorehab;
+
+/// Height of the bump [m]: the fault campaign's range is 1-2 cm.
+constexpr double kBumpHeight = 0.015;
+
+/// A 6-step walk at the nominal pace with the bump under the whole left sole at its first
+/// landing (step 1: frame at x 0.4 m, y 0.1 m; the sole reaches 0.057 m behind it, 0.293 m
+/// ahead), the detector on or off; `last` gets the walk's last tick.
+sim::WalkResult bumpWalk(control::Strategy strategy, bool detector, sim::TickRow& last) {
+  sim::WalkSetup setup;
+  setup.gait.footsteps.steps = 6;
+  setup.pace = sim::parsePace("nominal");
+  setup.keep_log = false;
+  setup.controller.strategy = strategy;
+  setup.controller.unexpected_ground.enabled = detector;
+  sim::GroundBump& bump = setup.simulator.faults.ground.bump;
+  bump = {.height = kBumpHeight, .x = 0.518, .y = 0.1, .length = 0.35, .width = 0.2};
+  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
+    last = row;
+    return true;
+  };
+  return sim::runWalk(setup);
+}
+
+TEST(UnexpectedGround, ABumpUnderALandingFellsTheWalkWithoutTheDetector) {
+  sim::TickRow last;
+  const sim::WalkResult r = bumpWalk(control::Strategy::online_planning, false, last);
+  EXPECT_NE(r.fall, sim::FallReason::none);
+  EXPECT_EQ(r.hazards_seen & control::bit(control::Hazard::unexpected_ground), 0u);
+}
+
+TEST(UnexpectedGround, ABumpUnderALandingStopsTheWalkOnBothFeet) {
+  for (const control::Strategy strategy :
+       {control::Strategy::online_planning, control::Strategy::time_rescaling}) {
+    const char* name = control::toString(strategy);
+    sim::TickRow last;
+    const sim::WalkResult r = bumpWalk(strategy, true, last);
+    EXPECT_EQ(r.fall, sim::FallReason::none) << name << " fell at " << r.fall_time;
+    EXPECT_TRUE(r.stopped_safely) << name;
+    EXPECT_EQ(r.stop_reason, control::Hazard::unexpected_ground) << name;
+    EXPECT_EQ(r.steps_completed, 2) << name << ": step 1 ends at its touch-down on the bump";
+    EXPECT_LT(r.fall_warning_time, 0.0) << name;
+    EXPECT_EQ(last.log.status, control::TickStatus::stopped) << name;
+    // Standing: both soles in contact, the left one on top of the bump, the CoM over the feet.
+    EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]) << name;
+    EXPECT_NEAR(last.sole_truth[0].z(), kBumpHeight, 0.005) << name;
+    EXPECT_NEAR(last.sole_truth[1].z(), 0.0, 0.005) << name;
+    const Eigen::Vector2d com = last.com_truth.head<2>();
+    const double x_min = std::min(last.sole_truth[0].x(), last.sole_truth[1].x());
+    const double x_max = std::max(last.sole_truth[0].x(), last.sole_truth[1].x());
+    EXPECT_GT(com.x(), x_min) << name;
+    EXPECT_LT(com.x(), x_max + 0.293) << name;
+    EXPECT_GT(com.y(), last.sole_truth[1].y()) << name;
+    EXPECT_LT(com.y(), last.sole_truth[0].y()) << name;
+  }
+}
+
+}  // namespace
