@@ -160,4 +160,7 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   tick_overruns: 5        # caller reports tick times: a real-time loop; so many in a row [-])
   support_tracking_error: 0.08  # a joint of a leg carrying the robot further than this from its
   support_tracking_time: 0.05   # target this long: the drive cannot hold it [rad], [s]; 0 off
+  max_ground_tilt: 0.035  # standing before the first step, a loaded sole seen through the IMU's
+  ground_tilt_time: 0.2   # own attitude tilted more than this [rad] for this long [s]: the ground
+                          # is too steep to walk on (2 deg: the walk's measured limit, docs/faults.md)
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

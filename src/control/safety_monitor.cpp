@@ -71,6 +71,8 @@ const char* toString(Hazard hazard) noexcept {
       return "support_tracking";
     case Hazard::unexpected_ground:
       return "unexpected_ground";
+    case Hazard::ground_too_steep:
+      return "ground_too_steep";
   }
   return "sensor_invalid";
 }
@@ -124,6 +126,16 @@ void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support
   const bool disagrees = support_loaded && tilt > config.imu_disagreement;
   if (heldFor(disagrees, now, config.imu_disagreement_time, data.disagreement_since)) {
     raise(Hazard::imu_odometry_disagreement, data);
+  }
+}
+
+void checkGroundTilt(const SafetyConfig& config, const Eigen::Matrix3d& sole_rotation,
+                     bool sole_loaded, bool standing_at_start, double now,
+                     SafetyMonitorData& data) noexcept {
+  const double tilt = std::acos(std::clamp(sole_rotation(2, 2), -1.0, 1.0));  // [rad]
+  const bool steep = standing_at_start && sole_loaded && tilt > config.max_ground_tilt;
+  if (heldFor(steep, now, config.ground_tilt_time, data.steep_since)) {
+    raise(Hazard::ground_too_steep, data);
   }
 }
 

@@ -176,7 +176,7 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   controlFootForces();
   integrateTargets(now);
   computeTorques(sensors);
-  monitorTick(now);
+  monitorTick(sensors, now);
   writeLog();
   return data_.joint_torques;
 }
@@ -196,11 +196,20 @@ void WalkController::beginStop(Hazard reason, double now) noexcept {
   data_.stop_time = now;
 }
 
-void WalkController::monitorTick(double now) noexcept {
+void WalkController::monitorTick(const SensorReadings& sensors, double now) noexcept {
   const SafetyConfig& safety = model_.config.safety;
   const EstimatedState& s = data_.estimator.state;
   const int anchor = static_cast<int>(data_.estimator.anchor_side);
   checkImuOdometry(safety, s.sole[anchor].rotation, s.loaded[anchor], now, data_.safety);
+  // The sole through the IMU's own attitude: R_imu R_estimate^T R_sole (the estimate's attitude
+  // carries the tilt offset, which levels a slope within a few tenths of a second).
+  const bool standing_at_start = data_.phase_index == 0 && !inSingleSupport() && !stopping();
+  if (standing_at_start) {
+    const Eigen::Matrix3d raw_sole = sensors.imu_orientation.normalized().toRotationMatrix() *
+                                     data_.estimator.orientation.toRotationMatrix().transpose() *
+                                     s.sole[anchor].rotation;
+    checkGroundTilt(safety, raw_sole, s.loaded[anchor], standing_at_start, now, data_.safety);
+  }
   checkPlanner(safety, data_.reference.plan.status, inSingleSupport(), now, data_.safety);
   if (!data_.finished) checkDcm(safety, data_.dcm, dcmReach(), data_.safety);
   const unsigned both_legs = 0b11U;

@@ -169,6 +169,8 @@ void addUnexpectedGround(std::vector<ControllerParameterEntry>& t,
 /// The safety monitor's keys (`safety.*`, docs/safety.md).
 void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& c) {
   t.push_back({"safety.safe_stop", &c.safe_stop, 0.0, 0.0, false, ""});
+  t.push_back({"safety.max_ground_tilt", &c.max_ground_tilt, 0.0, 1.5, false, "rad"});
+  t.push_back({"safety.ground_tilt_time", &c.ground_tilt_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.sensor_hold_time", &c.sensor_hold_time, 0.0, 1.0, false, "s"});
   t.push_back({"safety.max_joint_speed", &c.max_joint_speed, 0.0, 1e3, true, "rad/s"});
   t.push_back({"safety.max_imu_rate", &c.max_imu_rate, 0.0, 1e3, true, "rad/s"});

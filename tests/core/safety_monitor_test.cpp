@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "allocation_counter.hpp"
 #include "exorehab/control/safety_monitor.hpp"
@@ -152,6 +153,33 @@ TEST(SafetyMonitor, AStuckEncoderIsFoundOnlyWhileItsJointMoves) {
     closeTick(k * kPeriod, targeted);
   }
   EXPECT_TRUE(found(targeted.seen, Hazard::encoder_stuck));
+}
+
+// The ground's tilt before the first step: a loaded sole turned by theta about a horizontal axis
+// has R_zz = cos(theta); beyond max_ground_tilt for ground_tilt_time it is too steep.
+TEST(SafetyMonitor, ASoleTiltedPastTheLimitAtTheStartIsGroundTooSteep) {
+  const SafetyConfig config;
+  const auto tilted = [](double angle) {
+    return Eigen::AngleAxisd(angle, Eigen::Vector3d(0.6, -0.8, 0.0)).toRotationMatrix();
+  };
+  const int ticks = static_cast<int>(std::lround(config.ground_tilt_time / kPeriod)) + 3;
+  const auto run = [&](double angle, bool loaded, bool at_start, int count) {
+    SafetyMonitorData data;
+    for (int k = 0; k < count; ++k) {
+      checkGroundTilt(config, tilted(angle), loaded, at_start, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::ground_too_steep);
+  };
+  const double three_degrees = 3.0 * std::numbers::pi / 180.0;
+  EXPECT_TRUE(run(three_degrees, true, true, ticks));
+  EXPECT_TRUE(run(config.max_ground_tilt + 0.002, true, true, ticks));
+  EXPECT_FALSE(run(config.max_ground_tilt - 0.002, true, true, ticks));
+  EXPECT_FALSE(run(three_degrees, false, true, ticks)) << "a sole in the air tilts freely";
+  EXPECT_FALSE(run(three_degrees, true, false, ticks)) << "only standing before the first step";
+  EXPECT_FALSE(run(three_degrees, true, true, ticks - 5)) << "shorter than ground_tilt_time";
+  EXPECT_FALSE(found(kFallWarningHazards, Hazard::ground_too_steep));
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::ground_too_steep));
 }
 
 TEST(SafetyMonitor, ATiltedLoadedSupportSoleIsADisagreementOnlyWhenItLasts) {
@@ -305,6 +333,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkTickTime(config, 0.0, data);
     checkEncoders(config, s, target, now, data);
     checkImuOdometry(config, Eigen::Matrix3d::Identity(), true, now, data);
+    checkGroundTilt(config, Eigen::Matrix3d::Identity(), true, true, now, data);
     checkPlanner(config, planning::PlanStatus::granted, true, now, data);
     checkDcm(config, Eigen::Vector2d::Zero(), {-0.1, 0.1, -0.1, 0.1}, data);
     checkSupportTracking(config, target, s.joint_position, 3U, now, data);

@@ -29,10 +29,11 @@ enum class Hazard : int {
   stop_requested,             ///< the caller asked for a stop (a practitioner's button)
   support_tracking,           ///< a joint of a leg that carries the robot lags its target
   unexpected_ground,          ///< the swing sole landed on ground higher than planned
+  ground_too_steep,           ///< the robot stands at the start on a slope beyond its limit
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 12;
+inline constexpr int kHazardCount = 13;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -90,6 +91,12 @@ struct SafetyConfig {
   /// within it; at 0.05 rad a TR walk of a pushing patient in the robustness set stopped.
   double support_tracking_error = 0.08;
   double support_tracking_time = 0.05;  ///< ... this long [s]
+  /// Standing before the first step, a loaded sole seen through the IMU's own attitude (before
+  /// the estimator's tilt offset levels it) and the encoders tilts more than this from the
+  /// horizontal [rad] (2 deg: the walk's measured limit; on a slope-only campaign the walks on
+  /// more fell in 26 of 42 cases, those on less in 1 of 18, docs/faults.md) ...
+  double max_ground_tilt = 0.035;
+  double ground_tilt_time = 0.2;  ///< ... this long [s]
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -118,6 +125,7 @@ struct SafetyMonitorData {
   double disagreement_since = -1.0;          ///< IMU / odometry [s]; < 0 none
   double infeasible_since = -1.0;            ///< planner [s]; < 0 none
   double tracking_since = -1.0;              ///< loaded legs' tracking [s]; < 0 none
+  double steep_since = -1.0;                 ///< ground tilt at the start [s]; < 0 none
   int overruns = 0;                          ///< ticks over budget in a row
   double fall_warning_time = -1.0;           ///< first fall warning [s]; < 0 none
 };
@@ -145,6 +153,14 @@ void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
 /// imu_disagreement for longer than imu_disagreement_time.
 void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,
                       bool support_loaded, double now, SafetyMonitorData& data) noexcept;
+
+/// Ground too steep to walk on: before the first step (`standing_at_start`), the loaded sole's
+/// tilt from the vertical, acos(R_zz) (R its rotation through the IMU's own attitude and the
+/// encoders, without the estimator's tilt offset), above max_ground_tilt for longer than
+/// ground_tilt_time.
+void checkGroundTilt(const SafetyConfig& config, const Eigen::Matrix3d& sole_rotation,
+                     bool sole_loaded, bool standing_at_start, double now,
+                     SafetyMonitorData& data) noexcept;
 
 /// The planner's status in single support: infeasible (no plan) for longer than
 /// planner_infeasible_time. Any other status, or double support, resets the count.

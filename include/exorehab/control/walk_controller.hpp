@@ -264,7 +264,7 @@ class WalkController {
   /// Begins a safe stop for `reason` at `now` [s] (once; config.safety.safe_stop).
   void beginStop(Hazard reason, double now) noexcept;
   /// The detectors that need the tick's estimate and reference, then the reaction to them.
-  void monitorTick(double now) noexcept;
+  void monitorTick(const SensorReadings& sensors, double now) noexcept;
   /// Closes the monitor's tick into the log, and begins a safe stop on a stopping hazard.
   void reactToHazards(double now) noexcept;
   /// The box the DCM must stay near: the support and the next step's sole (world) [m].

@@ -1,7 +1,9 @@
-// A bump under a landing on the MuJoCo plant (docs/safety.md, `unexpected_ground`): the swing
-// sole meets it before its path ends. Going on to the path's end fells the robot; ending the
-// step at that touch-down and stopping leaves it standing on both feet, one of them on the bump.
-// Physics is the reference: the simulator's contacts, sole frames and CoM.
+// Ground the flat gait cannot walk, on the MuJoCo plant (docs/safety.md): a bump under a landing
+// (`unexpected_ground`: the swing sole meets it before its path ends; going on to the path's end
+// fells the robot, ending the step at that touch-down and stopping leaves it standing on both
+// feet, one of them on the bump) and a slope steeper than the walk's limit (`ground_too_steep`:
+// found standing before the first step, which is then never taken). Physics is the reference:
+// the simulator's contacts, sole frames and CoM.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -64,6 +66,48 @@ TEST(UnexpectedGround, ABumpUnderALandingStopsTheWalkOnBothFeet) {
     EXPECT_LT(com.x(), x_max + 0.293) << name;
     EXPECT_GT(com.y(), last.sole_truth[1].y()) << name;
     EXPECT_LT(com.y(), last.sole_truth[0].y()) << name;
+  }
+}
+
+/// A 6-step OP walk at the nominal pace on a floor pitched `pitch_deg` (> 0 uphill), the
+/// ground-tilt limit at `max_ground_tilt` [rad]; `last` gets the walk's last tick.
+sim::WalkResult slopeWalk(double pitch_deg, double max_ground_tilt, sim::TickRow& last) {
+  sim::WalkSetup setup;
+  setup.gait.footsteps.steps = 6;
+  setup.pace = sim::parsePace("nominal");
+  setup.keep_log = false;
+  setup.controller.safety.max_ground_tilt = max_ground_tilt;
+  setup.simulator.faults.ground.slope_pitch_deg = pitch_deg;
+  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
+    last = row;
+    return true;
+  };
+  return sim::runWalk(setup);
+}
+
+TEST(GroundTooSteep, AThreeDegreeUphillFellsTheWalkUnlessItIsFoundAtTheStart) {
+  const control::SafetyConfig defaults;
+  constexpr double kNoLimit = 1.5;  // [rad]
+  sim::TickRow last;
+  const sim::WalkResult walked = slopeWalk(3.0, kNoLimit, last);
+  EXPECT_NE(walked.fall, sim::FallReason::none);
+  const sim::WalkResult stopped = slopeWalk(3.0, defaults.max_ground_tilt, last);
+  EXPECT_EQ(stopped.fall, sim::FallReason::none) << "fell at " << stopped.fall_time;
+  EXPECT_TRUE(stopped.stopped_safely);
+  EXPECT_EQ(stopped.stop_reason, control::Hazard::ground_too_steep);
+  EXPECT_EQ(stopped.steps_completed, 0);
+  EXPECT_NEAR(stopped.stop_time, defaults.ground_tilt_time, 0.01);
+  EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]);
+  EXPECT_EQ(last.log.status, control::TickStatus::stopped);
+}
+
+TEST(GroundTooSteep, AOneDegreeSlopeIsWalked) {
+  const control::SafetyConfig defaults;
+  for (const double pitch : {1.0, -1.0}) {
+    sim::TickRow last;
+    const sim::WalkResult r = slopeWalk(pitch, defaults.max_ground_tilt, last);
+    EXPECT_TRUE(r.completed) << pitch << " deg";
+    EXPECT_EQ(r.hazards_seen & control::bit(control::Hazard::ground_too_steep), 0u) << pitch;
   }
 }
 
