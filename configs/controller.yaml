@@ -115,6 +115,11 @@ landing_wait: 0.0         # a double support that starts before the swing sole c
                           # this long [s]; 0: the clock runs from the phase start
 com_height_from_support: false  # the CoM height target above the support sole's estimated
                           # height (the odometry's anchor), not above the ground at the start
+max_latency_compensation: 0.005  # readings 2 ticks or more older than the controller's own
+                          # clock are late: their time is moved forward to it by at most this [s]
+                          # (0: never late) ...
+late_readings_damping: 0.5  # ... and the joint PD's damping scaled by this [-] (its derivative
+                          # term on late readings makes the stiff PD chatter)
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD

@@ -32,6 +32,9 @@ constexpr double kPathEndTolerance = 1e-9;
 /// speed s' is at least this share of its mean: near take-off and touch-down s' -> 0 and the
 /// quotient is the noise of the measured leg over nothing.
 constexpr double kRatioMeasurableSpeedShare = 0.5;
+/// Readings this many ticks older than the controller's clock are late (a latency, not a
+/// dropped packet, which lags by one tick).
+constexpr double kLateReadingTicks = 2.0;
 /// What the patient's pace is when there is no pre-recorded one.
 constexpr double kNoPatientClock = std::numeric_limits<double>::quiet_NaN();
 
@@ -150,11 +153,13 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& e
   startPhase(0, 0.0);
 }
 
-const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_ratio) noexcept {
+const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
+                                     double pace_ratio) noexcept {
+  const SensorReadings& sensors = compensateLatency(raw_sensors);
   const double now = sensors.time;
   data_.log.time = now;
   const SafetyConfig& safety = model_.config.safety;
-  if (!readingsPlausible(safety, sensors, now, data_.safety) ||
+  if (!readingsPlausible(safety, raw_sensors, now, data_.safety) ||
       !control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
     // Bridged by the last safe torques; once the burst outlasts the hold time, the walk stops
     // as soon as readings come back (and a fall is warned of meanwhile).
@@ -164,7 +169,7 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   }
   if (data_.tick_reported) checkTickTime(safety, data_.tick_seconds, data_.safety);
   data_.tick_reported = false;
-  checkEncoders(safety, sensors, data_.v_target.tail<12>(), now, data_.safety);
+  checkEncoders(safety, raw_sensors, data_.v_target.tail<12>(), now, data_.safety);
   updatePhase(now);
   waitForLanding();
   if (inSingleSupport()) {
@@ -179,6 +184,23 @@ const Vector12& WalkController::tick(const SensorReadings& sensors, double pace_
   monitorTick(sensors, now);
   writeLog();
   return data_.joint_torques;
+}
+
+const SensorReadings& WalkController::compensateLatency(const SensorReadings& sensors) noexcept {
+  const double period = model_.config.period;
+  if (data_.ticks_run == 0) data_.clock_start = sensors.time;
+  const double own_time = data_.clock_start + static_cast<double>(data_.ticks_run) * period;
+  ++data_.ticks_run;
+  const double largest = std::floor(model_.config.max_latency_compensation / period);
+  const double lag = std::clamp(std::round((own_time - sensors.time) / period), 0.0, largest);
+  data_.readings_late = lag >= kLateReadingTicks;
+  if (!data_.readings_late) return sensors;  // fresh, or a dropped packet: as they are
+  // Only the clock moves: predicting the joints forward by their (as late) rates adds to the
+  // derivative action that makes the PD chatter (13 of the 40 walks of the latency campaign
+  // completed so, 17 with the attitude also turned by the gyro).
+  data_.compensated_sensors = sensors;
+  data_.compensated_sensors.time = sensors.time + lag * period;
+  return data_.compensated_sensors;
 }
 
 void WalkController::requestStop() noexcept {

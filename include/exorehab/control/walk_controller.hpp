@@ -171,6 +171,13 @@ struct WalkControllerData {
   bool raised_landing = false;
   double landing_deadline = 0.0;  ///< by when it must [s]
 
+  // Latency (config.max_latency_compensation): the controller's own clock is the first
+  // reading's time plus its ticks since; readings older than it are moved forward to it.
+  long ticks_run = 0;                  ///< ticks run so far
+  double clock_start = 0.0;            ///< the first reading's time [s]
+  SensorReadings compensated_sensors;  ///< this tick's readings moved to the own clock
+  bool readings_late = false;          ///< this tick's readings lag by kLateReadingTicks or more
+
   TickLog log;
 };
 
@@ -241,6 +248,11 @@ class WalkController {
     double clock = 0.0;            ///< pre-recorded pace's clock in the step [s]; NaN without one
   };
 
+  /// The readings on the controller's own clock: when they lag it by two ticks or more (a
+  /// latency; a dropped packet lags by one), their time is moved forward by the lag (at most
+  /// config.max_latency_compensation) and readings_late set, which scales the joint PD's
+  /// damping by config.late_readings_damping; otherwise the readings themselves.
+  const SensorReadings& compensateLatency(const SensorReadings& sensors) noexcept;
   // Phase machine (walk_controller.cpp).
   bool inSingleSupport() const noexcept;
   /// The phase of the nominal timeline under way (the last one once finished).

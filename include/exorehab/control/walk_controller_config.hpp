@@ -104,6 +104,14 @@ struct WalkControllerConfig {
   /// odometry's anchor) rather than above the ground at the start: the leg odometry's vertical
   /// drift then moves the whole target, not the legs' geometry and the swing sole's landing.
   bool com_height_from_support = false;
+  /// Readings that lag the controller's own clock (the first reading's time plus period per
+  /// tick) by two ticks or more are late: their time is moved forward to it, by at most this
+  /// [s], and the joint PD's damping is scaled by late_readings_damping; 0: never late.
+  double max_latency_compensation = 0.005;
+  /// With 2-3 ticks of latency the stiff PD's derivative term, acting on late readings, makes
+  /// the joints chatter; at half its gain 36 and 38 of two 40-walk latency campaigns complete
+  /// against 21 and 17 (docs/faults.md) [-].
+  double late_readings_damping = 0.5;
   double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
   /// In double support, the feedforward gives each foot at least this share of the weight, at
