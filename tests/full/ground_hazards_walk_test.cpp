@@ -9,10 +9,13 @@
 #include <algorithm>
 
 #include "exorehab/sim/walk_runner.hpp"
+#include "six_step_walk.hpp"
 
 namespace {
 
 using namespace exorehab;
+using exorehab::testing::recordLastTick;
+using exorehab::testing::sixStepWalk;
 
 /// Height of the bump [m]: the fault campaign's range is 1-2 cm.
 constexpr double kBumpHeight = 0.015;
@@ -21,18 +24,12 @@ constexpr double kBumpHeight = 0.015;
 /// landing (step 1: frame at x 0.4 m, y 0.1 m; the sole reaches 0.057 m behind it, 0.293 m
 /// ahead), the detector on or off; `last` gets the walk's last tick.
 sim::WalkResult bumpWalk(control::Strategy strategy, bool detector, sim::TickRow& last) {
-  sim::WalkSetup setup;
-  setup.gait.footsteps.steps = 6;
-  setup.pace = sim::parsePace("nominal");
-  setup.keep_log = false;
+  sim::WalkSetup setup = sixStepWalk();
   setup.controller.strategy = strategy;
   setup.controller.unexpected_ground.enabled = detector;
   sim::GroundBump& bump = setup.simulator.faults.ground.bump;
   bump = {.height = kBumpHeight, .x = 0.518, .y = 0.1, .length = 0.35, .width = 0.2};
-  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
-    last = row;
-    return true;
-  };
+  recordLastTick(setup, last);
   return sim::runWalk(setup);
 }
 
@@ -72,16 +69,10 @@ TEST(UnexpectedGround, ABumpUnderALandingStopsTheWalkOnBothFeet) {
 /// A 6-step OP walk at the nominal pace on a floor pitched `pitch_deg` (> 0 uphill), the
 /// ground-tilt limit at `max_ground_tilt` [rad]; `last` gets the walk's last tick.
 sim::WalkResult slopeWalk(double pitch_deg, double max_ground_tilt, sim::TickRow& last) {
-  sim::WalkSetup setup;
-  setup.gait.footsteps.steps = 6;
-  setup.pace = sim::parsePace("nominal");
-  setup.keep_log = false;
+  sim::WalkSetup setup = sixStepWalk();
   setup.controller.safety.max_ground_tilt = max_ground_tilt;
   setup.simulator.faults.ground.slope_pitch_deg = pitch_deg;
-  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
-    last = row;
-    return true;
-  };
+  recordLastTick(setup, last);
   return sim::runWalk(setup);
 }
 

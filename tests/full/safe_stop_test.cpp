@@ -7,10 +7,13 @@
 
 #include "exorehab/control/joint_names.hpp"
 #include "exorehab/sim/walk_runner.hpp"
+#include "six_step_walk.hpp"
 
 namespace {
 
 using namespace exorehab;
+using exorehab::testing::recordLastTick;
+using exorehab::testing::sixStepWalk;
 
 /// How far (m) the point p lies outside the box covering both soles' frames (sole half-length
 /// and half-width taken generously: the frames are the soles' reference points).
@@ -65,16 +68,6 @@ TEST(SafeStop, AStopPressedInTheFourthStepEndsItAndTheRobotStandsOnBothFeet) {
   }
 }
 
-/// A 6-step OP walk at the nominal pace, without its tick log: the plant's faults are the
-/// caller's to add.
-sim::WalkSetup sixStepWalk() {
-  sim::WalkSetup setup;
-  setup.gait.footsteps.steps = 6;
-  setup.pace = sim::parsePace("nominal");
-  setup.keep_log = false;
-  return setup;
-}
-
 /// That walk with the sensor faults `faults`.
 sim::WalkResult faultyWalk(const sim::SensorFaults& faults) {
   sim::WalkSetup setup = sixStepWalk();
@@ -118,10 +111,7 @@ sim::WalkResult halfTorqueWalk(int joint, double tracking_error, sim::TickRow& l
   sim::WalkSetup setup = sixStepWalk();
   setup.simulator.faults.actuators.torque_limit = {.joint = joint, .fraction = 0.5};
   setup.controller.safety.support_tracking_error = tracking_error;
-  setup.on_tick = [&last](const sim::TickRow& row, sim::WalkInput&) {
-    last = row;
-    return true;
-  };
+  recordLastTick(setup, last);
   return sim::runWalk(setup);
 }
 
