@@ -168,4 +168,7 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   max_ground_tilt: 0.035  # standing before the first step, a loaded sole seen through the IMU's
   ground_tilt_time: 0.2   # own attitude tilted more than this [rad] for this long [s]: the ground
                           # is too steep to walk on (2 deg: the walk's measured limit, docs/faults.md)
+  actuator_deficit: 10.0  # a drive's delivered torque further than this from every command of
+  actuator_deficit_time: 0.05  # the last 6 ticks (clamped to its rating) this long: it cannot
+                          # deliver (a cut limit, lost power) [N m], [s]; 0 off
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

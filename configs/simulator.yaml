@@ -15,6 +15,8 @@ noise:                        # seeded Gaussian noise on the sensors (standard d
   imu_linear_acceleration: 0.05  # accelerometer [m/s^2]
   force: 2.0                  # sole force/torque sensors, force [N]
   torque: 0.2                 # and torque [N m]
+  joint_torque: 0.5           # the drives' delivered-torque readings [N m] (a generator of their
+                              # own: the other sensors' noise is the same with or without them)
 
 practitioner:                 # light help at the pelvis handles: a horizontal spring-damper,
   enabled: false              # saturated; `exorehab walk --help-force N` enables it

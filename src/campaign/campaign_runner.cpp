@@ -278,9 +278,9 @@ sim::WalkSetup caseWalkSetup(const CampaignBase& base, const CampaignCase& c,
 
   setup.simulator = base.simulator;
   sim::SensorNoise& noise = setup.simulator.noise;
-  for (double* sigma :
-       {&noise.joint_position, &noise.joint_velocity, &noise.imu_orientation,
-        &noise.imu_angular_velocity, &noise.imu_linear_acceleration, &noise.force, &noise.torque}) {
+  for (double* sigma : {&noise.joint_position, &noise.joint_velocity, &noise.imu_orientation,
+                        &noise.imu_angular_velocity, &noise.imu_linear_acceleration, &noise.force,
+                        &noise.torque, &noise.joint_torque}) {
     *sigma *= c.noise_scale;
   }
   noise.seed = c.noise_seed;

@@ -30,7 +30,7 @@ bool allFinite(const SensorReadings& s) noexcept {
          s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
          s.imu_linear_acceleration.allFinite() && s.sole[0].force.allFinite() &&
          s.sole[0].torque.allFinite() && s.sole[1].force.allFinite() &&
-         s.sole[1].torque.allFinite();
+         s.sole[1].torque.allFinite() && s.joint_torque.allFinite();
 }
 
 bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
@@ -73,6 +73,8 @@ const char* toString(Hazard hazard) noexcept {
       return "unexpected_ground";
     case Hazard::ground_too_steep:
       return "ground_too_steep";
+    case Hazard::actuator_deficit:
+      return "actuator_deficit";
   }
   return "sensor_invalid";
 }
@@ -118,6 +120,41 @@ void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
   }
   data.last_joint_position = sensors.joint_position;
   if (stuck) raise(Hazard::encoder_stuck, data);
+}
+
+void recordTorqueCommand(const Eigen::Matrix<double, 12, 1>& command,
+                         const Eigen::Matrix<double, 12, 1>& rated_limit,
+                         SafetyMonitorData& data) noexcept {
+  TorqueCommandHistory& history = data.torque_commands;
+  history.command[static_cast<std::size_t>(history.next)] =
+      command.cwiseMax(-rated_limit).cwiseMin(rated_limit);
+  history.next = (history.next + 1) % kTorqueHistoryTicks;
+  history.count = std::min(history.count + 1, kTorqueHistoryTicks);
+}
+
+double torqueDeficit(double lowest, double highest, double delivered) noexcept {
+  return std::max({lowest - delivered, delivered - highest, 0.0});
+}
+
+void checkActuators(const SafetyConfig& config,
+                    const Eigen::Matrix<double, 12, 1>& delivered_torque, double now,
+                    SafetyMonitorData& data) noexcept {
+  const TorqueCommandHistory& history = data.torque_commands;
+  if (!(config.actuator_deficit > 0.0) || history.count == 0) return;
+  Eigen::Matrix<double, 12, 1> lowest = history.command[0];
+  Eigen::Matrix<double, 12, 1> highest = history.command[0];
+  for (int k = 1; k < history.count; ++k) {
+    lowest = lowest.cwiseMin(history.command[static_cast<std::size_t>(k)]);
+    highest = highest.cwiseMax(history.command[static_cast<std::size_t>(k)]);
+  }
+  double largest = 0.0;  // [N m]
+  for (int j = 0; j < 12; ++j) {
+    largest = std::max(largest, torqueDeficit(lowest[j], highest[j], delivered_torque[j]));
+  }
+  if (heldFor(largest > config.actuator_deficit, now, config.actuator_deficit_time,
+              data.deficit_since)) {
+    raise(Hazard::actuator_deficit, data);
+  }
 }
 
 void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,

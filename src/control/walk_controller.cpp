@@ -105,6 +105,8 @@ WalkControllerModel makeControllerModel(const WalkControllerConfig& config,
   model.estimator.imu_tilt_correction_margin = config.imu_tilt_correction_margin;
   model.estimator.imu_tilt_correction_max_rate = config.imu_tilt_correction_max_rate;
   model.estimator.sole = reference.sole_polygon;
+  for (int j = 0; j < RobotModel::kJointCount; ++j)
+    model.drive_torque_limit[j] = target_robot.jointTorqueLimit(j);
   return model;
 }
 
@@ -240,6 +242,8 @@ void WalkController::monitorTick(const SensorReadings& sensors, double now) noex
   checkSupportTracking(safety, data_.q_target.tail<12>(), s.q.tail<12>(), loaded_legs, now,
                        data_.safety);
   checkLanding(now);
+  checkActuators(safety, sensors.joint_torque, now, data_.safety);
+  recordTorqueCommand(data_.joint_torques, model_.drive_torque_limit, data_.safety);
   reactToHazards(now);
 }
 

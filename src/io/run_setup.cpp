@@ -85,8 +85,7 @@ sim::SimulatorConfig simulatorConfig(const WalkSetupOptions& options) {
   }
   if (options.seed) config.noise.seed = *options.seed;
   if (options.noiseless) {
-    const std::uint64_t seed = config.noise.seed;
-    config.noise = sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, seed};
+    config.noise = sim::SensorNoise::none(config.noise.seed);
   }
   for (const std::string& fault : options.faults) {
     try {

@@ -68,6 +68,7 @@ std::vector<NumberEntry> numberTable(sim::SimulatorConfig& c) {
       {"noise.imu_linear_acceleration", &n.imu_linear_acceleration, 0.0, 100.0, false, "m/s^2"},
       {"noise.force", &n.force, 0.0, 1000.0, false, "N"},
       {"noise.torque", &n.torque, 0.0, 100.0, false, "N m"},
+      {"noise.joint_torque", &n.joint_torque, 0.0, 100.0, false, "N m"},
       {"practitioner.stiffness", &c.practitioner.stiffness, 0.0, 1e5, false, "N/m"},
       {"practitioner.damping", &c.practitioner.damping, 0.0, 1e4, false, "N s/m"},
       {"practitioner.force_cap", &c.practitioner.force_cap, 0.0, 1000.0, true, "N"},

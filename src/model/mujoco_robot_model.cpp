@@ -1,5 +1,6 @@
 #include "exorehab/model/mujoco_robot_model.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -162,6 +163,14 @@ void MujocoRobotModel::massMatrix(Eigen::Ref<Eigen::MatrixXd> mass) const noexce
     mass_matrix_valid_ = true;
   }
   mass = mass_matrix_;
+}
+
+double MujocoRobotModel::jointTorqueLimit(int joint) const noexcept {
+  const mjModel* m = model_.get();
+  if (joint < 0 || joint >= m->nu || !m->actuator_ctrllimited[joint]) {
+    return std::numeric_limits<double>::infinity();
+  }
+  return m->actuator_ctrlrange[2 * joint + 1];
 }
 
 double MujocoRobotModel::totalMass() const noexcept {

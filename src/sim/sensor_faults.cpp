@@ -137,6 +137,7 @@ void SensorFaultInjector::applyNanBurst(control::SensorReadings& r) const noexce
   if (group == SensorGroup::all || group == SensorGroup::joints) {
     r.joint_position.setConstant(kNan);
     r.joint_velocity.setConstant(kNan);
+    r.joint_torque.setConstant(kNan);  // the drives report over the same bus
   }
   if (group == SensorGroup::all || group == SensorGroup::imu) {
     r.imu_orientation.coeffs().setConstant(kNan);

@@ -87,6 +87,10 @@ bool tippingHelpForce(const PractitionerHelp& help, const TippingState& state,
 
 namespace {
 
+/// Mixed into the noise seed for the drives' torque readings' generator, so that their stream
+/// is unrelated to the other sensors' and to the fault injector's (which mixes in another).
+constexpr std::uint64_t kTorqueNoiseStream = 0xD1B54A32D192ED03ULL;
+
 int requireId(const mjModel* m, mjtObj type, const std::string& name) {
   const int id = mj_name2id(m, type, name.c_str());
   if (id < 0) throw std::runtime_error("simulator: the model has no '" + name + "'");
@@ -131,6 +135,7 @@ Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr comp
                      const SimulatorConfig& config)
     : config_(config),
       rng_(config.noise.seed),
+      torque_rng_(config.noise.seed ^ kTorqueNoiseStream),
       sensor_faults_(config.faults.sensors, config.noise.seed) {
   (void)plant;
   if (!(config.control_period > 0.0)) {
@@ -415,6 +420,14 @@ void Simulator::readSensors() noexcept {
       r.sole[s].force[i] = -d->sensordata[force_sensor_[s] + i] + gaussian(noise.force);
       r.sole[s].torque[i] = -d->sensordata[torque_sensor_[s] + i] + gaussian(noise.torque);
     }
+  }
+  // What each drive delivered over the step just taken: MuJoCo's actuator force (gear 1, after
+  // the ctrlrange clamp and the actuator faults).
+  for (int i = 0; i < 12; ++i) {
+    const double delivered = i < model_->nu ? d->actuator_force[i] : 0.0;
+    const double noise_nm =
+        noise.joint_torque > 0.0 ? noise.joint_torque * torque_normal_(torque_rng_) : 0.0;
+    r.joint_torque[i] = delivered + noise_nm;
   }
   sensor_faults_.apply(r);
 }

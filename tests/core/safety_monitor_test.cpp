@@ -53,6 +53,9 @@ TEST(SafetyMonitor, NanAndOutOfRangeReadingsAreImplausible) {
   nan.joint_position[4] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(readingsPlausible(config, nan, kPeriod, data));
   EXPECT_TRUE(found(closeTick(kPeriod, data), Hazard::sensor_invalid));
+  SensorReadings nan_torque = standingReadings(kPeriod);
+  nan_torque.joint_torque[9] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(readingsPlausible(config, nan_torque, kPeriod, data)) << "a drive's torque";
 
   struct Case {
     const char* what;
@@ -180,6 +183,73 @@ TEST(SafetyMonitor, ASoleTiltedPastTheLimitAtTheStartIsGroundTooSteep) {
   EXPECT_FALSE(run(three_degrees, true, true, ticks - 5)) << "shorter than ground_tilt_time";
   EXPECT_FALSE(found(kFallWarningHazards, Hazard::ground_too_steep));
   EXPECT_TRUE(found(kStoppingHazards, Hazard::ground_too_steep));
+}
+
+// The deficit of a drive, max(lowest - delivered, delivered - highest, 0), written out.
+TEST(SafetyMonitor, TorqueDeficitIsTheDistanceFromTheAskedInterval) {
+  EXPECT_DOUBLE_EQ(torqueDeficit(90.0, 110.0, 100.0), 0.0);
+  EXPECT_DOUBLE_EQ(torqueDeficit(130.0, 137.0, 100.0), 30.0);  // saturated below the command
+  EXPECT_DOUBLE_EQ(torqueDeficit(-137.0, -130.0, -100.0), 30.0);
+  EXPECT_DOUBLE_EQ(torqueDeficit(-20.0, -5.0, 5.0), 10.0);  // pushing the wrong way
+  EXPECT_DOUBLE_EQ(torqueDeficit(40.0, 40.0, 0.0), 40.0);   // no power
+}
+
+// A drive asked for 137 N m that delivers 100 (a knee at half its 200 N m rating) falls short
+// by 37 N m: found once that lasts actuator_deficit_time. Commands beyond the rating are
+// compared clamped to it (a healthy drive delivers its rating), and a reading that reports an
+// older command of the history (latency) is no deficit.
+TEST(SafetyMonitor, ADriveShortOfItsCommandWithinItsRatingIsADeficitWhenItLasts) {
+  const SafetyConfig config;
+  const int ticks = static_cast<int>(std::lround(config.actuator_deficit_time / kPeriod)) + 3;
+  const Eigen::Matrix<double, 12, 1> rating = Eigen::Matrix<double, 12, 1>::Constant(200.0);
+  const auto run = [&](double asked, double delivered, int count) {
+    SafetyMonitorData data;
+    Eigen::Matrix<double, 12, 1> command = Eigen::Matrix<double, 12, 1>::Constant(20.0);
+    Eigen::Matrix<double, 12, 1> reading = command;
+    command[3] = asked;
+    reading[3] = delivered;
+    for (int k = 0; k < count; ++k) {
+      checkActuators(config, reading, k * kPeriod, data);
+      recordTorqueCommand(command, rating, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::actuator_deficit);
+  };
+  EXPECT_TRUE(run(137.0, 100.0, ticks));
+  EXPECT_TRUE(run(-137.0, -100.0, ticks));
+  EXPECT_TRUE(run(40.0, 0.0, ticks)) << "a drive without power";
+  EXPECT_FALSE(run(137.0, 100.0, ticks - 5)) << "shorter than actuator_deficit_time";
+  EXPECT_FALSE(run(137.0, 137.0 - 0.9 * config.actuator_deficit, ticks)) << "within the margin";
+  EXPECT_FALSE(run(300.0, 200.0, ticks)) << "asked beyond the rating, delivered the rating";
+  EXPECT_TRUE(run(300.0, 150.0, ticks)) << "short of the rating";
+
+  // Late readings: the reading reports the command of 3 ticks ago, which ramps by 5 N m a tick
+  // up to 190 N m (15 N m between the command and the reading, more than actuator_deficit).
+  const auto ramp = [](int k) { return std::min(5.0 * std::max(k, 0), 190.0); };
+  SafetyMonitorData late;
+  Eigen::Matrix<double, 12, 1> command = Eigen::Matrix<double, 12, 1>::Zero();
+  for (int k = 0; k < 3 * ticks; ++k) {
+    const Eigen::Matrix<double, 12, 1> reading =
+        Eigen::Matrix<double, 12, 1>::Constant(ramp(k - 3));
+    command.setConstant(ramp(k));
+    checkActuators(config, reading, k * kPeriod, late);
+    recordTorqueCommand(command, rating, late);
+    closeTick(k * kPeriod, late);
+  }
+  EXPECT_FALSE(found(late.seen, Hazard::actuator_deficit));
+
+  SafetyConfig off = config;
+  off.actuator_deficit = 0.0;
+  SafetyMonitorData data;
+  Eigen::Matrix<double, 12, 1> asked = Eigen::Matrix<double, 12, 1>::Constant(100.0);
+  for (int k = 0; k < ticks; ++k) {
+    checkActuators(off, Eigen::Matrix<double, 12, 1>::Zero(), k * kPeriod, data);
+    recordTorqueCommand(asked, rating, data);
+    closeTick(k * kPeriod, data);
+  }
+  EXPECT_FALSE(found(data.seen, Hazard::actuator_deficit)) << "0: never a hazard";
+  EXPECT_FALSE(found(kFallWarningHazards, Hazard::actuator_deficit));
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::actuator_deficit));
 }
 
 TEST(SafetyMonitor, ATiltedLoadedSupportSoleIsADisagreementOnlyWhenItLasts) {
@@ -337,6 +407,8 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkPlanner(config, planning::PlanStatus::granted, true, now, data);
     checkDcm(config, Eigen::Vector2d::Zero(), {-0.1, 0.1, -0.1, 0.1}, data);
     checkSupportTracking(config, target, s.joint_position, 3U, now, data);
+    checkActuators(config, s.joint_torque, now, data);
+    recordTorqueCommand(target, target, data);
     closeTick(now, data);
   }
   EXPECT_EQ(count.news() + count.mallocs(), 0);

@@ -159,11 +159,14 @@ class StubRobot final : public control::RobotModel {
 };
 
 /// The readings of a plant that tracks the targets q*, v* exactly: encoders and IMU from them;
-/// the soles' vertical forces `normal_force` [N] (torques zero: each CoP under its sensor).
-inline control::SensorReadings sensorsFollowingTargets(const Eigen::VectorXd& q_target,
-                                                       const Eigen::VectorXd& v_target, double time,
-                                                       const std::array<double, 2>& normal_force) {
+/// the soles' vertical forces `normal_force` [N] (torques zero: each CoP under its sensor); the
+/// drives delivered the last command `delivered_torque` [N m] in full.
+inline control::SensorReadings sensorsFollowingTargets(
+    const Eigen::VectorXd& q_target, const Eigen::VectorXd& v_target, double time,
+    const std::array<double, 2>& normal_force,
+    const Eigen::Matrix<double, 12, 1>& delivered_torque) {
   control::SensorReadings sensors;
+  sensors.joint_torque = delivered_torque;
   sensors.time = time;
   sensors.joint_position = q_target.tail<12>();
   sensors.joint_velocity = v_target.tail<12>();

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -72,7 +73,8 @@ struct StubLoop {
   }
   SensorReadings sensors() const {
     return exorehab::testing::sensorsFollowingTargets(
-        controller.targetConfiguration(), controller.data().v_target, time, soleForces());
+        controller.targetConfiguration(), controller.data().v_target, time, soleForces(),
+        controller.data().joint_torques);
   }
   void run(double duration, double pace_ratio, bool keep_logs = true) {
     const int ticks = static_cast<int>(std::lround(duration / SyntheticWalk::kPeriod));
@@ -330,6 +332,35 @@ TEST(WalkControllerSafeStop, ARequestedStopEndsTheStepAndRestsOverBothFeet) {
 // safety.touch_down_deadline (here shorter than the double support), and the walk stops there;
 // with safe_stop off it is only logged. With a deadline past the double support, the landing
 // is missed at the next take-off.
+// Drives that deliver `shortfall` [N m] less than each command: beyond actuator_deficit for
+// actuator_deficit_time the controller stops the walk (standing, in the first double support);
+// within it, nothing is raised.
+TEST(WalkControllerSafeStop, DrivesShortOfTheirCommandsStopTheWalk) {
+  const WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+  const double period = SyntheticWalk::kPeriod;
+  const auto run = [&](double shortfall) {
+    StubLoop loop(config);
+    double first = -1.0;  // first tick the hazard is raised [s]
+    for (int i = 0; i < 200; ++i) {
+      SensorReadings sensors = loop.sensors();
+      sensors.joint_torque.array() -= shortfall;
+      loop.controller.tick(sensors, 1.0);
+      if ((loop.controller.log().hazards & bit(Hazard::actuator_deficit)) != 0 && first < 0.0) {
+        first = loop.time;
+      }
+      loop.time += period;
+    }
+    return std::make_pair(
+        first, loop.controller.stopping() ? loop.controller.stopReason() : Hazard::stop_requested);
+  };
+  const auto [found_at, reason] = run(2.0 * config.safety.actuator_deficit);
+  EXPECT_NEAR(found_at, config.safety.actuator_deficit_time + period, 1.5 * period);
+  EXPECT_EQ(reason, Hazard::actuator_deficit);
+  const auto [never, none] = run(0.5 * config.safety.actuator_deficit);
+  EXPECT_LT(never, 0.0);
+  EXPECT_EQ(none, Hazard::stop_requested) << "not stopping";
+}
+
 TEST(WalkControllerSafeStop, AMissedTouchDownStopsTheWalk) {
   constexpr double kShortDeadline = 0.1;  // [s], a third of the double support
   for (const bool safe_stop : {true, false}) {

@@ -94,7 +94,7 @@ TEST(Practitioner, TippingHelpActsWhenTheDcmLeavesTheSolesAndIsCapped) {
 
 exorehab::sim::SimulatorConfig quietConfig(PractitionerMode mode) {
   exorehab::sim::SimulatorConfig config;
-  config.noise = exorehab::sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, 1};
+  config.noise = exorehab::sim::SensorNoise::none(1);
   config.practitioner.enabled = true;
   config.practitioner.mode = mode;
   return config;

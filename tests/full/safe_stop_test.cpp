@@ -106,38 +106,69 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
 }
 
 /// A 6-step OP walk at the nominal pace with `joint`'s drive limited to half its torque, the
-/// support-tracking detector at `tracking_error` [rad] (0: off).
-sim::WalkResult halfTorqueWalk(int joint, double tracking_error, sim::TickRow& last) {
+/// support-tracking detector at `tracking_error` [rad] and the drives' deficit detector at
+/// `deficit` [N m] (0: off).
+sim::WalkResult halfTorqueWalk(int joint, double tracking_error, double deficit,
+                               sim::TickRow& last) {
   sim::WalkSetup setup = sixStepWalk();
   setup.simulator.faults.actuators.torque_limit = {.joint = joint, .fraction = 0.5};
   setup.controller.safety.support_tracking_error = tracking_error;
+  setup.controller.safety.actuator_deficit = deficit;
   recordLastTick(setup, last);
   return sim::runWalk(setup);
 }
 
-// A hip abduction at half its torque cannot hold the pelvis over one leg: with the detector off
-// the walk falls in its first single supports (the swing sole dragged on the ground while the
-// step goes on). With it, the support leg's lag past support_tracking_error stops the walk, the
-// sagging body's touch-down ends that step at once, and the robot stands on both feet: the
-// physics (the simulator's contacts and CoM) says so, for either hip.
+// A hip abduction at half its torque cannot hold the pelvis over one leg: with the detectors
+// off the walk falls in its first single supports (the swing sole dragged on the ground while
+// the step goes on). With the support leg's tracking alone, its lag past support_tracking_error
+// stops the walk, the sagging body's touch-down ends that step at once, and the robot stands on
+// both feet: the physics (the simulator's contacts and CoM) says so, for either hip. With the
+// drives' deficit detector (the defaults), the drive's own reading of what it delivers stops
+// the walk sooner, before the joint lags that far, and the robot stands on both feet too.
 TEST(SafeStop, AHipAbductionAtHalfItsTorqueStopsTheWalkInsteadOfFalling) {
   const control::SafetyConfig defaults;
   ASSERT_GT(defaults.support_tracking_error, 0.0);
+  ASSERT_GT(defaults.actuator_deficit, 0.0);
   for (const std::size_t side : {std::size_t{0}, std::size_t{1}}) {
     const int joint = static_cast<int>(side * control::kLegJointNames.size() + 1);
     const std::string name = control::jointName(static_cast<std::size_t>(joint));
     ASSERT_NE(name.find("hip_abduction"), std::string::npos);
     sim::TickRow last;
-    const sim::WalkResult unwatched = halfTorqueWalk(joint, 0.0, last);
+    const sim::WalkResult unwatched = halfTorqueWalk(joint, 0.0, 0.0, last);
     EXPECT_NE(unwatched.fall, sim::FallReason::none) << name;
-    const sim::WalkResult watched = halfTorqueWalk(joint, defaults.support_tracking_error, last);
+    const sim::WalkResult tracked =
+        halfTorqueWalk(joint, defaults.support_tracking_error, 0.0, last);
+    EXPECT_EQ(tracked.fall, sim::FallReason::none) << name << " fell at " << tracked.fall_time;
+    EXPECT_TRUE(tracked.stopped_safely) << name;
+    EXPECT_EQ(tracked.stop_reason, control::Hazard::support_tracking) << name;
+    EXPECT_LT(tracked.steps_completed, 3) << name;
+    EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]) << name;
+    EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9) << name;
+
+    const sim::WalkResult watched =
+        halfTorqueWalk(joint, defaults.support_tracking_error, defaults.actuator_deficit, last);
     EXPECT_EQ(watched.fall, sim::FallReason::none) << name << " fell at " << watched.fall_time;
     EXPECT_TRUE(watched.stopped_safely) << name;
-    EXPECT_EQ(watched.stop_reason, control::Hazard::support_tracking) << name;
-    EXPECT_LT(watched.steps_completed, 3) << name;
+    EXPECT_EQ(watched.stop_reason, control::Hazard::actuator_deficit) << name;
+    EXPECT_LT(watched.stop_time, tracked.stop_time) << name;
     EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]) << name;
     EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9) << name;
   }
+}
+
+// A drive that loses its torque for 30 ms (within the fault campaign's 5-50 ms) is ridden
+// through: the walk completes and no deficit is raised, the joint PD taking the load up again.
+TEST(SafeStop, AShortTorqueLossIsRiddenThrough) {
+  sim::WalkSetup setup = sixStepWalk();
+  setup.simulator.faults.actuators.torque_loss.joint = 3;             // left knee
+  setup.simulator.faults.actuators.torque_loss.window = {1.4, 0.03};  // carrying the body
+  const sim::WalkResult walk = sim::runWalk(setup);
+  EXPECT_TRUE(walk.completed) << sim::toString(walk.fall);
+  EXPECT_EQ(walk.hazards_seen & control::bit(control::Hazard::actuator_deficit), 0u);
+  // The loss is a deficit all the same: a detector that waited only 20 ms finds it.
+  setup.controller.safety.actuator_deficit_time = 0.02;
+  const sim::WalkResult impatient = sim::runWalk(setup);
+  EXPECT_NE(impatient.hazards_seen & control::bit(control::Hazard::actuator_deficit), 0u);
 }
 
 }  // namespace

@@ -56,7 +56,7 @@ Eigen::Vector2d contactCop(const sim::Simulator& simulator) {
 // Noiseless sensors: the estimator is compared with the truth itself, not with noise.
 sim::SimulatorConfig noiseless() {
   sim::SimulatorConfig config;
-  config.noise = sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, 1};
+  config.noise = sim::SensorNoise::none(1);
   return config;
 }
 

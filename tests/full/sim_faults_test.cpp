@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "allocation_counter.hpp"
@@ -46,7 +47,8 @@ bool sameReadings(const SensorReadings& a, const SensorReadings& b) {
          a.imu_angular_velocity == b.imu_angular_velocity &&
          a.imu_linear_acceleration == b.imu_linear_acceleration &&
          a.sole[0].force == b.sole[0].force && a.sole[0].torque == b.sole[0].torque &&
-         a.sole[1].force == b.sole[1].force && a.sole[1].torque == b.sole[1].torque;
+         a.sole[1].force == b.sole[1].force && a.sole[1].torque == b.sole[1].torque &&
+         a.joint_torque == b.joint_torque;
 }
 
 const std::vector<SensorReadings>& reference() {
@@ -232,6 +234,45 @@ TEST(ActuatorFaults, ReducedLimitCapsTheAppliedTorque) {
   // A command within the reduced limit passes unchanged.
   const auto small = appliedAfterStep(config, 0.25 * limit, 1, limit);
   EXPECT_DOUBLE_EQ(small[kLeftKnee], 0.25 * limit);
+}
+
+// Each drive reports the torque it delivered over the step (MuJoCo's actuator force, after the
+// clamp and the faults): exactly without noise, within 5 sigma with it. That noise has its own
+// generator: every other reading is bit for bit the same with or without it.
+TEST(ActuatorFaults, TheDrivesReportTheTorqueTheyDeliver) {
+  const exorehab::model::ModelParameters parameters;
+  const auto readings = [&](const SimulatorConfig& config) {
+    Simulator plant(parameters, config);
+    plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
+                Eigen::VectorXd::Zero(18));
+    plant.setExoskeletonTorques(Eigen::Matrix<double, 12, 1>::Constant(1e4));
+    plant.step();
+    Eigen::Matrix<double, 12, 1> delivered;
+    for (int i = 0; i < 12; ++i) delivered[i] = plant.mujocoData().actuator_force[i];
+    return std::make_pair(plant.sensors(), delivered);
+  };
+  SimulatorConfig exact;
+  exact.noise = exorehab::sim::SensorNoise::none(1);
+  exact.faults.actuators.torque_limit = {kLeftKnee, 0.5};
+  const auto [quiet, delivered] = readings(exact);
+  EXPECT_EQ(quiet.joint_torque, delivered);
+  EXPECT_LT(delivered[kLeftKnee], delivered[kLeftKnee + 6]) << "the halved knee saturates lower";
+
+  SimulatorConfig noisy;
+  const auto [with_noise, applied] = readings(noisy);
+  EXPECT_LT((with_noise.joint_torque - applied).cwiseAbs().maxCoeff(),
+            5.0 * noisy.noise.joint_torque);
+  EXPECT_GT((with_noise.joint_torque - applied).cwiseAbs().maxCoeff(), 0.0);
+  SimulatorConfig without = noisy;
+  without.noise.joint_torque = 0.0;
+  const auto [other, same_applied] = readings(without);
+  EXPECT_EQ(other.joint_torque, same_applied);
+  EXPECT_EQ(other.joint_position, with_noise.joint_position);
+  EXPECT_EQ(other.joint_velocity, with_noise.joint_velocity);
+  EXPECT_EQ(other.imu_orientation.coeffs(), with_noise.imu_orientation.coeffs());
+  EXPECT_EQ(other.imu_linear_acceleration, with_noise.imu_linear_acceleration);
+  EXPECT_EQ(other.sole[0].force, with_noise.sole[0].force);
+  EXPECT_EQ(other.sole[1].torque, with_noise.sole[1].torque);
 }
 
 TEST(ActuatorFaults, LostTorqueIsZeroDuringItsWindowOnly) {

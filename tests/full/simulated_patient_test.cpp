@@ -330,7 +330,7 @@ struct SwingLeg {
 SwingLeg swingLegAfterPatientTorque(Side swing, double sideways, double lift) {
   exorehab::model::ModelParameters parameters;
   exorehab::sim::SimulatorConfig config;
-  config.noise = exorehab::sim::SensorNoise{0, 0, 0, 0, 0, 0, 0, 1};
+  config.noise = exorehab::sim::SensorNoise::none(1);
   exorehab::sim::Simulator simulator(parameters, config);
   Eigen::VectorXd q = exorehab::model::standingConfiguration(parameters);
   constexpr double kInTheAir = 0.5;  // [m] above the standing height: no contact for 0.3 s

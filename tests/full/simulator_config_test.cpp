@@ -36,6 +36,7 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
   EXPECT_EQ(a.noise.imu_linear_acceleration, b.noise.imu_linear_acceleration);
   EXPECT_EQ(a.noise.force, b.noise.force);
   EXPECT_EQ(a.noise.torque, b.noise.torque);
+  EXPECT_EQ(a.noise.joint_torque, b.noise.joint_torque);
   EXPECT_EQ(a.noise.seed, b.noise.seed);
   EXPECT_EQ(a.practitioner.enabled, b.practitioner.enabled);
   EXPECT_EQ(a.practitioner.stiffness, b.practitioner.stiffness);
@@ -72,7 +73,7 @@ void expectSame(const SimulatorConfig& a, const SimulatorConfig& b) {
 // reader and writer and to configs/simulator.yaml.
 struct SensorNoiseFields {
   double joint_position, joint_velocity, imu_orientation, imu_angular_velocity,
-      imu_linear_acceleration, force, torque;
+      imu_linear_acceleration, force, torque, joint_torque;
   std::uint64_t seed;
 };
 struct PractitionerFields {

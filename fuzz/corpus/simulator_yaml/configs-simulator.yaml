@@ -15,6 +15,7 @@ noise:                        # seeded Gaussian noise on the sensors (standard d
   imu_linear_acceleration: 0.05  # accelerometer [m/s^2]
   force: 2.0                  # sole force/torque sensors, force [N]
   torque: 0.2                 # and torque [N m]
+  joint_torque: 0.5           # drives' delivered-torque readings [N m]
 
 practitioner:                 # light help at the pelvis handles: a horizontal spring-damper,
   enabled: false              # saturated; `exorehab walk --help-force N` enables it

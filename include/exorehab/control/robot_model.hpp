@@ -4,6 +4,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <limits>
 #include <string_view>
 
 namespace exorehab::control {
@@ -79,6 +80,13 @@ class RobotModel {
 
   /// Total mass [kg].
   virtual double totalMass() const noexcept = 0;
+
+  /// Rated torque limit of joint `joint`'s drive (0..11, the joints' order) [N m]: what the
+  /// drive delivers at most when healthy. Infinite (the default) when the model has none.
+  virtual double jointTorqueLimit(int joint) const noexcept {
+    (void)joint;
+    return std::numeric_limits<double>::infinity();
+  }
 
   /// q_out = q (+) v dt: integrates a velocity on the configuration manifold (quaternion
   /// included). q_out may alias q.

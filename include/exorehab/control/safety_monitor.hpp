@@ -30,10 +30,11 @@ enum class Hazard : int {
   support_tracking,           ///< a joint of a leg that carries the robot lags its target
   unexpected_ground,          ///< the swing sole landed on ground higher than planned
   ground_too_steep,           ///< the robot stands at the start on a slope beyond its limit
+  actuator_deficit,           ///< a drive delivers less torque than asked, within its rating
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 13;
+inline constexpr int kHazardCount = 14;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -97,6 +98,14 @@ struct SafetyConfig {
   /// more fell in 26 of 42 cases, those on less in 1 of 18, docs/faults.md) ...
   double max_ground_tilt = 0.035;
   double ground_tilt_time = 0.2;  ///< ... this long [s]
+  /// A drive's delivered torque (its reading) lies further than this from every torque it was
+  /// asked for over the last kTorqueHistoryTicks ticks, each clamped to its rated limit [N m]
+  /// (20 times the reading's noise; a knee at half its rating falls short by 10-40 N m while
+  /// it carries the body) ... 0: never a hazard.
+  double actuator_deficit = 10.0;
+  /// ... this long [s]: a drive that drops out for up to 50 ms is ridden through (the joint PD
+  /// takes it up again), a sustained shortfall stops the walk.
+  double actuator_deficit_time = 0.05;
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -114,6 +123,19 @@ inline constexpr HazardSet kFallWarningHazards = bit(Hazard::sensors_lost) |
                                                  bit(Hazard::dcm_unrecoverable) |
                                                  bit(Hazard::imu_odometry_disagreement);
 
+/// Ticks of torque commands a drive's reading is compared with: the reading reports the
+/// previous tick's command, a late one (latency, a dropped packet) an older one; 6 covers the
+/// controller's largest latency compensation (5 ticks) and one more.
+inline constexpr int kTorqueHistoryTicks = 6;
+
+/// The last kTorqueHistoryTicks torque commands, each clamped to the drives' rated limits
+/// [N m] (a ring; `count` of them filled, the next written at `next`).
+struct TorqueCommandHistory {
+  std::array<Eigen::Matrix<double, 12, 1>, kTorqueHistoryTicks> command{};
+  int count = 0;
+  int next = 0;
+};
+
 /// The detectors' memory (fixed size) and what they found.
 struct SafetyMonitorData {
   HazardSet active = 0;             ///< found at this tick
@@ -126,6 +148,8 @@ struct SafetyMonitorData {
   double infeasible_since = -1.0;            ///< planner [s]; < 0 none
   double tracking_since = -1.0;              ///< loaded legs' tracking [s]; < 0 none
   double steep_since = -1.0;                 ///< ground tilt at the start [s]; < 0 none
+  double deficit_since = -1.0;               ///< a drive's torque deficit [s]; < 0 none
+  TorqueCommandHistory torque_commands;      ///< what the drives were asked for
   int overruns = 0;                          ///< ticks over budget in a row
   double fall_warning_time = -1.0;           ///< first fall warning [s]; < 0 none
 };
@@ -181,6 +205,27 @@ void checkSupportTracking(const SafetyConfig& config,
                           const Eigen::Matrix<double, 12, 1>& target_joint_position,
                           const Eigen::Matrix<double, 12, 1>& joint_position, unsigned loaded_legs,
                           double now, SafetyMonitorData& data) noexcept;
+/// Records this tick's torque command `command` [N m], clamped to +-`rated_limit` [N m] (what a
+/// healthy drive delivers of it), for checkActuators() on the next ticks.
+void recordTorqueCommand(const Eigen::Matrix<double, 12, 1>& command,
+                         const Eigen::Matrix<double, 12, 1>& rated_limit,
+                         SafetyMonitorData& data) noexcept;
+
+/// Torque deficit of one drive: the distance of its delivered torque `delivered` [N m] from the
+/// interval [lowest, highest] of the torques it was asked for [N m],
+///   d = max(lowest - delivered, delivered - highest, 0).
+double torqueDeficit(double lowest, double highest, double delivered) noexcept;
+
+/// Drives that do not deliver: for some joint j, torqueDeficit() of its reading
+/// `delivered_torque`_j against the recorded commands (recordTorqueCommand()) exceeds
+/// actuator_deficit for longer than actuator_deficit_time. A drive whose limit has been cut
+/// (heat, a fault) saturates below its rating; one that lost power delivers nothing. Needs a
+/// recorded command; call on plausible ticks, before recording this tick's. Cost: 12 x
+/// kTorqueHistoryTicks comparisons.
+void checkActuators(const SafetyConfig& config,
+                    const Eigen::Matrix<double, 12, 1>& delivered_torque, double now,
+                    SafetyMonitorData& data) noexcept;
+
 /// The previous tick's wall time [s]: over tick_budget for tick_overruns ticks in a row.
 void checkTickTime(const SafetyConfig& config, double tick_seconds,
                    SafetyMonitorData& data) noexcept;

@@ -40,6 +40,10 @@ struct SensorReadings {
   Eigen::Vector3d imu_angular_velocity = Eigen::Vector3d::Zero();     ///< IMU frame [rad/s]
   Eigen::Vector3d imu_linear_acceleration = Eigen::Vector3d::Zero();  ///< specific force [m/s^2]
   std::array<SoleWrench, 2> sole{};                                   ///< indexed by Side
+  /// The torque each joint's drive reports delivering over the last period (its motor current
+  /// times the torque constant), in the joints' order [N m]. Short of the command when the
+  /// drive saturates below its rated limit or loses power.
+  Eigen::Matrix<double, 12, 1> joint_torque = Eigen::Matrix<double, 12, 1>::Zero();
 };
 
 }  // namespace exorehab::control

@@ -6,6 +6,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -74,6 +75,9 @@ struct WalkControllerModel {
   const WalkReference& reference;  ///< the nominal gait; outlives the controller
   EstimatorModel estimator;        ///< frame ids of the soles and pelvis, sensor height, filters
   int velocity_size = 0;           ///< nv of both robot models (18)
+  /// The drives' rated torque limits (RobotModel::jointTorqueLimit(), joints' order) [N m].
+  Eigen::Matrix<double, 12, 1> drive_torque_limit =
+      Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::infinity());
 };
 
 /// Contact wrenches: 6 per foot on the ground (force; torque, world-aligned at the sole frame)

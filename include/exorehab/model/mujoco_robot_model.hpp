@@ -76,6 +76,8 @@ class MujocoRobotModel final : public control::RobotModel {
 
   /// Sum of MuJoCo's body masses [kg].
   double totalMass() const noexcept override;
+  /// The upper bound of actuator `joint`'s ctrlrange (gear 1: the joint torque) [N m].
+  double jointTorqueLimit(int joint) const noexcept override;
 
   /// q_out = q (+) v dt (mj_integratePos: quaternion exponential for the free joint).
   void integrate(const Eigen::Ref<const Eigen::VectorXd>& q,

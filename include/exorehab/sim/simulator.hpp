@@ -29,7 +29,21 @@ struct SensorNoise {
   double imu_linear_acceleration = 0.05;  ///< [m/s^2]
   double force = 2.0;                     ///< [N]
   double torque = 0.2;                    ///< [N m]
+  /// Drives' delivered-torque readings [N m] (about 0.5 % of a 100 N m drive's rating). Drawn
+  /// from a generator of their own (seeded from `seed`), so the other sensors' noise is the
+  /// same with or without them.
+  double joint_torque = 0.5;
   std::uint64_t seed = 1;
+
+  /// No noise on any sensor (the noiseless readings), drawn from `seed`.
+  static SensorNoise none(std::uint64_t seed) noexcept {
+    SensorNoise noise;
+    noise.joint_position = noise.joint_velocity = noise.imu_orientation = 0.0;
+    noise.imu_angular_velocity = noise.imu_linear_acceleration = 0.0;
+    noise.force = noise.torque = noise.joint_torque = 0.0;
+    noise.seed = seed;
+    return noise;
+  }
 };
 
 /// How the practitioner's hand on the pelvis handle acts.
@@ -290,6 +304,8 @@ class Simulator {
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
   std::mt19937_64 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
+  std::mt19937_64 torque_rng_;  ///< the drives' torque readings' own noise
+  std::normal_distribution<double> torque_normal_{0.0, 1.0};
   SensorFaultInjector sensor_faults_;
   control::SensorReadings readings_;
   TruthState truth_;
