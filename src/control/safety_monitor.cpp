@@ -126,8 +126,7 @@ void recordTorqueCommand(const Eigen::Matrix<double, 12, 1>& command,
                          const Eigen::Matrix<double, 12, 1>& rated_limit,
                          SafetyMonitorData& data) noexcept {
   TorqueCommandHistory& history = data.torque_commands;
-  history.command[static_cast<std::size_t>(history.next)] =
-      command.cwiseMax(-rated_limit).cwiseMin(rated_limit);
+  history.command.col(history.next) = command.cwiseMax(-rated_limit).cwiseMin(rated_limit);
   history.next = (history.next + 1) % kTorqueHistoryTicks;
   history.count = std::min(history.count + 1, kTorqueHistoryTicks);
 }
@@ -141,12 +140,9 @@ void checkActuators(const SafetyConfig& config,
                     SafetyMonitorData& data) noexcept {
   const TorqueCommandHistory& history = data.torque_commands;
   if (!(config.actuator_deficit > 0.0) || history.count == 0) return;
-  Eigen::Matrix<double, 12, 1> lowest = history.command[0];
-  Eigen::Matrix<double, 12, 1> highest = history.command[0];
-  for (int k = 1; k < history.count; ++k) {
-    lowest = lowest.cwiseMin(history.command[static_cast<std::size_t>(k)]);
-    highest = highest.cwiseMax(history.command[static_cast<std::size_t>(k)]);
-  }
+  const auto filled = history.command.leftCols(history.count);
+  const Eigen::Matrix<double, 12, 1> lowest = filled.rowwise().minCoeff();
+  const Eigen::Matrix<double, 12, 1> highest = filled.rowwise().maxCoeff();
   double largest = 0.0;  // [N m]
   for (int j = 0; j < 12; ++j) {
     largest = std::max(largest, torqueDeficit(lowest[j], highest[j], delivered_torque[j]));

@@ -129,9 +129,10 @@ inline constexpr HazardSet kFallWarningHazards = bit(Hazard::sensors_lost) |
 inline constexpr int kTorqueHistoryTicks = 6;
 
 /// The last kTorqueHistoryTicks torque commands, each clamped to the drives' rated limits
-/// [N m] (a ring; `count` of them filled, the next written at `next`).
+/// [N m], one column per tick (a ring; `count` columns filled, the next written at `next`).
 struct TorqueCommandHistory {
-  std::array<Eigen::Matrix<double, 12, 1>, kTorqueHistoryTicks> command{};
+  Eigen::Matrix<double, 12, kTorqueHistoryTicks> command =
+      Eigen::Matrix<double, 12, kTorqueHistoryTicks>::Zero();
   int count = 0;
   int next = 0;
 };
