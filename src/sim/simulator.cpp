@@ -383,8 +383,9 @@ GroundRectangle Simulator::supportRectangle(const std::array<bool, 2>& contact) 
   return r;
 }
 
-double Simulator::gaussian(double sigma) noexcept {
-  return sigma > 0.0 ? sigma * normal_(rng_) : 0.0;
+double Simulator::gaussian(double sigma, std::mt19937_64& rng,
+                           std::normal_distribution<double>& normal) noexcept {
+  return sigma > 0.0 ? sigma * normal(rng) : 0.0;
 }
 
 void Simulator::readSensors() noexcept {
@@ -425,9 +426,7 @@ void Simulator::readSensors() noexcept {
   // the ctrlrange clamp and the actuator faults).
   for (int i = 0; i < 12; ++i) {
     const double delivered = i < model_->nu ? d->actuator_force[i] : 0.0;
-    const double noise_nm =
-        noise.joint_torque > 0.0 ? noise.joint_torque * torque_normal_(torque_rng_) : 0.0;
-    r.joint_torque[i] = delivered + noise_nm;
+    r.joint_torque[i] = delivered + gaussian(noise.joint_torque, torque_rng_, torque_normal_);
   }
   sensor_faults_.apply(r);
 }

@@ -201,9 +201,11 @@ TEST(SensorFaults, DroppedPacketsRepeatThePreviousReadingsAtTheirRate) {
   for (std::size_t k = 0; k < faulty.size(); ++k) EXPECT_TRUE(sameReadings(faulty[k], again[k]));
 }
 
-/// The actuator force MuJoCo applies on each of the 12 joints after one step with `command`.
+/// The actuator force MuJoCo applies on each of the 12 joints after one step with `command`;
+/// `readings`, when given, gets the plant's sensor readings then.
 Eigen::Matrix<double, 12, 1> appliedAfterStep(const SimulatorConfig& config, double command,
-                                              int steps, double& limit) {
+                                              int steps, double& limit,
+                                              SensorReadings* readings = nullptr) {
   const exorehab::model::ModelParameters parameters;
   Simulator plant(parameters, config);
   plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
@@ -213,6 +215,7 @@ Eigen::Matrix<double, 12, 1> appliedAfterStep(const SimulatorConfig& config, dou
   Eigen::Matrix<double, 12, 1> applied;
   for (int i = 0; i < 12; ++i) applied[i] = plant.mujocoData().actuator_force[i];
   limit = plant.mujocoModel().actuator_ctrlrange[2 * kLeftKnee + 1];
+  if (readings) *readings = plant.sensors();
   return applied;
 }
 
@@ -240,16 +243,12 @@ TEST(ActuatorFaults, ReducedLimitCapsTheAppliedTorque) {
 // clamp and the faults): exactly without noise, within 5 sigma with it. That noise has its own
 // generator: every other reading is bit for bit the same with or without it.
 TEST(ActuatorFaults, TheDrivesReportTheTorqueTheyDeliver) {
-  const exorehab::model::ModelParameters parameters;
-  const auto readings = [&](const SimulatorConfig& config) {
-    Simulator plant(parameters, config);
-    plant.reset(plant.placedOnGround(exorehab::model::standingConfiguration(parameters)),
-                Eigen::VectorXd::Zero(18));
-    plant.setExoskeletonTorques(Eigen::Matrix<double, 12, 1>::Constant(1e4));
-    plant.step();
-    Eigen::Matrix<double, 12, 1> delivered;
-    for (int i = 0; i < 12; ++i) delivered[i] = plant.mujocoData().actuator_force[i];
-    return std::make_pair(plant.sensors(), delivered);
+  const auto readings = [](const SimulatorConfig& config) {
+    double limit = 0.0;
+    SensorReadings sensors;
+    const Eigen::Matrix<double, 12, 1> delivered =
+        appliedAfterStep(config, 1e4, 1, limit, &sensors);
+    return std::make_pair(sensors, delivered);
   };
   SimulatorConfig exact;
   exact.noise = exorehab::sim::SensorNoise::none(1);

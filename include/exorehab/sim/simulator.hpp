@@ -277,7 +277,11 @@ class Simulator {
   bool isGround(int geom) const noexcept { return geom == floor_geom_ || geom == bump_geom_; }
   /// The exoskeleton torque actuator i applies now, after the actuator faults [N m].
   double appliedTorque(int i) const noexcept;
-  double gaussian(double sigma) noexcept;
+  /// sigma times a draw of `normal` from `rng`; 0 (and no draw) when sigma is 0.
+  static double gaussian(double sigma, std::mt19937_64& rng,
+                         std::normal_distribution<double>& normal) noexcept;
+  /// The other sensors' noise: gaussian() from their shared generator.
+  double gaussian(double sigma) noexcept { return gaussian(sigma, rng_, normal_); }
 
   SimulatorConfig config_;
   model::MjModelPtr model_;
