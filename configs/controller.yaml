@@ -171,4 +171,8 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   actuator_deficit: 10.0  # a drive's delivered torque further than this from every command of
   actuator_deficit_time: 0.05  # the last 6 ticks (clamped to its rating) this long: it cannot
                           # deliver (a cut limit, lost power) [N m], [s]; 0 off
+  drive_capacity_margin: 1.0  # a drive reports a limit below its rating and below this times
+                          # the most the current and remaining single supports need of it
+                          # (quasi-static): the walk stops, before its first step when the
+                          # limit is known at the start [-]; 0 off
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

@@ -230,6 +230,7 @@ py::dict Simulation::observation() const {
   d["joint_position"] = Vector12(sensors.joint_position);
   d["joint_velocity"] = Vector12(sensors.joint_velocity);
   d["joint_torque"] = Vector12(sensors.joint_torque);
+  d["joint_torque_limit"] = Vector12(sensors.joint_torque_limit);
   const Eigen::Quaterniond& q = sensors.imu_orientation;
   d["imu_orientation"] = Eigen::Vector4d(q.w(), q.x(), q.y(), q.z());
   d["imu_angular_velocity"] = Eigen::Vector3d(sensors.imu_angular_velocity);
@@ -278,6 +279,7 @@ constexpr const char* kObservationDoc =
     "[m/s], dcm, dcm_ref, com_ref, cop (measured), u_d (commanded), u_ref (u*) [m], polygon "
     "[xmin, xmax, ymin, ymax] [m], planner_status, tick_status; the sensors the controller reads: "
     "joint_position [rad], joint_velocity [rad/s], joint_torque (delivered) [N m] (12), "
+    "joint_torque_limit (reported) [N m] (12), "
     "imu_orientation (w, x, y, z), "
     "imu_angular_velocity [rad/s], imu_linear_acceleration [m/s^2], sole_wrench (2 x 6: left, "
     "right; force [N], torque [N m]); the simulator's truth (never seen by the controller): q "

@@ -30,7 +30,8 @@ bool allFinite(const SensorReadings& s) noexcept {
          s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
          s.imu_linear_acceleration.allFinite() && s.sole[0].force.allFinite() &&
          s.sole[0].torque.allFinite() && s.sole[1].force.allFinite() &&
-         s.sole[1].torque.allFinite() && s.joint_torque.allFinite();
+         s.sole[1].torque.allFinite() && s.joint_torque.allFinite() &&
+         !s.joint_torque_limit.hasNaN();  // +infinity: a drive that reports no limit
 }
 
 bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
@@ -75,6 +76,8 @@ const char* toString(Hazard hazard) noexcept {
       return "ground_too_steep";
     case Hazard::actuator_deficit:
       return "actuator_deficit";
+    case Hazard::drive_capacity:
+      return "drive_capacity";
   }
   return "sensor_invalid";
 }
@@ -151,6 +154,17 @@ void checkActuators(const SafetyConfig& config,
               data.deficit_since)) {
     raise(Hazard::actuator_deficit, data);
   }
+}
+
+void checkDriveCapacity(const SafetyConfig& config,
+                        const Eigen::Matrix<double, 12, 1>& reported_limit,
+                        const Eigen::Matrix<double, 12, 1>& rated_limit,
+                        const Eigen::Matrix<double, 12, 1>& need,
+                        SafetyMonitorData& data) noexcept {
+  if (!(config.drive_capacity_margin > 0.0)) return;
+  const auto derated = reported_limit.array() < rated_limit.array();
+  const auto too_weak = reported_limit.array() < config.drive_capacity_margin * need.array();
+  if ((derated && too_weak).any()) raise(Hazard::drive_capacity, data);
 }
 
 void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,

@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "exorehab/control/drive_capacity.hpp"
 #include "exorehab/control/joint_names.hpp"
 
 namespace exorehab::control {
@@ -35,6 +36,10 @@ constexpr double kRatioMeasurableSpeedShare = 0.5;
 /// Readings this many ticks older than the controller's clock are late (a latency, not a
 /// dropped packet, which lags by one tick).
 constexpr double kLateReadingTicks = 2.0;
+/// Samples of a single support at which its drives' quasi-static need is computed [s]: the
+/// support leg's posture changes over about 0.1 s, so 20 ms (about 45 samples a step) finds
+/// its largest torques within a few N m, at a few milliseconds of set-up per walk.
+constexpr double kSupportNeedStride = 0.02;
 /// What the patient's pace is when there is no pre-recorded one.
 constexpr double kNoPatientClock = std::numeric_limits<double>::quiet_NaN();
 
@@ -107,6 +112,16 @@ WalkControllerModel makeControllerModel(const WalkControllerConfig& config,
   model.estimator.sole = reference.sole_polygon;
   for (int j = 0; j < RobotModel::kJointCount; ++j)
     model.drive_torque_limit[j] = target_robot.jointTorqueLimit(j);
+  if (config.safety.drive_capacity_margin > 0.0) {
+    model.support_torque_need = supportTorqueNeeds(estimation_robot, reference, initial_q,
+                                                   model.estimator.sole_frame, kSupportNeedStride);
+    // From step k on: a walk does not start (or go on) toward a step its drives cannot carry.
+    for (int k = static_cast<int>(model.support_torque_need.size()) - 2; k >= 0; --k) {
+      model.support_torque_need[k] =
+          model.support_torque_need[k].cwiseMax(model.support_torque_need[k + 1]);
+    }
+    estimation_robot.update(initial_q, Eigen::VectorXd::Zero(model.velocity_size));
+  }
   return model;
 }
 
@@ -243,6 +258,11 @@ void WalkController::monitorTick(const SensorReadings& sensors, double now) noex
                        data_.safety);
   checkLanding(now);
   checkActuators(safety, sensors.joint_torque, now, data_.safety);
+  const int step = currentPhase().step;
+  if (!data_.finished && step >= 0 && step < static_cast<int>(model_.support_torque_need.size())) {
+    checkDriveCapacity(safety, sensors.joint_torque_limit, model_.drive_torque_limit,
+                       model_.support_torque_need[step], data_.safety);
+  }
   recordTorqueCommand(data_.joint_torques, model_.drive_torque_limit, data_.safety);
   reactToHazards(now);
 }

@@ -19,4 +19,8 @@ double faultyTorque(const ActuatorFaults& faults, int joint, double time, double
   return torque;
 }
 
+double reportedTorqueLimit(const ActuatorFaults& faults, int joint, double limit) noexcept {
+  return joint == faults.torque_limit.joint ? faults.torque_limit.fraction * limit : limit;
+}
+
 }  // namespace exorehab::sim

@@ -138,6 +138,7 @@ void SensorFaultInjector::applyNanBurst(control::SensorReadings& r) const noexce
     r.joint_position.setConstant(kNan);
     r.joint_velocity.setConstant(kNan);
     r.joint_torque.setConstant(kNan);  // the drives report over the same bus
+    r.joint_torque_limit.setConstant(kNan);
   }
   if (group == SensorGroup::all || group == SensorGroup::imu) {
     r.imu_orientation.coeffs().setConstant(kNan);

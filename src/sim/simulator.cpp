@@ -427,6 +427,10 @@ void Simulator::readSensors() noexcept {
   for (int i = 0; i < 12; ++i) {
     const double delivered = i < model_->nu ? d->actuator_force[i] : 0.0;
     r.joint_torque[i] = delivered + gaussian(noise.joint_torque, torque_rng_, torque_normal_);
+    r.joint_torque_limit[i] = i < model_->nu
+                                  ? reportedTorqueLimit(config_.faults.actuators, i,
+                                                        model_->actuator_ctrlrange[2 * i + 1])
+                                  : std::numeric_limits<double>::infinity();
   }
   sensor_faults_.apply(r);
 }

@@ -252,6 +252,46 @@ TEST(SafetyMonitor, ADriveShortOfItsCommandWithinItsRatingIsADeficitWhenItLasts)
   EXPECT_TRUE(found(kStoppingHazards, Hazard::actuator_deficit));
 }
 
+// A drive is too weak for the step when it reports less than its rating and less than the
+// margin times the step's need of it: a knee reporting 100 of its 200 N m where the step needs
+// 182 is; the same knee where the step needs 90 (or the swing leg's, need 0) is not; a healthy
+// drive (limit = rating) never is, even below the need; NaN limits are implausible readings;
+// +infinity (not reported) is plausible and never too weak.
+TEST(SafetyMonitor, ADriveReportingLessThanTheStepNeedsIsTooWeakAtOnce) {
+  const SafetyConfig config;
+  ASSERT_GT(config.drive_capacity_margin, 0.0);
+  using Vector12 = Eigen::Matrix<double, 12, 1>;
+  const Vector12 rating = Vector12::Constant(200.0);
+  const auto weak = [&](double limit, double need, const SafetyConfig& c) {
+    SafetyMonitorData data;
+    Vector12 reported = rating;
+    Vector12 needs = Vector12::Constant(30.0);
+    reported[3] = limit;
+    needs[3] = need;
+    checkDriveCapacity(c, reported, rating, needs, data);
+    return found(closeTick(0.0, data), Hazard::drive_capacity);
+  };
+  const double margin = config.drive_capacity_margin;
+  EXPECT_TRUE(weak(100.0, 182.0, config));
+  EXPECT_TRUE(weak(100.0, 1.001 * 100.0 / margin, config));
+  EXPECT_FALSE(weak(100.0, 0.999 * 100.0 / margin, config));
+  EXPECT_FALSE(weak(100.0, 0.0, config)) << "a joint the step does not load";
+  EXPECT_FALSE(weak(200.0, 250.0, config)) << "a healthy drive";
+  EXPECT_FALSE(weak(std::numeric_limits<double>::infinity(), 250.0, config)) << "not reported";
+  SafetyConfig off = config;
+  off.drive_capacity_margin = 0.0;
+  EXPECT_FALSE(weak(100.0, 182.0, off)) << "0: never a hazard";
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::drive_capacity));
+  EXPECT_FALSE(found(kFallWarningHazards, Hazard::drive_capacity));
+
+  SafetyMonitorData data;
+  SensorReadings readings = standingReadings(0.0);
+  EXPECT_TRUE(readingsPlausible(config, readings, 0.0, data)) << "+infinity: none reported";
+  readings.joint_torque_limit[7] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(readingsPlausible(config, readings, 0.0, data));
+  EXPECT_TRUE(found(closeTick(0.0, data), Hazard::sensor_invalid));
+}
+
 TEST(SafetyMonitor, ATiltedLoadedSupportSoleIsADisagreementOnlyWhenItLasts) {
   const SafetyConfig config;
   const auto tilted = [](double angle) {
@@ -409,6 +449,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkSupportTracking(config, target, s.joint_position, 3U, now, data);
     checkActuators(config, s.joint_torque, now, data);
     recordTorqueCommand(target, target, data);
+    checkDriveCapacity(config, s.joint_torque_limit, target, target, data);
     closeTick(now, data);
   }
   EXPECT_EQ(count.news() + count.mallocs(), 0);

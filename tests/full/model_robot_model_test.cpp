@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <random>
 
+#include "exorehab/control/drive_capacity.hpp"
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/mujoco_robot_model.hpp"
 #include "exorehab/model/standing_posture.hpp"
@@ -132,6 +133,47 @@ TEST_F(RobotModelTest, CenterOfMassIsTheMassWeightedMeanOfBodies) {
     mass += m.body_mass[b];
   }
   EXPECT_LT((robot_.centerOfMass() - moment / mass).norm(), 1e-12);
+}
+
+// staticSupportTorques() against the statics of each joint's subtree, written here from
+// MuJoCo's kinematics: the ground wrench on the left sole carries the whole weight (force
+// -m g, torque (c - p_sole) x (-m g) about the sole), and a hinge j of anchor p_j, axis a_j and
+// subtree S_j (the side away from the pelvis) holds S_j still when
+//   tau_j = -a_j . [m_S (c_S - p_j) x g + (p_sole - p_j) x f + t],
+// the ground wrench (f, t) counted only for the support leg's joints, whose subtrees hold the
+// sole. Standing and in random configurations (any q is static under the right wrench).
+TEST_F(RobotModelTest, StaticSupportTorquesHoldEveryJointsSubtree) {
+  const mjModel& m = robot_.mujocoModel();
+  const exorehab::model::MjDataPtr d(mj_makeData(&m));
+  const int sole = robot_.frameId("left_sole");
+  const Eigen::Vector3d gravity(m.opt.gravity[0], m.opt.gravity[1], m.opt.gravity[2]);
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    const Eigen::VectorXd q = trial == 0 ? exorehab::model::standingConfiguration(parameters_)
+                                         : randomConfiguration(parameters_, rng);
+    const Eigen::Matrix<double, 12, 1> torques =
+        exorehab::control::staticSupportTorques(robot_, q, sole);
+    Eigen::Map<Eigen::VectorXd>(d->qpos, 19) = q;
+    mj_kinematics(&m, d.get());
+    mj_comPos(&m, d.get());
+    const Eigen::Vector3d com = Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3);
+    const double mass = m.body_subtreemass[1];
+    const Eigen::Vector3d sole_position = robot_.framePlacement(sole).position;
+    const Eigen::Vector3d force = -mass * gravity;
+    const Eigen::Vector3d torque = (com - sole_position).cross(force);
+    for (int j = 0; j < 12; ++j) {
+      const int joint = 1 + j;  // after the free joint
+      const int body = m.jnt_bodyid[joint];
+      const Eigen::Vector3d anchor = Eigen::Map<const Eigen::Vector3d>(d->xanchor + 3 * joint);
+      const Eigen::Vector3d axis = Eigen::Map<const Eigen::Vector3d>(d->xaxis + 3 * joint);
+      const Eigen::Vector3d subtree_com =
+          Eigen::Map<const Eigen::Vector3d>(d->subtree_com + 3 * body);
+      Eigen::Vector3d moment = m.body_subtreemass[body] * (subtree_com - anchor).cross(gravity);
+      if (j < 6) moment += (sole_position - anchor).cross(force) + torque;
+      EXPECT_NEAR(torques[j], -axis.dot(moment), 1e-8 * (1.0 + std::abs(torques[j])))
+          << "trial " << trial << ", joint " << j;
+    }
+  }
 }
 
 TEST_F(RobotModelTest, MassMatrixIsSymmetricPositiveDefiniteAndMatchesMujoco) {

@@ -106,14 +106,15 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
 }
 
 /// A 6-step OP walk at the nominal pace with `joint`'s drive limited to half its torque, the
-/// support-tracking detector at `tracking_error` [rad] and the drives' deficit detector at
-/// `deficit` [N m] (0: off).
-sim::WalkResult halfTorqueWalk(int joint, double tracking_error, double deficit,
-                               sim::TickRow& last) {
+/// support-tracking detector at `tracking_error` [rad], the drives' deficit detector at
+/// `deficit` [N m] and their capacity check at `capacity_margin` [-] (0: off).
+sim::WalkResult halfTorqueWalk(int joint, double tracking_error, double deficit, sim::TickRow& last,
+                               double capacity_margin = 0.0) {
   sim::WalkSetup setup = sixStepWalk();
   setup.simulator.faults.actuators.torque_limit = {.joint = joint, .fraction = 0.5};
   setup.controller.safety.support_tracking_error = tracking_error;
   setup.controller.safety.actuator_deficit = deficit;
+  setup.controller.safety.drive_capacity_margin = capacity_margin;
   recordLastTick(setup, last);
   return sim::runWalk(setup);
 }
@@ -124,7 +125,8 @@ sim::WalkResult halfTorqueWalk(int joint, double tracking_error, double deficit,
 // stops the walk, the sagging body's touch-down ends that step at once, and the robot stands on
 // both feet: the physics (the simulator's contacts and CoM) says so, for either hip. With the
 // drives' deficit detector (the defaults), the drive's own reading of what it delivers stops
-// the walk sooner, before the joint lags that far, and the robot stands on both feet too.
+// the walk sooner, before the joint lags that far, and the robot stands on both feet too. (The
+// drives' capacity check is off here: it would stop these walks before their first step.)
 TEST(SafeStop, AHipAbductionAtHalfItsTorqueStopsTheWalkInsteadOfFalling) {
   const control::SafetyConfig defaults;
   ASSERT_GT(defaults.support_tracking_error, 0.0);
@@ -169,6 +171,43 @@ TEST(SafeStop, AShortTorqueLossIsRiddenThrough) {
   setup.controller.safety.actuator_deficit_time = 0.02;
   const sim::WalkResult impatient = sim::runWalk(setup);
   EXPECT_NE(impatient.hazards_seen & control::bit(control::Hazard::actuator_deficit), 0u);
+}
+
+// A knee at half its torque (a drive that reports it derates to 100 of its 200 N m) cannot
+// carry a single support at the gait's stance knee flexion: with every other detector on
+// (the defaults) but the capacity check, its deficit is found and the walk still falls, the
+// stop's transfer loading it further. With the capacity check (the defaults) the walk stops
+// before the first step (a left one: the right knee's first single support is the second
+// step, yet no step is taken toward it), standing on both feet. A hip flexion at half its torque
+// (its single supports need about 40 N m of it) walks to the end, the check never raised.
+TEST(SafeStop, ADriveReportingLessThanItsStepNeedsStopsTheWalkBeforeTheStep) {
+  const control::SafetyConfig defaults;
+  ASSERT_GT(defaults.drive_capacity_margin, 0.0);
+  constexpr int kRightKnee = 9;
+  ASSERT_EQ(control::jointName(kRightKnee), "right_knee");
+  sim::TickRow last;
+  const sim::WalkResult unchecked = halfTorqueWalk(kRightKnee, defaults.support_tracking_error,
+                                                   defaults.actuator_deficit, last, 0.0);
+  EXPECT_NE(unchecked.fall, sim::FallReason::none);
+  EXPECT_NE(unchecked.hazards_seen & control::bit(control::Hazard::actuator_deficit), 0u);
+
+  const sim::WalkResult checked =
+      halfTorqueWalk(kRightKnee, defaults.support_tracking_error, defaults.actuator_deficit, last,
+                     defaults.drive_capacity_margin);
+  EXPECT_EQ(checked.fall, sim::FallReason::none) << "fell at " << checked.fall_time;
+  EXPECT_TRUE(checked.stopped_safely);
+  EXPECT_EQ(checked.stop_reason, control::Hazard::drive_capacity);
+  EXPECT_LT(checked.stop_time, 0.01) << "found at the first ticks: the limit is reported";
+  EXPECT_EQ(checked.steps_completed, 0);
+  EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]);
+  EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9);
+
+  constexpr int kLeftHipFlexion = 0;
+  const sim::WalkResult strong_enough =
+      halfTorqueWalk(kLeftHipFlexion, defaults.support_tracking_error, defaults.actuator_deficit,
+                     last, defaults.drive_capacity_margin);
+  EXPECT_TRUE(strong_enough.completed) << sim::toString(strong_enough.fall);
+  EXPECT_EQ(strong_enough.hazards_seen & control::bit(control::Hazard::drive_capacity), 0u);
 }
 
 }  // namespace

@@ -256,6 +256,21 @@ TEST(ActuatorFaults, TheDrivesReportTheTorqueTheyDeliver) {
   const auto [quiet, delivered] = readings(exact);
   EXPECT_EQ(quiet.joint_torque, delivered);
   EXPECT_LT(delivered[kLeftKnee], delivered[kLeftKnee + 6]) << "the halved knee saturates lower";
+  // Each drive reports the limit it applies: its actuator's ctrlrange, half of it for the
+  // halved knee; a commanded 1e4 N m saturates every drive at exactly what it reports.
+  EXPECT_EQ(quiet.joint_torque_limit, delivered.cwiseAbs());
+  double rating = 0.0;
+  appliedAfterStep(exact, 0.0, 1, rating);
+  EXPECT_DOUBLE_EQ(quiet.joint_torque_limit[kLeftKnee], 0.5 * rating);
+  EXPECT_DOUBLE_EQ(quiet.joint_torque_limit[kLeftKnee + 6], rating);
+  SimulatorConfig lost = exact;
+  lost.faults.actuators.torque_limit = {};
+  lost.faults.actuators.torque_loss.joint = kLeftKnee;
+  lost.faults.actuators.torque_loss.window = {0.0, 0.005};
+  const auto [unaware, nothing] = readings(lost);
+  EXPECT_EQ(nothing[kLeftKnee], 0.0);
+  EXPECT_DOUBLE_EQ(unaware.joint_torque_limit[kLeftKnee], rating)
+      << "a power loss the drive does not see leaves its reported limit";
 
   SimulatorConfig noisy;
   const auto [with_noise, applied] = readings(noisy);

@@ -31,10 +31,11 @@ enum class Hazard : int {
   unexpected_ground,          ///< the swing sole landed on ground higher than planned
   ground_too_steep,           ///< the robot stands at the start on a slope beyond its limit
   actuator_deficit,           ///< a drive delivers less torque than asked, within its rating
+  drive_capacity,             ///< a support drive's reported limit is below what its step needs
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 14;
+inline constexpr int kHazardCount = 15;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -106,6 +107,14 @@ struct SafetyConfig {
   /// ... this long [s]: a drive that drops out for up to 50 ms is ridden through (the joint PD
   /// takes it up again), a sustained shortfall stops the walk.
   double actuator_deficit_time = 0.05;
+  /// A drive reports a torque limit (SensorReadings::joint_torque_limit: a drive derating for
+  /// heat, a limit set low) below its rating and below this times the most quasi-static torque
+  /// the current and the remaining single supports need of it (supportTorqueNeeds()) [-]: the
+  /// walk stops (before its first step when the limit is known at the start). A healthy drive
+  /// is never too weak: the nominal walk's commands pass its rating at times (a support knee's
+  /// quasi-static need is 130-182 N m of a 200 N m rating) and the joint PD takes up the rest.
+  /// 0: never a hazard.
+  double drive_capacity_margin = 1.0;
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -158,7 +167,8 @@ struct SafetyMonitorData {
 /// Resets the monitor to "nothing found, nothing remembered".
 void resetSafetyMonitor(SafetyMonitorData& data) noexcept;
 
-/// Whether every reading is finite and within range: joint rates below max_joint_speed, the
+/// Whether every reading is finite (the drives' reported limits: not NaN; +infinity is "none
+/// reported") and within range: joint rates below max_joint_speed, the
 /// gyroscope below max_imu_rate, the accelerometer below max_specific_force, the sole forces
 /// below max_sole_force, the IMU quaternion of norm about 1 (0.5 to 1.5). Adds sensor_invalid or
 /// sensor_out_of_range to `data.active`, and sensors_lost once a burst lasts longer than
@@ -226,6 +236,15 @@ double torqueDeficit(double lowest, double highest, double delivered) noexcept;
 void checkActuators(const SafetyConfig& config,
                     const Eigen::Matrix<double, 12, 1>& delivered_torque, double now,
                     SafetyMonitorData& data) noexcept;
+
+/// Drives too weak for the step: for some joint j, `reported_limit`_j (the drives' own limits
+/// [N m]) is below `rated_limit`_j (their ratings [N m]) and below drive_capacity_margin x
+/// `need`_j (the most the current and remaining single supports need of it [N m], zero for a
+/// joint they do not load). A status reading, exact: found at once. Cost: 24 comparisons.
+void checkDriveCapacity(const SafetyConfig& config,
+                        const Eigen::Matrix<double, 12, 1>& reported_limit,
+                        const Eigen::Matrix<double, 12, 1>& rated_limit,
+                        const Eigen::Matrix<double, 12, 1>& need, SafetyMonitorData& data) noexcept;
 
 /// The previous tick's wall time [s]: over tick_budget for tick_overruns ticks in a row.
 void checkTickTime(const SafetyConfig& config, double tick_seconds,

@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <array>
+#include <limits>
 
 #include "exorehab/control/joint_names.hpp"
 
@@ -44,6 +45,11 @@ struct SensorReadings {
   /// times the torque constant), in the joints' order [N m]. Short of the command when the
   /// drive saturates below its rated limit or loses power.
   Eigen::Matrix<double, 12, 1> joint_torque = Eigen::Matrix<double, 12, 1>::Zero();
+  /// The torque limit each drive reports applying now (a status value, exact) [N m]: its
+  /// rating, or less while it derates (heat) or was set lower. +infinity: not reported. A drive
+  /// that loses its torque without knowing it is caught by its torque reading instead.
+  Eigen::Matrix<double, 12, 1> joint_torque_limit =
+      Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::infinity());
 };
 
 }  // namespace exorehab::control

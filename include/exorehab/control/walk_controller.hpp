@@ -78,6 +78,9 @@ struct WalkControllerModel {
   /// The drives' rated torque limits (RobotModel::jointTorqueLimit(), joints' order) [N m].
   Eigen::Matrix<double, 12, 1> drive_torque_limit =
       Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::infinity());
+  /// Per step k of the reference: the most the single supports from step k on need of each
+  /// drive, quasi-static (supportTorqueNeeds(), max over steps k..N-1) [N m].
+  std::vector<Eigen::Matrix<double, 12, 1>> support_torque_need{};
 };
 
 /// Contact wrenches: 6 per foot on the ground (force; torque, world-aligned at the sole frame)

@@ -27,6 +27,11 @@ struct ActuatorFaults {
   bool operator==(const ActuatorFaults&) const = default;
 };
 
+/// The torque limit joint `joint`'s drive reports applying [N m], given its actuator's rated
+/// limit `limit` [N m]: fraction x limit under a reduced limit (a drive knows what it derates
+/// to), else `limit`, also while its torque is lost (a power loss the drive does not see).
+double reportedTorqueLimit(const ActuatorFaults& faults, int joint, double limit) noexcept;
+
 /// The torque joint `joint`'s drive applies at `time` [s] for the command `torque` [N m], given
 /// its actuator's limit `limit` [N m] (> 0): zero while its torque is lost, clamped to
 /// fraction x limit under a reduced limit, else `torque` unchanged (the actuator's own clamp
