@@ -145,6 +145,8 @@ imu_tilt_correction_max_rate: 0.2  # the offset turns at most this fast [rad/s]:
 
 safety:                   # hazard detection and the safe stop (docs/safety.md)
   safe_stop: true         # a stopping hazard ends the walk by a safe stop (false: log only)
+  solve_stuck_joints: true  # a joint whose encoder is found stuck is solved from its loaded sole
+                          # lying flat (at its target on a leg in the air) instead of read
   sensor_hold_time: 0.02  # NaN or out-of-range readings are bridged by the last safe torques
                           # this long at most; longer: sensors_lost, a stop and a fall warning [s]
   max_joint_speed: 30     # an encoder rate above this is out of range [rad/s]

@@ -119,6 +119,7 @@ void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
       data.unchanged_since[k] = now;
     } else if (now - data.unchanged_since[k] > config.encoder_stuck_time) {
       stuck = true;
+      data.stuck_encoders |= 1U << j;
     }
   }
   data.last_joint_position = sensors.joint_position;

@@ -127,6 +127,21 @@ bool estimateSoles(const EstimatorModel& estimator, const RobotModel& model,
 
 }  // namespace
 
+void levelSupportJoint(RobotModel& model, int anchor_frame, int joint, Eigen::VectorXd& q,
+                       Eigen::MatrixXd& jacobian) noexcept {
+  const int coordinate = RobotModel::kBaseCoordinateCount + joint;
+  const int column = RobotModel::kBaseVelocityCount + joint;
+  for (int i = 0; i < kLevelingIterations; ++i) {
+    model.updateKinematics(q);
+    model.frameJacobian(anchor_frame, jacobian);
+    const Eigen::Vector3d normal = model.framePlacement(anchor_frame).rotation.col(2);
+    const Eigen::Vector3d gradient = Eigen::Vector3d(jacobian.block<3, 1>(3, column)).cross(normal);
+    const double curvature = gradient.squaredNorm();
+    if (!(curvature > kLevelingMinCurvature)) return;
+    q[coordinate] -= gradient.dot(normal - Eigen::Vector3d::UnitZ()) / curvature;
+  }
+}
+
 bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorReadings& sensors,
               EstimatorData& data) noexcept {
   const bool finite = sensors.joint_position.allFinite() && sensors.joint_velocity.allFinite() &&
@@ -155,8 +170,17 @@ bool estimate(const EstimatorModel& estimator, RobotModel& model, const SensorRe
   s.v.segment<3>(3) = sensors.imu_angular_velocity;
   s.v.tail<12>() = sensors.joint_velocity;
   s.v.head<3>().setZero();
-  model.updateKinematics(q);
   const int anchor = estimator.sole_frame[static_cast<int>(data.anchor_side)];
+  for (int side = 0; side < 2 && data.distrusted_joints != 0; ++side) {
+    if (!s.loaded[side]) continue;  // the previous tick's contact: a sole on the ground is flat
+    const int first = side * RobotModel::kLegJointCount;
+    for (int j = first; j < first + RobotModel::kLegJointCount; ++j) {
+      if ((data.distrusted_joints & (1U << j)) != 0) {
+        levelSupportJoint(model, estimator.sole_frame[side], j, q, data.jacobian);
+      }
+    }
+  }
+  model.updateKinematics(q);
   const Eigen::Vector3d base_position = data.anchor - model.framePlacement(anchor).position;
   // Support sole at rest: its linear velocity J_lin v = v_base + J_lin[:, 3:] v[3:] = 0.
   model.frameJacobian(anchor, data.jacobian);

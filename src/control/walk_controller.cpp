@@ -172,10 +172,11 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& e
 
 const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
                                      double pace_ratio) noexcept {
-  const SensorReadings& sensors = compensateLatency(raw_sensors);
+  const SensorReadings& sensors = withoutStuckEncoders(compensateLatency(raw_sensors));
   const double now = sensors.time;
   data_.log.time = now;
   const SafetyConfig& safety = model_.config.safety;
+  data_.estimator.distrusted_joints = distrustedJoints();
   if (!readingsPlausible(safety, raw_sensors, now, data_.safety) ||
       !control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
     // Bridged by the last safe torques; once the burst outlasts the hold time, the walk stops
@@ -184,6 +185,7 @@ const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
     data_.log.status = TickStatus::held_invalid_sensors;
     return data_.joint_torques;
   }
+  adoptEstimatedJoints();
   if (data_.tick_reported) checkTickTime(safety, data_.tick_seconds, data_.safety);
   data_.tick_reported = false;
   checkEncoders(safety, raw_sensors, data_.v_target.tail<12>(), now, data_.safety);
@@ -218,6 +220,33 @@ const SensorReadings& WalkController::compensateLatency(const SensorReadings& se
   data_.compensated_sensors = sensors;
   data_.compensated_sensors.time = sensors.time + lag * period;
   return data_.compensated_sensors;
+}
+
+const SensorReadings& WalkController::withoutStuckEncoders(const SensorReadings& sensors) noexcept {
+  const unsigned stuck = distrustedJoints();
+  if (stuck == 0) return sensors;
+  if (&sensors != &data_.compensated_sensors) data_.compensated_sensors = sensors;
+  for (int j = 0; j < RobotModel::kJointCount; ++j) {
+    if ((stuck & (1U << j)) == 0) continue;
+    data_.compensated_sensors.joint_position[j] =
+        data_.q_target[RobotModel::kBaseCoordinateCount + j];
+    data_.compensated_sensors.joint_velocity[j] =
+        data_.v_target[RobotModel::kBaseVelocityCount + j];
+  }
+  return data_.compensated_sensors;
+}
+
+unsigned WalkController::distrustedJoints() const noexcept {
+  return model_.config.safety.solve_stuck_joints ? data_.safety.stuck_encoders : 0U;
+}
+
+void WalkController::adoptEstimatedJoints() noexcept {
+  const unsigned stuck = distrustedJoints();
+  for (int j = 0; j < RobotModel::kJointCount; ++j) {
+    if ((stuck & (1U << j)) == 0) continue;
+    data_.compensated_sensors.joint_position[j] =
+        data_.estimator.state.q[RobotModel::kBaseCoordinateCount + j];
+  }
 }
 
 void WalkController::requestStop() noexcept {

@@ -132,6 +132,7 @@ TEST(SafetyMonitor, AStuckEncoderIsFoundOnlyWhileItsJointMoves) {
   }
   EXPECT_GE(first, stuck_ticks);  // not before it has lasted encoder_stuck_time
   EXPECT_LE(first, stuck_ticks + 1);
+  EXPECT_EQ(data.stuck_encoders, 1U << 2) << "the stuck joint is named, and only it";
   // The same repeated reading standing still; then a joint that moves as its rate says.
   SafetyMonitorData idle, moving;
   for (int k = 0; k < 4 * stuck_ticks; ++k) {
@@ -147,6 +148,7 @@ TEST(SafetyMonitor, AStuckEncoderIsFoundOnlyWhileItsJointMoves) {
   }
   EXPECT_EQ(idle.seen, 0u);
   EXPECT_EQ(moving.seen, 0u);
+  EXPECT_EQ(idle.stuck_encoders | moving.stuck_encoders, 0u);
   // A target rate counts as moving too (a stuck encoder may also freeze its rate reading).
   SafetyMonitorData targeted;
   Eigen::Matrix<double, 12, 1> target = still;

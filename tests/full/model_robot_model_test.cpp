@@ -8,6 +8,7 @@
 #include <random>
 
 #include "exorehab/control/drive_capacity.hpp"
+#include "exorehab/control/state_estimator.hpp"
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/mujoco_robot_model.hpp"
 #include "exorehab/model/standing_posture.hpp"
@@ -172,6 +173,35 @@ TEST_F(RobotModelTest, StaticSupportTorquesHoldEveryJointsSubtree) {
       if (j < 6) moment += (sole_position - anchor).cross(force) + torque;
       EXPECT_NEAR(torques[j], -axis.dot(moment), 1e-8 * (1.0 + std::abs(torques[j])))
           << "trial " << trial << ", joint " << j;
+    }
+  }
+}
+
+// levelSupportJoint() against the posture it came from: standing with the left sole flat
+// (the generated model's standing posture, pelvis upright), a joint of the left leg read
+// 0.05 rad off (either way) is solved back to its standing angle from the sole's tilt, for
+// every joint that tilts the sole; the hip rotation, whose axis is within 1 degree of the
+// sole's normal standing (|a x n| = 0.015), would turn 1 mrad of IMU noise into 0.07 rad and is
+// left as given. The other joints are untouched.
+TEST_F(RobotModelTest, LevelingASupportJointRecoversItFromTheFlatSole) {
+  const int sole = robot_.frameId("left_sole");
+  const Eigen::VectorXd standing = exorehab::model::standingConfiguration(parameters_);
+  robot_.updateKinematics(standing);
+  ASSERT_GT(robot_.framePlacement(sole).rotation(2, 2), 1.0 - 1e-12) << "standing flat";
+  Eigen::MatrixXd jacobian(6, 18);
+  constexpr int kHipRotation = 2;
+  for (int joint = 0; joint < 6; ++joint) {
+    for (const double offset : {-0.05, 0.05}) {
+      Eigen::VectorXd q = standing;
+      q[7 + joint] += offset;
+      exorehab::testing::CountAllocations count;
+      exorehab::control::levelSupportJoint(robot_, sole, joint, q, jacobian);
+      EXPECT_EQ(count.news() + count.mallocs(), 0) << "joint " << joint;
+      const double expected = standing[7 + joint] + (joint == kHipRotation ? offset : 0.0);
+      EXPECT_NEAR(q[7 + joint], expected, 1e-7) << "joint " << joint << ", offset " << offset;
+      Eigen::VectorXd others = q;
+      others[7 + joint] = standing[7 + joint];
+      EXPECT_EQ(others, standing) << "joint " << joint;
     }
   }
 }

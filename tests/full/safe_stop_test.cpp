@@ -210,4 +210,30 @@ TEST(SafeStop, ADriveReportingLessThanItsStepNeedsStopsTheWalkBeforeTheStep) {
   EXPECT_EQ(strong_enough.hazards_seen & control::bit(control::Hazard::drive_capacity), 0u);
 }
 
+// A left knee encoder stuck for 2 s from 3 s (the position and rate readings held) is found
+// within 21 ms. Read as stuck, the stop cannot be made: the estimator and the joint PD believe
+// the knee is where it stuck, and the walk falls. Solved from the loaded sole lying flat
+// (safety.solve_stuck_joints, the default), the stop is made and the robot stands on both feet.
+TEST(SafeStop, AStuckKneeEncoderIsSolvedFromTheFlatSoleAndTheWalkStops) {
+  sim::WalkSetup setup = sixStepWalk();
+  setup.simulator.faults.sensors.encoder.joint = 3;  // left knee
+  setup.simulator.faults.sensors.encoder.mode = sim::EncoderFaultMode::stuck;
+  setup.simulator.faults.sensors.encoder.window = {3.0, 2.0};
+  setup.controller.safety.solve_stuck_joints = false;
+  sim::TickRow last;
+  recordLastTick(setup, last);
+  const sim::WalkResult read = sim::runWalk(setup);
+  EXPECT_NE(read.fall, sim::FallReason::none);
+  EXPECT_EQ(read.stop_reason, control::Hazard::encoder_stuck);
+
+  setup.controller.safety.solve_stuck_joints = true;
+  const sim::WalkResult solved = sim::runWalk(setup);
+  EXPECT_EQ(solved.fall, sim::FallReason::none) << "fell at " << solved.fall_time;
+  EXPECT_TRUE(solved.stopped_safely);
+  EXPECT_EQ(solved.stop_reason, control::Hazard::encoder_stuck);
+  EXPECT_LT(solved.stop_time, 3.0 + 0.03);
+  EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]);
+  EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9);
+}
+
 }  // namespace

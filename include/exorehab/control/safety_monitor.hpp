@@ -56,6 +56,10 @@ Hazard firstHazard(HazardSet set) noexcept;
 struct SafetyConfig {
   /// React to a stopping hazard with a safe stop; false: detect and log only.
   bool safe_stop = true;
+  /// A joint whose encoder was found stuck is no longer read: on a loaded leg it is solved from
+  /// that sole lying flat (levelSupportJoint()), elsewhere it is taken at its target. False:
+  /// the stuck reading stays in use (detect and stop only).
+  bool solve_stuck_joints = true;
   /// Implausible readings are bridged by the last safe torques at most this long [s].
   double sensor_hold_time = 0.02;
   double max_joint_speed = 30.0;     ///< an encoder rate above this is out of range [rad/s]
@@ -154,14 +158,15 @@ struct SafetyMonitorData {
   Eigen::Matrix<double, 12, 1> last_joint_position =
       Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
   std::array<double, 12> unchanged_since{};  ///< per joint, since when it repeats [s]
-  double disagreement_since = -1.0;          ///< IMU / odometry [s]; < 0 none
-  double infeasible_since = -1.0;            ///< planner [s]; < 0 none
-  double tracking_since = -1.0;              ///< loaded legs' tracking [s]; < 0 none
-  double steep_since = -1.0;                 ///< ground tilt at the start [s]; < 0 none
-  double deficit_since = -1.0;               ///< a drive's torque deficit [s]; < 0 none
-  TorqueCommandHistory torque_commands;      ///< what the drives were asked for
-  int overruns = 0;                          ///< ticks over budget in a row
-  double fall_warning_time = -1.0;           ///< first fall warning [s]; < 0 none
+  unsigned stuck_encoders = 0;  ///< bit j: joint j's encoder was found stuck (kept for the walk)
+  double disagreement_since = -1.0;      ///< IMU / odometry [s]; < 0 none
+  double infeasible_since = -1.0;        ///< planner [s]; < 0 none
+  double tracking_since = -1.0;          ///< loaded legs' tracking [s]; < 0 none
+  double steep_since = -1.0;             ///< ground tilt at the start [s]; < 0 none
+  double deficit_since = -1.0;           ///< a drive's torque deficit [s]; < 0 none
+  TorqueCommandHistory torque_commands;  ///< what the drives were asked for
+  int overruns = 0;                      ///< ticks over budget in a row
+  double fall_warning_time = -1.0;       ///< first fall warning [s]; < 0 none
 };
 
 /// Resets the monitor to "nothing found, nothing remembered".

@@ -72,6 +72,9 @@ struct EstimatorData {
   /// unless imu_tilt_correction_time > 0 (learnImuTiltOffset).
   Eigen::Quaterniond imu_offset = Eigen::Quaterniond::Identity();
   double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
+  /// Bit j: joint j's encoder is not trusted (found stuck). On the anchor leg, while that sole is
+  /// loaded, estimate() solves such a joint from the sole's tilt instead (levelSupportJoint()).
+  unsigned distrusted_joints = 0;
 };
 
 /// Sizes the data for `model` and anchors the odometry at the sole `side`, whose world position
@@ -94,6 +97,25 @@ void reanchor(EstimatorData& data, Side side) noexcept;
 /// Cost: a few dozen flops.
 void learnImuTiltOffset(const Eigen::Matrix3d& sole_rotation, double dt, double time_constant,
                         double max_rate, Eigen::Quaterniond& imu_offset) noexcept;
+
+/// Gauss-Newton iterations of levelSupportJoint(): from the controller's target, within a few
+/// hundredths of a radian of the solution, two iterations of a near-linear 1-D problem leave
+/// an error far below the encoder's noise; three bound the cost.
+inline constexpr int kLevelingIterations = 3;
+/// Below this |a_j x n|^2 the joint hardly tilts the sole and is left as given [-]: the solve
+/// divides the attitude's error by |a_j x n|, so 0.25 at most doubles the IMU's noise on the
+/// joint. A flat sole's hip rotation (|a_j x n| about 0.015 standing) is not solved.
+inline constexpr double kLevelingMinCurvature = 0.25;
+
+/// A distrusted joint j of the leg of `anchor_frame`'s sole, solved from the sole lying flat:
+/// with n(q) the sole's normal (world, pelvis attitude from the IMU) and a_j the world axis of
+/// joint j (the angular rows of the sole's Jacobian), Gauss-Newton on e(q_j) = n(q) - e_z,
+///   q_j <- q_j - (g . e) / (g . g),  g = a_j x n,
+/// kLevelingIterations times from the given q_j (a joint that hardly tilts the sole,
+/// |g|^2 < kLevelingMinCurvature, is left as given). Updates `model` at q. Cost: one position-level
+/// update and one Jacobian per iteration. No allocation.
+void levelSupportJoint(RobotModel& model, int anchor_frame, int joint, Eigen::VectorXd& q,
+                       Eigen::MatrixXd& jacobian) noexcept;
 
 /// One tick: base orientation from the IMU quaternion (times the learned tilt offset); joints from
 /// the encoders; base position p_b = p_anchor - p_sole(q with the pelvis at the origin); base

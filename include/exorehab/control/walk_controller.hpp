@@ -260,6 +260,15 @@ class WalkController {
   /// config.max_latency_compensation) and readings_late set, which scales the joint PD's
   /// damping by config.late_readings_damping; otherwise the readings themselves.
   const SensorReadings& compensateLatency(const SensorReadings& sensors) noexcept;
+  /// The joints whose readings are replaced: bit j, joint j's encoder found stuck (when
+  /// safety.solve_stuck_joints).
+  unsigned distrustedJoints() const noexcept;
+  /// Replaces the readings of distrustedJoints() (the last tick's findings) by their targets q*,
+  /// v*, in a copy (the readings stay as they came). Returns `sensors` when there are none.
+  const SensorReadings& withoutStuckEncoders(const SensorReadings& sensors) noexcept;
+  /// After estimate(): the distrusted joints' positions as estimated (solved from a flat loaded
+  /// sole, else their targets), for the joint PD.
+  void adoptEstimatedJoints() noexcept;
   // Phase machine (walk_controller.cpp).
   bool inSingleSupport() const noexcept;
   /// The phase of the nominal timeline under way (the last one once finished).
