@@ -127,14 +127,14 @@ bool estimateSoles(const EstimatorModel& estimator, const RobotModel& model,
 
 }  // namespace
 
-void levelSupportJoint(RobotModel& model, int anchor_frame, int joint, Eigen::VectorXd& q,
+void levelSupportJoint(RobotModel& model, int sole_frame, int joint, Eigen::VectorXd& q,
                        Eigen::MatrixXd& jacobian) noexcept {
   const int coordinate = RobotModel::kBaseCoordinateCount + joint;
   const int column = RobotModel::kBaseVelocityCount + joint;
   for (int i = 0; i < kLevelingIterations; ++i) {
     model.updateKinematics(q);
-    model.frameJacobian(anchor_frame, jacobian);
-    const Eigen::Vector3d normal = model.framePlacement(anchor_frame).rotation.col(2);
+    model.frameJacobian(sole_frame, jacobian);
+    const Eigen::Vector3d normal = model.framePlacement(sole_frame).rotation.col(2);
     const Eigen::Vector3d gradient = Eigen::Vector3d(jacobian.block<3, 1>(3, column)).cross(normal);
     const double curvature = gradient.squaredNorm();
     if (!(curvature > kLevelingMinCurvature)) return;

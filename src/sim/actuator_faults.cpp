@@ -9,18 +9,18 @@ bool ActuatorFaults::any() const noexcept {
          (torque_loss.joint >= 0 && torque_loss.window.duration > 0.0);
 }
 
+double reportedTorqueLimit(const ActuatorFaults& faults, int joint, double limit) noexcept {
+  return joint == faults.torque_limit.joint ? faults.torque_limit.fraction * limit : limit;
+}
+
 double faultyTorque(const ActuatorFaults& faults, int joint, double time, double torque,
                     double limit) noexcept {
   if (joint == faults.torque_loss.joint && faults.torque_loss.window.contains(time)) return 0.0;
   if (joint == faults.torque_limit.joint) {
-    const double reduced = faults.torque_limit.fraction * limit;
+    const double reduced = reportedTorqueLimit(faults, joint, limit);
     return std::clamp(torque, -reduced, reduced);
   }
   return torque;
-}
-
-double reportedTorqueLimit(const ActuatorFaults& faults, int joint, double limit) noexcept {
-  return joint == faults.torque_limit.joint ? faults.torque_limit.fraction * limit : limit;
 }
 
 }  // namespace exorehab::sim

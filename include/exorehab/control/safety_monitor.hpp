@@ -31,7 +31,7 @@ enum class Hazard : int {
   unexpected_ground,          ///< the swing sole landed on ground higher than planned
   ground_too_steep,           ///< the robot stands at the start on a slope beyond its limit
   actuator_deficit,           ///< a drive delivers less torque than asked, within its rating
-  drive_capacity,             ///< a support drive's reported limit is below what its step needs
+  drive_capacity,             ///< a drive reports less than the remaining single supports need
 };
 
 /// Number of hazards (one bit each).
@@ -173,8 +173,8 @@ struct SafetyMonitorData {
 void resetSafetyMonitor(SafetyMonitorData& data) noexcept;
 
 /// Whether every reading is finite (the drives' reported limits: not NaN; +infinity is "none
-/// reported") and within range: joint rates below max_joint_speed, the
-/// gyroscope below max_imu_rate, the accelerometer below max_specific_force, the sole forces
+/// reported") and within range: joint rates below max_joint_speed, the gyroscope below
+/// max_imu_rate, the accelerometer below max_specific_force, the sole forces
 /// below max_sole_force, the IMU quaternion of norm about 1 (0.5 to 1.5). Adds sensor_invalid or
 /// sensor_out_of_range to `data.active`, and sensors_lost once a burst lasts longer than
 /// sensor_hold_time (`now` [s]). Cost: a pass over the readings.

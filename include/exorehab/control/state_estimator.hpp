@@ -72,8 +72,9 @@ struct EstimatorData {
   /// unless imu_tilt_correction_time > 0 (learnImuTiltOffset).
   Eigen::Quaterniond imu_offset = Eigen::Quaterniond::Identity();
   double last_time = -1.0;  ///< sensor time of the previous estimate [s]; < 0: none yet
-  /// Bit j: joint j's encoder is not trusted (found stuck). On the anchor leg, while that sole is
-  /// loaded, estimate() solves such a joint from the sole's tilt instead (levelSupportJoint()).
+  /// Bit j: joint j's encoder is not trusted (found stuck). On a leg whose sole was loaded at the
+  /// previous estimate, estimate() solves such a joint from that sole's tilt instead
+  /// (levelSupportJoint()); elsewhere it keeps the reading it is given.
   unsigned distrusted_joints = 0;
 };
 
@@ -107,14 +108,15 @@ inline constexpr int kLevelingIterations = 3;
 /// joint. A flat sole's hip rotation (|a_j x n| about 0.015 standing) is not solved.
 inline constexpr double kLevelingMinCurvature = 0.25;
 
-/// A distrusted joint j of the leg of `anchor_frame`'s sole, solved from the sole lying flat:
+/// A distrusted joint j of the leg of `sole_frame`'s sole, solved from that sole lying flat:
 /// with n(q) the sole's normal (world, pelvis attitude from the IMU) and a_j the world axis of
 /// joint j (the angular rows of the sole's Jacobian), Gauss-Newton on e(q_j) = n(q) - e_z,
 ///   q_j <- q_j - (g . e) / (g . g),  g = a_j x n,
 /// kLevelingIterations times from the given q_j (a joint that hardly tilts the sole,
-/// |g|^2 < kLevelingMinCurvature, is left as given). Updates `model` at q. Cost: one position-level
-/// update and one Jacobian per iteration. No allocation.
-void levelSupportJoint(RobotModel& model, int anchor_frame, int joint, Eigen::VectorXd& q,
+/// |g|^2 < kLevelingMinCurvature, is left as given). Leaves `model` updated at the q before the
+/// last step (update it at the returned q before use). Cost: one position-level update and one
+/// Jacobian per iteration. No allocation.
+void levelSupportJoint(RobotModel& model, int sole_frame, int joint, Eigen::VectorXd& q,
                        Eigen::MatrixXd& jacobian) noexcept;
 
 /// One tick: base orientation from the IMU quaternion (times the learned tilt offset); joints from
