@@ -177,4 +177,8 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
                           # the most the current and remaining single supports need of it
                           # (quasi-static): the walk stops, before its first step when the
                           # limit is known at the start [-]; 0 off
+  late_readings_time: 0.1 # readings 2 ticks or more behind the controller's clock this long
+                          # stop the walk (a latency on the sensor bus) [s]; 0: walked on
+  max_imu_offset: 0.05    # the tilt offset learned to level the support sole turns the IMU's
+                          # attitude further than this: a biased or drifting IMU [rad]; 0 off
   stop_transfer_time: 0.8 # the safe stop's transfer from the state at the stop to rest [s]

@@ -78,6 +78,10 @@ const char* toString(Hazard hazard) noexcept {
       return "actuator_deficit";
     case Hazard::drive_capacity:
       return "drive_capacity";
+    case Hazard::late_readings:
+      return "late_readings";
+    case Hazard::imu_offset:
+      return "imu_offset";
   }
   return "sensor_invalid";
 }
@@ -166,6 +170,21 @@ void checkDriveCapacity(const SafetyConfig& config,
   const auto derated = reported_limit.array() < rated_limit.array();
   const auto too_weak = reported_limit.array() < config.drive_capacity_margin * need.array();
   if ((derated && too_weak).any()) raise(Hazard::drive_capacity, data);
+}
+
+void checkImuOffset(const SafetyConfig& config, double offset_angle,
+                    SafetyMonitorData& data) noexcept {
+  if (config.max_imu_offset > 0.0 && offset_angle > config.max_imu_offset) {
+    raise(Hazard::imu_offset, data);
+  }
+}
+
+void checkLateReadings(const SafetyConfig& config, bool late, double now,
+                       SafetyMonitorData& data) noexcept {
+  if (!(config.late_readings_time > 0.0)) return;
+  if (heldFor(late, now, config.late_readings_time, data.late_since)) {
+    raise(Hazard::late_readings, data);
+  }
 }
 
 void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support_sole_rotation,

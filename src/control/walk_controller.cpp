@@ -293,6 +293,8 @@ void WalkController::monitorTick(const SensorReadings& sensors, double now) noex
                        model_.support_torque_need[step], data_.safety);
   }
   recordTorqueCommand(data_.joint_torques, model_.drive_torque_limit, data_.safety);
+  checkLateReadings(safety, data_.readings_late, now, data_.safety);
+  checkImuOffset(safety, Eigen::AngleAxisd(data_.estimator.imu_offset).angle(), data_.safety);
   reactToHazards(now);
 }
 

@@ -433,6 +433,46 @@ TEST(SafetyMonitor, FallWarningKeepsItsFirstTime) {
   EXPECT_EQ(data.seen, bit(Hazard::missed_touch_down) | bit(Hazard::dcm_unrecoverable));
 }
 
+// Late readings: readings behind the controller's clock for longer than late_readings_time stop
+// the walk; a shorter lag, or one interrupted by a fresh reading, does not; 0 turns it off.
+TEST(SafetyMonitor, LateReadingsAreAHazardOnlyWhenTheyLast) {
+  SafetyConfig config;
+  const int ticks = static_cast<int>(std::lround(config.late_readings_time / kPeriod));
+  const auto run = [&](const SafetyConfig& c, int late_ticks, int fresh_tick) {
+    SafetyMonitorData data;
+    for (int k = 0; k < late_ticks; ++k) {
+      checkLateReadings(c, k != fresh_tick, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::late_readings);
+  };
+  EXPECT_TRUE(run(config, ticks + 2, -1));
+  EXPECT_FALSE(run(config, ticks - 2, -1));
+  EXPECT_FALSE(run(config, ticks + 2, ticks / 2));  // a fresh reading starts the count anew
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::late_readings));
+  EXPECT_FALSE(found(kFallWarningHazards, Hazard::late_readings));
+  config.late_readings_time = 0.0;
+  EXPECT_FALSE(run(config, 10 * ticks, -1));  // off
+}
+
+// The IMU offset: the learned correction's angle past max_imu_offset is the hazard at once, at
+// or under it none; 0 turns it off.
+TEST(SafetyMonitor, AnImuOffsetPastTheLimitIsFoundAtOnce) {
+  SafetyConfig config;
+  const auto run = [&](const SafetyConfig& c, double angle) {
+    SafetyMonitorData data;
+    checkImuOffset(c, angle, data);
+    return found(closeTick(0.0, data), Hazard::imu_offset);
+  };
+  EXPECT_TRUE(run(config, config.max_imu_offset + 1e-3));
+  EXPECT_FALSE(run(config, config.max_imu_offset));
+  EXPECT_FALSE(run(config, 0.0));
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::imu_offset));
+  EXPECT_FALSE(found(kFallWarningHazards, Hazard::imu_offset));
+  config.max_imu_offset = 0.0;
+  EXPECT_FALSE(run(config, 1.0));  // off
+}
+
 TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
   const SafetyConfig config;
   SafetyMonitorData data;
@@ -452,6 +492,8 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkActuators(config, s.joint_torque, now, data);
     recordTorqueCommand(target, target, data);
     checkDriveCapacity(config, s.joint_torque_limit, target, target, data);
+    checkLateReadings(config, true, now, data);
+    checkImuOffset(config, 0.1, data);
     closeTick(now, data);
   }
   EXPECT_EQ(count.news() + count.mallocs(), 0);

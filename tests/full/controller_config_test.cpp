@@ -125,9 +125,9 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
       << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::SafetyConfig), 23 * sizeof(double))
+  EXPECT_EQ(sizeof(control::SafetyConfig), 25 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1024u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1040u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -1,7 +1,8 @@
 // Late readings on the MuJoCo plant (docs/faults.md, "Latency"): with 2-3 ticks of sensor
 // latency the stiff joint PD's derivative term, acting on late readings, makes the joints
 // chatter. The controller finds the lag on its own clock (the first reading's time plus one
-// period a tick) and halves that damping; physics (the simulator's fall check) is the reference.
+// period a tick) and halves that damping; a lag that lasts stops the walk (hazard
+// late_readings). Physics (the simulator's fall check and CoM) is the reference.
 #include <gtest/gtest.h>
 
 #include "exorehab/sim/walk_runner.hpp"
@@ -11,13 +12,15 @@ namespace {
 using namespace exorehab;
 
 /// A 10-step OP walk at the nominal pace with `ticks` of latency on every reading, the late
-/// readings' reaction on or off.
-sim::WalkResult lateWalk(int ticks, bool react) {
+/// readings' reaction (the clock and the eased damping) on or off, and the stop after
+/// `stop_after` [s] of late readings (0: walked on).
+sim::WalkResult lateWalk(int ticks, bool react, double stop_after = 0.0) {
   sim::WalkSetup setup;
   setup.pace = sim::parsePace("nominal");
   setup.keep_log = false;
   setup.simulator.faults.sensors.latency_ticks = ticks;
   if (!react) setup.controller.max_latency_compensation = 0.0;
+  setup.controller.safety.late_readings_time = stop_after;
   return sim::runWalk(setup);
 }
 
@@ -27,6 +30,19 @@ TEST(LateReadings, ThreeTicksOfLatencyFellTheWalkUnlessTheDampingIsEased) {
   const sim::WalkResult eased = lateWalk(3, true);
   EXPECT_TRUE(eased.completed) << "fell: " << sim::toString(eased.fall) << " at "
                                << eased.fall_time;
+}
+
+// With the default stop, a latency present from the start is found a late_readings_time after
+// the first late reading (the third tick), before the first step: the robot stays standing.
+TEST(LateReadings, ALastingLatencyStopsTheWalkBeforeItsFirstStep) {
+  const control::SafetyConfig defaults;
+  ASSERT_GT(defaults.late_readings_time, 0.0);
+  const sim::WalkResult r = lateWalk(3, true, defaults.late_readings_time);
+  EXPECT_TRUE(r.stopped_safely) << "fell: " << sim::toString(r.fall) << " at " << r.fall_time;
+  EXPECT_EQ(r.stop_reason, control::Hazard::late_readings);
+  EXPECT_EQ(r.steps_completed, 0);
+  constexpr double kFirstLateTick = 0.003;  // [s]: three ticks behind the controller's clock
+  EXPECT_NEAR(r.stop_time, kFirstLateTick + defaults.late_readings_time, 2.5e-3);
 }
 
 TEST(LateReadings, OneTickIsNotLateAndChangesNothing) {

@@ -236,4 +236,29 @@ TEST(SafeStop, AStuckKneeEncoderIsSolvedFromTheFlatSoleAndTheWalkStops) {
   EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9);
 }
 
+// A drifting IMU: the estimator's tilt offset levels the support sole and follows the drift,
+// and once it turns the attitude by more than max_imu_offset the walk stops (imu_offset). The
+// drift's own angle, rate x t, passes the limit at max_imu_offset / rate; the offset follows it
+// with a lag of about imu_tilt_correction_time, so the stop comes within that (and a tick) of
+// it, and the robot stands. Without the detector the same walk completes on the offset alone.
+TEST(SafeStop, ADriftingImuStopsTheWalkOnceItsCorrectionPassesTheLimit) {
+  constexpr double kRate = 0.02;  // [rad/s], pitch: the fault campaign's largest
+  const control::SafetyConfig safety;
+  const double reached = safety.max_imu_offset / kRate;                     // [s]
+  const double lag = sim::WalkSetup{}.controller.imu_tilt_correction_time;  // [s]
+  for (const double rate : {kRate, -kRate}) {
+    sim::SensorFaults drift;
+    drift.imu_drift = {rate, sim::FaultAxis::y, 0.0};
+    const sim::WalkResult r = faultyWalk(drift);
+    EXPECT_TRUE(r.stopped_safely) << rate << " fell: " << sim::toString(r.fall);
+    EXPECT_EQ(r.stop_reason, control::Hazard::imu_offset) << rate;
+    EXPECT_GT(r.stop_time, reached) << rate;
+    EXPECT_LT(r.stop_time, reached + lag + 0.2) << rate;
+  }
+  sim::WalkSetup unchecked = sixStepWalk();
+  unchecked.simulator.faults.sensors.imu_drift = {kRate, sim::FaultAxis::y, 0.0};
+  unchecked.controller.safety.max_imu_offset = 0.0;
+  EXPECT_TRUE(sim::runWalk(unchecked).completed);
+}
+
 }  // namespace

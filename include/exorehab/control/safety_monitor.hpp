@@ -32,10 +32,12 @@ enum class Hazard : int {
   ground_too_steep,           ///< the robot stands at the start on a slope beyond its limit
   actuator_deficit,           ///< a drive delivers less torque than asked, within its rating
   drive_capacity,             ///< a drive reports less than the remaining single supports need
+  late_readings,              ///< the readings lag the controller's clock, for long
+  imu_offset,                 ///< the IMU's attitude needs a large correction to level the sole
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 15;
+inline constexpr int kHazardCount = 17;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -119,6 +121,17 @@ struct SafetyConfig {
   /// quasi-static need is 130-182 N m of a 200 N m rating) and the joint PD takes up the rest.
   /// 0: never a hazard.
   double drive_capacity_margin = 1.0;
+  /// Readings that lag the controller's own clock by two ticks or more (a latency on the
+  /// sensor bus; WalkController::compensateLatency()) for longer than this stop the walk [s]:
+  /// the joint PD then acts on states 2-5 ms old, which the walk was not validated for (the
+  /// fault campaign's 2-3 tick latencies fell in 4 of 32 walks with the eased damping alone).
+  /// 0: late readings are compensated and walked on.
+  double late_readings_time = 0.1;
+  /// The tilt offset the estimator learns to level the loaded support sole (EstimatorData::
+  /// imu_offset) turns the IMU's attitude by more than this [rad]: the IMU is biased or drifts
+  /// beyond what a walkable floor explains (the start refuses a slope over max_ground_tilt,
+  /// 0.035 rad), so the attitude the balance runs on is in doubt. 0: never a hazard.
+  double max_imu_offset = 0.05;
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -164,6 +177,7 @@ struct SafetyMonitorData {
   double tracking_since = -1.0;          ///< loaded legs' tracking [s]; < 0 none
   double steep_since = -1.0;             ///< ground tilt at the start [s]; < 0 none
   double deficit_since = -1.0;           ///< a drive's torque deficit [s]; < 0 none
+  double late_since = -1.0;              ///< late readings [s]; < 0 none
   TorqueCommandHistory torque_commands;  ///< what the drives were asked for
   int overruns = 0;                      ///< ticks over budget in a row
   double fall_warning_time = -1.0;       ///< first fall warning [s]; < 0 none
@@ -250,6 +264,17 @@ void checkDriveCapacity(const SafetyConfig& config,
                         const Eigen::Matrix<double, 12, 1>& reported_limit,
                         const Eigen::Matrix<double, 12, 1>& rated_limit,
                         const Eigen::Matrix<double, 12, 1>& need, SafetyMonitorData& data) noexcept;
+
+/// A large IMU correction: `offset_angle` (the learned tilt offset's rotation angle [rad])
+/// above max_imu_offset. Found at once: the offset itself moves slowly (at most
+/// imu_tilt_correction_max_rate).
+void checkImuOffset(const SafetyConfig& config, double offset_angle,
+                    SafetyMonitorData& data) noexcept;
+
+/// Late readings: `late` (this tick's readings lag the controller's clock by two ticks or
+/// more) for longer than late_readings_time (0: never).
+void checkLateReadings(const SafetyConfig& config, bool late, double now,
+                       SafetyMonitorData& data) noexcept;
 
 /// The previous tick's wall time [s]: over tick_budget for tick_overruns ticks in a row.
 void checkTickTime(const SafetyConfig& config, double tick_seconds,
