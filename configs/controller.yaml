@@ -154,8 +154,10 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   max_specific_force: 100 # an accelerometer reading above this (about 10 g) [m/s^2]
   max_sole_force: 5000    # a sole force above this (about 7 body weights) [N]
   encoder_stuck_time: 0.02     # an encoder repeating its reading this long while the joint
-  encoder_moving_speed: 0.3    # moves faster than this (measured or target rate) is stuck [s],
-                               # [rad/s]
+  encoder_moving_speed: 0.05   # moves faster than this (measured or target rate) is stuck [s],
+                               # [rad/s]: 1 mrad over the 20 ms, ten steps of a 16-bit encoder
+  encoder_recovery_time: 0.02  # a stuck encoder whose reading then changes at every tick this
+                               # long is read again [s]; 0: distrusted for the rest of the walk
   imu_disagreement: 0.1745     # the loaded support sole, through the IMU attitude and the
   imu_disagreement_time: 0.05  # encoders, tilts more than this (10 deg) this long [rad], [s]
   planner_infeasible_time: 0.15  # OP's planner infeasible this long in single support [s]; 0 off

@@ -118,6 +118,12 @@ void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
         std::max(std::abs(sensors.joint_velocity[j]), std::abs(target_joint_velocity[j]));
     const bool repeats = sensors.joint_position[j] == data.last_joint_position[j];
     const std::size_t k = static_cast<std::size_t>(j);
+    if (repeats) data.changing_since[k] = now;
+    const unsigned bit = 1U << j;
+    if ((data.stuck_encoders & bit) != 0 && config.encoder_recovery_time > 0.0 &&
+        now - data.changing_since[k] >= config.encoder_recovery_time) {
+      data.stuck_encoders &= ~bit;  // alive again: read from the next tick
+    }
     // A repeated reading only counts while the joint moves; standing still it is expected.
     if (!repeats || speed <= config.encoder_moving_speed) {
       data.unchanged_since[k] = now;

@@ -184,6 +184,7 @@ void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& 
   t.push_back({"safety.max_sole_force", &c.max_sole_force, 0.0, 1e5, true, "N"});
   t.push_back({"safety.encoder_stuck_time", &c.encoder_stuck_time, 0.0, 1.0, true, "s"});
   t.push_back({"safety.encoder_moving_speed", &c.encoder_moving_speed, 0.0, 10.0, true, "rad/s"});
+  t.push_back({"safety.encoder_recovery_time", &c.encoder_recovery_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.imu_disagreement", &c.imu_disagreement, 0.0, 1.6, true, "rad"});
   t.push_back({"safety.imu_disagreement_time", &c.imu_disagreement_time, 0.0, 1.0, false, "s"});
   t.push_back({"safety.planner_infeasible_time", &c.planner_infeasible_time, 0.0, 5.0, false, "s"});

@@ -160,6 +160,63 @@ TEST(SafetyMonitor, AStuckEncoderIsFoundOnlyWhileItsJointMoves) {
   EXPECT_TRUE(found(targeted.seen, Hazard::encoder_stuck));
 }
 
+// A slow joint counts as moving from encoder_moving_speed on: a reading repeated while the
+// target turns at twice that speed is stuck, at half of it is not (standing-still repetition).
+TEST(SafetyMonitor, ASlowJointsStuckEncoderIsFoundAboveTheMovingSpeedOnly) {
+  const SafetyConfig config;
+  const int stuck_ticks = static_cast<int>(std::lround(config.encoder_stuck_time / kPeriod));
+  const auto found_with_target_rate = [&](double rate) {
+    Eigen::Matrix<double, 12, 1> target = Eigen::Matrix<double, 12, 1>::Zero();
+    target[2] = rate;  // left hip rotation
+    SafetyMonitorData data;
+    for (int k = 0; k < 3 * stuck_ticks; ++k) {
+      checkEncoders(config, standingReadings(k * kPeriod), target, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return data.stuck_encoders;
+  };
+  EXPECT_EQ(found_with_target_rate(2.0 * config.encoder_moving_speed), 1U << 2);
+  EXPECT_EQ(found_with_target_rate(-2.0 * config.encoder_moving_speed), 1U << 2);
+  EXPECT_EQ(found_with_target_rate(0.5 * config.encoder_moving_speed), 0U);
+}
+
+// A stuck encoder that comes back (its reading changes at every tick again) is read again once
+// that has lasted encoder_recovery_time; a single changed reading between repetitions is not a
+// recovery, and with encoder_recovery_time = 0 the joint stays distrusted.
+TEST(SafetyMonitor, AStuckEncoderIsReadAgainOnceItHasChangedAtEveryTickForTheRecoveryTime) {
+  const auto run = [](const SafetyConfig& config, int glitch_tick, int end_tick, int& cleared_at) {
+    Eigen::Matrix<double, 12, 1> target = Eigen::Matrix<double, 12, 1>::Zero();
+    target[3] = 1.0;  // the left knee turns at 1 rad/s
+    SafetyMonitorData data;
+    const int stuck_until = 40;  // ticks: the reading is held at 0.5 rad before this tick
+    cleared_at = -1;
+    for (int k = 0; k < end_tick; ++k) {
+      const double now = k * kPeriod;
+      SensorReadings s = standingReadings(now);
+      s.joint_position[3] = k < stuck_until && k != glitch_tick ? 0.5 : 0.5 + 1.0 * now;
+      checkEncoders(config, s, target, now, data);
+      closeTick(now, data);
+      if (k > stuck_until / 2 && data.stuck_encoders == 0 && cleared_at < 0) cleared_at = k;
+    }
+    return data;
+  };
+  SafetyConfig config;
+  config.encoder_recovery_time = 0.02;
+  const int recovery_ticks = static_cast<int>(std::lround(config.encoder_recovery_time / kPeriod));
+  int cleared_at = -1;
+  const SafetyMonitorData recovered = run(config, -1, 100, cleared_at);
+  EXPECT_TRUE(found(recovered.seen, Hazard::encoder_stuck));
+  EXPECT_EQ(recovered.stuck_encoders, 0U);
+  EXPECT_GE(cleared_at, 40 + recovery_ticks - 1);  // not before the changes lasted that long
+  EXPECT_LE(cleared_at, 40 + recovery_ticks + 1);
+  // One changed reading inside the stuck window (tick 35) does not bring it back before 40.
+  const SafetyMonitorData glitched = run(config, 35, 40, cleared_at);
+  EXPECT_EQ(glitched.stuck_encoders, 1U << 3);
+  config.encoder_recovery_time = 0.0;
+  const SafetyMonitorData latched = run(config, -1, 100, cleared_at);
+  EXPECT_EQ(latched.stuck_encoders, 1U << 3) << "0: distrusted for the rest of the walk";
+}
+
 // The ground's tilt before the first step: a loaded sole turned by theta about a horizontal axis
 // has R_zz = cos(theta); beyond max_ground_tilt for ground_tilt_time it is too steep.
 TEST(SafetyMonitor, ASoleTiltedPastTheLimitAtTheStartIsGroundTooSteep) {

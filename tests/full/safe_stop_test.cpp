@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <string>
 
 #include "exorehab/control/joint_names.hpp"
 #include "exorehab/sim/walk_runner.hpp"
@@ -234,6 +235,73 @@ TEST(SafeStop, AStuckKneeEncoderIsSolvedFromTheFlatSoleAndTheWalkStops) {
   EXPECT_LT(solved.stop_time, 3.0 + 0.03);
   EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]);
   EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9);
+}
+
+// A slow joint's encoder stuck for 2 s from 3 s (hip abduction, hip rotation, ankle inversion:
+// their targets turn at 0.05-0.15 rad/s) is found within 21 ms and the walk stops safely,
+// the robot standing. With the former moving speed of 0.3 rad/s none was found so soon (the hip
+// rotation not at all: that walk fell).
+TEST(SafeStop, ASlowJointsStuckEncoderIsFoundAtOnceAndTheWalkStops) {
+  constexpr int kLeftHipAbduction = 1, kLeftHipRotation = 2, kLeftAnkleInversion = 5;
+  for (const int joint : {kLeftHipAbduction, kLeftHipRotation, kLeftAnkleInversion}) {
+    sim::WalkSetup setup = sixStepWalk();
+    setup.simulator.faults.sensors.encoder.joint = joint;
+    setup.simulator.faults.sensors.encoder.mode = sim::EncoderFaultMode::stuck;
+    setup.simulator.faults.sensors.encoder.window = {3.0, 2.0};
+    sim::TickRow last;
+    recordLastTick(setup, last);
+    const sim::WalkResult found = sim::runWalk(setup);
+    const std::string name = control::jointName(static_cast<std::size_t>(joint));
+    EXPECT_EQ(found.fall, sim::FallReason::none) << name << " fell at " << found.fall_time;
+    EXPECT_TRUE(found.stopped_safely) << name;
+    EXPECT_EQ(found.stop_reason, control::Hazard::encoder_stuck) << name;
+    EXPECT_LT(found.stop_time, 3.0 + 0.022) << name;
+    EXPECT_TRUE(last.contact_truth[0] && last.contact_truth[1]) << name;
+    EXPECT_LT(outsideFeet(last.com_truth.head<2>(), last.sole_truth), 1e-9) << name;
+
+    setup.controller.safety.encoder_moving_speed = 0.3;
+    const sim::WalkResult former = sim::runWalk(setup);
+    EXPECT_FALSE(former.stop_reason == control::Hazard::encoder_stuck &&
+                 former.stop_time < 3.0 + 0.03)
+        << name << ": found at " << former.stop_time;
+  }
+}
+
+// A 40 ms glitch of the left knee's encoder: found, the walk stops safely, and once the
+// reading has changed at every tick for encoder_recovery_time the knee is read again (its
+// distrusted bit is clear at the end). With encoder_recovery_time = 0 it stays distrusted.
+TEST(SafeStop, AnEncoderThatComesBackIsReadAgain) {
+  constexpr int kLeftKnee = 3;
+  for (const double recovery : {0.02, 0.0}) {
+    sim::WalkSetup setup = sixStepWalk();
+    setup.simulator.faults.sensors.encoder.joint = kLeftKnee;
+    setup.simulator.faults.sensors.encoder.mode = sim::EncoderFaultMode::stuck;
+    setup.simulator.faults.sensors.encoder.window = {3.0, 0.04};
+    setup.controller.safety.encoder_recovery_time = recovery;
+    sim::SteppedWalk walk(sim::prepareWalk(setup), setup);
+    bool distrusted = false;
+    double read_again_at = -1.0;
+    while (walk.running()) {
+      walk.tick();
+      const unsigned stuck = walk.controller().data().safety.stuck_encoders;
+      distrusted = distrusted || stuck != 0;
+      if (distrusted && stuck == 0 && read_again_at < 0.0) {
+        read_again_at = walk.simulator().sensors().time;
+      }
+    }
+    const sim::WalkResult r = walk.result();
+    EXPECT_EQ(r.fall, sim::FallReason::none) << recovery << ": fell at " << r.fall_time;
+    EXPECT_TRUE(r.stopped_safely) << recovery;
+    EXPECT_EQ(r.stop_reason, control::Hazard::encoder_stuck) << recovery;
+    EXPECT_TRUE(distrusted) << recovery;
+    if (recovery > 0.0) {
+      // Back at 3.04 s; changing at every tick from the first reading after it.
+      EXPECT_GT(read_again_at, 3.04 + recovery - 2e-3);
+      EXPECT_LT(read_again_at, 3.04 + recovery + 3e-3);
+    } else {
+      EXPECT_LT(read_again_at, 0.0) << "read again at " << read_again_at;
+    }
+  }
 }
 
 // A drifting IMU: the estimator's tilt offset levels the support sole and follows the drift,

@@ -70,9 +70,13 @@ struct SafetyConfig {
   double max_sole_force = 5000.0;    ///< a sole force above this (7 body weights) [N]
   double encoder_stuck_time = 0.02;  ///< an unchanged encoder while moving, this long [s]
   /// A joint moves when its measured or target rate exceeds this [rad/s]: an encoder that
-  /// repeats its reading exactly while the joint turns at 0.3 rad/s has lost 0.3 mrad a tick,
-  /// three times its noise.
-  double encoder_moving_speed = 0.3;
+  /// repeats its reading exactly for encoder_stuck_time while the joint turns at 0.05 rad/s has
+  /// missed 1 mrad, ten steps of a 16-bit encoder (and ten times the simulated noise). Slow
+  /// joints (hip rotation and abduction, ankle inversion: 0.05-0.15 rad/s in a step) count.
+  double encoder_moving_speed = 0.05;
+  /// A stuck encoder whose reading has changed at every tick this long is read again [s]: it
+  /// came back (a glitch of some ms). 0: distrusted for the rest of the walk.
+  double encoder_recovery_time = 0.02;
   /// The loaded support sole, seen through the IMU's attitude and the encoders, tilts more than
   /// this from the horizontal [rad] (10 deg: three times the steepest slope walked) ...
   double imu_disagreement = 0.1745;
@@ -171,6 +175,7 @@ struct SafetyMonitorData {
   Eigen::Matrix<double, 12, 1> last_joint_position =
       Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
   std::array<double, 12> unchanged_since{};  ///< per joint, since when it repeats [s]
+  std::array<double, 12> changing_since{};   ///< per joint, since when it changes every tick [s]
   unsigned stuck_encoders = 0;  ///< bit j: joint j's encoder was found stuck (kept for the walk)
   double disagreement_since = -1.0;      ///< IMU / odometry [s]; < 0 none
   double infeasible_since = -1.0;        ///< planner [s]; < 0 none
