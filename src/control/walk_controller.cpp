@@ -191,6 +191,7 @@ const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
   checkEncoders(safety, raw_sensors, data_.v_target.tail<12>(), now, data_.safety);
   updatePhase(now);
   waitForLanding();
+  anchorOnTheLoadedSole();
   if (inSingleSupport()) {
     referenceSingleSupport(sensors, pace_ratio, now);
   } else {
@@ -526,6 +527,16 @@ void WalkController::anchorOn(Side anchor) noexcept {
     const double yaw = std::atan2(placement.rotation(1, 0), placement.rotation(0, 0));
     placement.rotation = Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
     data_.held_soles[side] = placement;
+  }
+}
+
+void WalkController::anchorOnTheLoadedSole() noexcept {
+  EstimatorData& estimator = data_.estimator;
+  if (!stopping() || inSingleSupport() || !estimator.state.valid) return;
+  const Side other = opposite(estimator.anchor_side);
+  const std::array<bool, 2>& loaded = estimator.state.loaded;
+  if (!loaded[static_cast<int>(estimator.anchor_side)] && loaded[static_cast<int>(other)]) {
+    reanchor(estimator, other);
   }
 }
 

@@ -5,6 +5,7 @@
 // in every strategy.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -38,6 +39,7 @@ struct StubLoop {
   std::optional<Side> last_support;  ///< the support foot of the last single support ticked
   double time = 0.0;
   std::vector<TickLog> logs;
+  std::optional<std::array<double, 2>> forces_override;  ///< the soles' forces, when set [N]
 
   static WalkControllerConfig configFor(Strategy strategy) {
     WalkControllerConfig config;
@@ -55,6 +57,7 @@ struct StubLoop {
   /// The soles' vertical forces the plant reads: the weight on the support sole, shared in
   /// double support; the swing sole loaded once sigma* is at L_max (Landing::at_path_end).
   std::array<double, 2> soleForces() const {
+    if (forces_override) return *forces_override;
     const double weight = StubRobot::kMass * StubRobot::kGravity;
     const TickLog& last = controller.log();
     if (landing == Landing::never && last_support && last.phase == PhaseKind::double_support) {
@@ -326,6 +329,34 @@ TEST(WalkControllerSafeStop, ARequestedStopEndsTheStepAndRestsOverBothFeet) {
       }
     }
   }
+}
+
+// In a stop's double support the leg odometry moves its anchor to the loaded sole once the
+// anchor carries nothing, and takes that sole where the estimate had it (no jump); walking, a
+// double support keeps its anchor until the take-off.
+TEST(WalkControllerSafeStop, AStopsOdometryMovesToTheLoadedSole) {
+  StubLoop loop(StubLoop::configFor(Strategy::online_planning));
+  loop.run(0.1, 1.0);  // standing in the first double support
+  const auto anchor = [&] { return loop.controller.data().estimator.anchor_side; };
+  const Side first = anchor();
+  const Side other = opposite(first);
+  std::array<double, 2> on_other{};
+  on_other[static_cast<int>(other)] = StubRobot::kMass * StubRobot::kGravity;
+  loop.forces_override = on_other;
+  loop.run(0.02, 1.0);
+  EXPECT_EQ(anchor(), first) << "walking: the anchor waits for the take-off";
+  loop.forces_override.reset();
+  loop.controller.requestStop();
+  loop.run(0.02, 1.0);
+  ASSERT_TRUE(loop.controller.stopping());
+  EXPECT_EQ(anchor(), first) << "both soles loaded: the anchor stays";
+  const Eigen::Vector3d other_sole =
+      loop.controller.estimate().sole[static_cast<int>(other)].position;
+  loop.forces_override = on_other;
+  loop.run(SyntheticWalk::kPeriod, 1.0);  // that tick's estimate sees the anchor unloaded
+  loop.run(SyntheticWalk::kPeriod, 1.0);
+  EXPECT_EQ(anchor(), other);
+  EXPECT_LT((loop.controller.data().estimator.anchor - other_sole).norm(), 1e-6);
 }
 
 // A swing sole that never lands: the step ends after its wait, the landing is missed after

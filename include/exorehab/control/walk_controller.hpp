@@ -302,6 +302,10 @@ class WalkController {
   /// Re-anchors the odometry and the targets on the sole `anchor` and holds both soles where
   /// they are estimated (flat).
   void anchorOn(Side anchor) noexcept;
+  /// In a stop's double support the leg odometry moves its anchor to the other sole as soon
+  /// as the anchor carries no load (at most contact_force) and the other does: the stop may
+  /// come to rest on one foot, and the unloaded one may lift or roll.
+  void anchorOnTheLoadedSole() noexcept;
   // Pace and reference (walk_controller.cpp).
   PatientPace patientPace(const ReferenceStep& step, const SensorReadings& sensors,
                           double pace_ratio) noexcept;
