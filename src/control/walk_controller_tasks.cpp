@@ -117,7 +117,7 @@ void WalkController::fillContactLevel(bool single, Side support) noexcept {
         data_.frame_jacobian;
     const FramePlacement current = target_robot_.framePlacement(frame);
     const FramePlacement hold =
-        model_.config.foot_force.enabled
+        footForceControlOn()
             ? adjustedSole(data_.held_soles[side], static_cast<Side>(side), data_.foot_force)
             : data_.held_soles[side];
     Eigen::Matrix<double, kFrameRows, 1> error;
@@ -143,7 +143,7 @@ void WalkController::fillContactLevel(bool single, Side support) noexcept {
 
 void WalkController::controlFootForces() noexcept {
   const FootForceControlConfig& config = model_.config.foot_force;
-  if (!config.enabled) return;
+  if (!footForceControlOn()) return;
   const bool single = inSingleSupport();
   const FootForceInput input{.double_support = !single,
                              .soles = data_.held_soles,

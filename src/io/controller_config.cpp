@@ -229,6 +229,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"tasks.posture_stiffness", &c.tasks.posture_stiffness, 0.0, 1e5, false, "1/s^2"});
   t.push_back({"tasks.posture_damping", &c.tasks.posture_damping, 0.0, 1e4, false, "1/s"});
   t.push_back({"foot_force.enabled", &c.foot_force.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"foot_force.in_stops", &c.foot_force.in_stops, 0.0, 0.0, false, ""});
   t.push_back({"foot_force.force_difference_admittance", &c.foot_force.force_difference_admittance,
                0.0, 0.1, false, "m/(N s)"});
   t.push_back(

@@ -359,6 +359,30 @@ TEST(WalkControllerSafeStop, AStopsOdometryMovesToTheLoadedSole) {
   EXPECT_LT((loop.controller.data().estimator.anchor - other_sole).norm(), 1e-6);
 }
 
+// The foot force control, off while walking (`foot_force.enabled: false`), acts in a stop's
+// double support (`in_stops`): soles loaded 80/20 where the command shares them evenly move the
+// holds' height difference; walking, or with in_stops off, the holds stay as they are.
+TEST(WalkControllerSafeStop, TheFootForceControlActsInStopsOnly) {
+  for (const bool in_stops : {true, false}) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.foot_force.in_stops = in_stops;
+    StubLoop loop(config);
+    const double weight = StubRobot::kMass * StubRobot::kGravity;
+    loop.forces_override = std::array<double, 2>{0.8 * weight, 0.2 * weight};
+    loop.run(0.1, 1.0);  // walking, in the first double support
+    EXPECT_EQ(loop.controller.data().foot_force.height_difference, 0.0) << in_stops;
+    loop.controller.requestStop();
+    loop.run(0.05, 1.0);
+    ASSERT_TRUE(loop.controller.stopping());
+    const double moved = std::abs(loop.controller.data().foot_force.height_difference);
+    if (in_stops) {
+      EXPECT_GT(moved, 1e-5) << "the uneven load moves the holds";
+    } else {
+      EXPECT_EQ(moved, 0.0);
+    }
+  }
+}
+
 // A swing sole that never lands: the step ends after its wait, the landing is missed after
 // safety.touch_down_deadline (here shorter than the double support), and the walk stops there;
 // with safe_stop off it is only logged. With a deadline past the double support, the landing

@@ -17,6 +17,10 @@ namespace exorehab::control {
 /// Gains and limits of the foot force control (configs/controller.yaml, `foot_force`).
 struct FootForceControlConfig {
   bool enabled = false;
+  /// On in a stop's double support even when not `enabled`: standing to rest over both feet,
+  /// where the CoP realised only through the contact wrench's split rocks the robot from foot
+  /// to foot.
+  bool in_stops = true;
   /// K_f of the force difference control [m/(N s)]: how fast the soles' height difference moves
   /// per newton of error in the left-right difference of their normal forces.
   double force_difference_admittance = 1e-4;

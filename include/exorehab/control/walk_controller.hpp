@@ -232,6 +232,16 @@ class WalkController {
   void reportTickTime(double seconds) noexcept;
   /// Whether a safe stop is under way or over.
   bool stopping() const noexcept { return data_.stop_time >= 0.0; }
+  /// Whether the foot force control acts at this tick: `foot_force.enabled`, or a stop with
+  /// `foot_force.in_stops` whose estimated attitude is trusted (no IMU-odometry disagreement
+  /// nor IMU offset seen: the holds it tilts are set in the estimate's frame).
+  bool footForceControlOn() const noexcept {
+    const FootForceControlConfig& config = model_.config.foot_force;
+    constexpr HazardSet kAttitudeDistrusted =
+        bit(Hazard::imu_odometry_disagreement) | bit(Hazard::imu_offset);
+    return config.enabled ||
+           (config.in_stops && stopping() && (data_.safety.seen & kAttitudeDistrusted) == 0);
+  }
   /// Whether the safe stop is over: the robot stands, short of its steps.
   bool stopped() const noexcept { return stopping() && data_.finished; }
   /// What started the safe stop (meaningful when stopping()).
