@@ -176,13 +176,13 @@ struct SafetyMonitorData {
       Eigen::Matrix<double, 12, 1>::Constant(std::numeric_limits<double>::quiet_NaN());
   std::array<double, 12> unchanged_since{};  ///< per joint, since when it repeats [s]
   std::array<double, 12> changing_since{};   ///< per joint, since when it changes every tick [s]
-  unsigned stuck_encoders = 0;  ///< bit j: joint j's encoder was found stuck (kept for the walk)
-  double disagreement_since = -1.0;      ///< IMU / odometry [s]; < 0 none
-  double infeasible_since = -1.0;        ///< planner [s]; < 0 none
-  double tracking_since = -1.0;          ///< loaded legs' tracking [s]; < 0 none
-  double steep_since = -1.0;             ///< ground tilt at the start [s]; < 0 none
-  double deficit_since = -1.0;           ///< a drive's torque deficit [s]; < 0 none
-  double late_since = -1.0;              ///< late readings [s]; < 0 none
+  unsigned stuck_encoders = 0;       ///< bit j: joint j's encoder is found stuck (until it is back)
+  double disagreement_since = -1.0;  ///< IMU / odometry [s]; < 0 none
+  double infeasible_since = -1.0;    ///< planner [s]; < 0 none
+  double tracking_since = -1.0;      ///< loaded legs' tracking [s]; < 0 none
+  double steep_since = -1.0;         ///< ground tilt at the start [s]; < 0 none
+  double deficit_since = -1.0;       ///< a drive's torque deficit [s]; < 0 none
+  double late_since = -1.0;          ///< late readings [s]; < 0 none
   TorqueCommandHistory torque_commands;  ///< what the drives were asked for
   int overruns = 0;                      ///< ticks over budget in a row
   double fall_warning_time = -1.0;       ///< first fall warning [s]; < 0 none
@@ -201,7 +201,9 @@ bool readingsPlausible(const SafetyConfig& config, const SensorReadings& sensors
                        SafetyMonitorData& data) noexcept;
 
 /// Stuck encoders: joint j's position reading is exactly the previous tick's for longer than
-/// encoder_stuck_time while max(|measured rate_j|, |target rate_j|) > encoder_moving_speed.
+/// encoder_stuck_time while max(|measured rate_j|, |target rate_j|) > encoder_moving_speed
+/// (sets bit j of `stuck_encoders`); a stuck joint's bit is cleared once its reading has
+/// differed from the previous tick's at every tick for encoder_recovery_time (when > 0).
 /// `target_joint_velocity`: the controller's v* of the joints [rad/s]. Call on plausible ticks.
 void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
                    const Eigen::Matrix<double, 12, 1>& target_joint_velocity, double now,
