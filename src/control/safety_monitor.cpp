@@ -119,17 +119,17 @@ void checkEncoders(const SafetyConfig& config, const SensorReadings& sensors,
     const bool repeats = sensors.joint_position[j] == data.last_joint_position[j];
     const std::size_t k = static_cast<std::size_t>(j);
     if (repeats) data.changing_since[k] = now;
-    const unsigned bit = 1U << j;
-    if ((data.stuck_encoders & bit) != 0 && config.encoder_recovery_time > 0.0 &&
+    const unsigned joint_bit = 1U << j;
+    if ((data.stuck_encoders & joint_bit) != 0 && config.encoder_recovery_time > 0.0 &&
         now - data.changing_since[k] >= config.encoder_recovery_time) {
-      data.stuck_encoders &= ~bit;  // alive again: read from the next tick
+      data.stuck_encoders &= ~joint_bit;  // alive again: read from the next tick
     }
     // A repeated reading only counts while the joint moves; standing still it is expected.
     if (!repeats || speed <= config.encoder_moving_speed) {
       data.unchanged_since[k] = now;
     } else if (now - data.unchanged_since[k] > config.encoder_stuck_time) {
       stuck = true;
-      data.stuck_encoders |= 1U << j;
+      data.stuck_encoders |= joint_bit;
     }
   }
   data.last_joint_position = sensors.joint_position;
