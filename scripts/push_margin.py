@@ -14,12 +14,11 @@ is reported as ">= MAX"; one that falls without a push as "falls unpushed".
 Exit status: 0 on success, 2 on a usage error (no exorehab binary, a walk that errors).
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
+
+from walk_runs import require_binary, walk_outcome
 
 DIRECTIONS = {"forward": (1.0, 0.0), "backward": (-1.0, 0.0), "left": (0.0, 1.0),
               "right": (0.0, -1.0)}
@@ -30,17 +29,11 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 def completes(args, strategy, direction, force):
     """Whether the 10-step walk with this push completes."""
     fx, fy = (force * c for c in DIRECTIONS[direction])
-    with tempfile.TemporaryDirectory() as out:
-        command = [args.exorehab, "walk", "--strategy", strategy, "--steps", "10", "-o", out,
-                   "--step-push", f"{args.step},{args.phase},{args.duration},{fx},{fy}"]
-        if args.config:
-            command += ["--config", args.config]
-        done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                              text=True)
-        if done.returncode not in (0, 1):  # 1: the walk fell
-            sys.exit(f"push_margin: {' '.join(command)} failed: {done.stderr.strip()}")
-        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
-            return json.load(f)["outcome"] == "completed"
+    walk_args = ["--strategy", strategy, "--steps", "10",
+                 "--step-push", f"{args.step},{args.phase},{args.duration},{fx},{fy}"]
+    if args.config:
+        walk_args += ["--config", args.config]
+    return walk_outcome(args.exorehab, walk_args, "push_margin") == "completed"
 
 
 def margin(args, strategy, direction):
@@ -70,9 +63,7 @@ def main():
     parser.add_argument("--resolution", type=float, default=5.0, help="[N]")
     parser.add_argument("--jobs", type=int, default=2)
     args = parser.parse_args()
-    if not os.access(args.exorehab, os.X_OK):
-        print(f"push_margin: no exorehab binary at {args.exorehab} (give --exorehab)",
-              file=sys.stderr)
+    if not require_binary(args.exorehab, "push_margin"):
         return 2
     cells = [(s, d) for s in STRATEGIES for d in DIRECTIONS]
     with ThreadPoolExecutor(max_workers=max(args.jobs, 1)) as pool:

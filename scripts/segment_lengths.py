@@ -15,12 +15,11 @@ incomplete).
 Exit status: 0 on success, 2 on a usage error (no exorehab binary, a walk that errors).
 """
 import argparse
-import json
 import os
-import subprocess
 import sys
-import tempfile
 from concurrent.futures import ThreadPoolExecutor
+
+from walk_runs import require_binary, walk_outcome
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 THIGH_LENGTH_M = 0.432  # configs/model.yaml, exo.thigh_length at the reference height
@@ -32,19 +31,12 @@ def outcome(args, thigh_error, shank_error, seed):
     """The walk's outcome with the plant's segments lengthened by these errors [%]."""
     thigh = THIGH_LENGTH_M * (1.0 + thigh_error / 100.0)
     shank = SHANK_LENGTH_M * (1.0 + shank_error / 100.0)
-    with tempfile.TemporaryDirectory() as out:
-        command = [args.exorehab, "walk", "--strategy", args.strategy, "--steps", "10",
-                   "--seed", str(seed), "-o", out,
-                   "--plant-set", f"exo.thigh_length={thigh:.6f}",
-                   "--plant-set", f"exo.shank_length={shank:.6f}"]
-        if args.config:
-            command += ["--config", args.config]
-        done = subprocess.run(command, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
-                              text=True)
-        if done.returncode not in (0, 1):  # 1: the walk did not complete
-            sys.exit(f"segment_lengths: {' '.join(command)} failed: {done.stderr.strip()}")
-        with open(os.path.join(out, "summary.json"), encoding="utf-8") as f:
-            return json.load(f)["outcome"]
+    walk_args = ["--strategy", args.strategy, "--steps", "10", "--seed", str(seed),
+                 "--plant-set", f"exo.thigh_length={thigh:.6f}",
+                 "--plant-set", f"exo.shank_length={shank:.6f}"]
+    if args.config:
+        walk_args += ["--config", args.config]
+    return walk_outcome(args.exorehab, walk_args, "segment_lengths")
 
 
 def parse_errors(text):
@@ -64,9 +56,7 @@ def main():
     parser.add_argument("--seeds", type=int, default=6)
     parser.add_argument("--jobs", type=int, default=2)
     args = parser.parse_args()
-    if not os.access(args.exorehab, os.X_OK):
-        print(f"segment_lengths: no exorehab binary at {args.exorehab} (give --exorehab)",
-              file=sys.stderr)
+    if not require_binary(args.exorehab, "segment_lengths"):
         return 2
     if args.seeds < 1:
         print("segment_lengths: --seeds must be at least 1", file=sys.stderr)

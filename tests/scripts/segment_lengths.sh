@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # scripts/segment_lengths.py on a 1 x 1 grid (no error, one noise seed): the table has its header,
 # one row and one cell, the walk with the configured segment lengths completes (1/0/0/0), and a
-# bad --errors, --seeds or binary is refused with exit status 2 and a message naming it.
+# bad --errors, --seeds, binary or walk (an unreadable --config) is refused with exit status 2
+# and a message naming it.
 set -euo pipefail
 
 bin="${EXOREHAB_BIN:?EXOREHAB_BIN must point to the exorehab executable}"
@@ -29,4 +30,6 @@ expect_usage_error() {  # expect_usage_error DESCRIPTION WORD ARGS...: exit stat
 expect_usage_error "errors not numbers" "--errors" --exorehab "$bin" --errors a,b
 expect_usage_error "no seed" "--seeds" --exorehab "$bin" --seeds 0
 expect_usage_error "no binary" "no exorehab binary" --exorehab "$work/missing"
+expect_usage_error "a walk that errors" "cannot read" --exorehab "$bin" --errors 0 --seeds 1 \
+  --config "$work/missing.yaml"
 echo "segment_lengths.py: table and usage errors as documented"
