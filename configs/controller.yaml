@@ -117,8 +117,13 @@ touch_down_wait: 0.03     # single support ends this long after sigma* = L_max w
 landing_wait: 0.0         # a double support that starts before the swing sole carries
                           # touch_down_force holds its transfer's clock until it does, at most
                           # this long [s]; 0: the clock runs from the phase start
-com_height_from_support: false  # the CoM height target above the support sole's estimated
-                          # height (the odometry's anchor), not above the ground at the start
+com_height_from_support: true  # the CoM height target above the support sole's estimated
+                          # height (the odometry's anchor), not above the ground at the start:
+                          # the leg odometry's vertical drift (a segment set too long adds ~2.5 mm
+                          # a step) then moves the whole target, not the swing sole's landing
+com_height_level_time: 2.0  # ... that height low-passed with this time constant [s] (about two
+                          # steps: a re-anchoring a few mm off does not step the target; 0: as it
+                          # is, which loses on the standard campaign; README, segment lengths)
 max_latency_compensation: 0.005  # readings 2 ticks or more older than the controller's own
                           # clock are late: their time is moved forward to it by at most this [s]
                           # (0: never late) ...

@@ -65,6 +65,9 @@ void validateConfiguration(const WalkControllerConfig& config, const WalkReferen
     throw std::invalid_argument(
         "walk controller: imu_tilt_correction_time, _margin and _max_rate must be >= 0");
   }
+  if (!(config.com_height_level_time >= 0.0)) {
+    throw std::invalid_argument("walk controller: com_height_level_time must be >= 0");
+  }
   const PlannedTransferConfig& transfer = config.planned_transfer;
   if (!(transfer.corridor_half_width > 0.0 && transfer.corridor_half_width <= 1.0) ||
       !(transfer.pace_min > 0.0) || !(transfer.pace_max > transfer.pace_min)) {

@@ -172,9 +172,17 @@ void WalkController::fillComLevel() noexcept {
   com.target.head<2>() = lip + g.com_stiffness * (reference.com - c.head<2>()) +
                          g.com_damping * (reference.com_velocity - cd.head<2>());
   // The height above the support sole's estimate (the anchor), or above the start's ground.
-  const double ground = model_.config.com_height_from_support ? data_.estimator.anchor.z() : 0.0;
-  com.target[2] =
-      g.com_stiffness * (ground + model_.reference.com_height - c.z()) - g.com_damping * cd.z();
+  com.target[2] = g.com_stiffness * (comGroundLevel() + model_.reference.com_height - c.z()) -
+                  g.com_damping * cd.z();
+}
+
+double WalkController::comGroundLevel() noexcept {
+  const WalkControllerConfig& config = model_.config;
+  if (!config.com_height_from_support) return 0.0;
+  const double anchor = data_.estimator.anchor.z();
+  const double blend = config.period / (config.com_height_level_time + config.period);
+  data_.com_ground_level += blend * (anchor - data_.com_ground_level);
+  return data_.com_ground_level;
 }
 
 void WalkController::fillPelvisLevel() noexcept {

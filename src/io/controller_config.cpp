@@ -248,6 +248,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"touch_down_wait", &c.touch_down_wait, 0.0, 1.0, false, "s"});
   t.push_back({"landing_wait", &c.landing_wait, 0.0, 2.0, false, "s"});
   t.push_back({"com_height_from_support", &c.com_height_from_support, 0.0, 0.0, false, ""});
+  t.push_back({"com_height_level_time", &c.com_height_level_time, 0.0, 100.0, false, "s"});
   t.push_back({"max_latency_compensation", &c.max_latency_compensation, 0.0, 0.1, false, "s"});
   t.push_back({"late_readings_damping", &c.late_readings_damping, 0.0, 1.0, false, "-"});
   t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});

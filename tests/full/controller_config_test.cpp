@@ -127,7 +127,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 26 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1040u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1056u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

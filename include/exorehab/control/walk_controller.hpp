@@ -176,6 +176,7 @@ struct WalkControllerData {
   /// The last single support ended on a touch-down on higher ground (unexpected_ground): the
   /// double support holds that sole where it stands.
   bool raised_landing = false;
+  double com_ground_level = 0.0;  ///< the CoM height target's ground level [m]
   double landing_deadline = 0.0;  ///< by when it must [s]
 
   // Latency (config.max_latency_compensation): the controller's own clock is the first
@@ -354,6 +355,10 @@ class WalkController {
   void adaptStep() noexcept;
   void fillContactLevel(bool single, Side support) noexcept;
   void fillComLevel() noexcept;
+  /// The CoM height target's ground level this tick [m]: 0, or with com_height_from_support the
+  /// anchor sole's estimated height z_a low-passed with T = com_height_level_time, which it
+  /// advances by one period dt:  h_g <- h_g + a (z_a - h_g),  a = dt / (T + dt).  O(1).
+  double comGroundLevel() noexcept;
   void fillPelvisLevel() noexcept;
   void fillPostureLevel(double now) noexcept;
   /// Share of the weight on the left foot in double support [-].

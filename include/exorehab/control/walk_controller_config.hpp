@@ -103,7 +103,12 @@ struct WalkControllerConfig {
   /// The CoM height target is the gait's height above the support sole's estimated height (the
   /// odometry's anchor) rather than above the ground at the start: the leg odometry's vertical
   /// drift then moves the whole target, not the legs' geometry and the swing sole's landing.
-  bool com_height_from_support = false;
+  bool com_height_from_support = true;
+  /// With com_height_from_support: the target's ground level follows the anchor's estimated
+  /// height through a first-order low-pass with this time constant [s], so that a re-anchoring
+  /// (a new support sole estimated a few millimetres off) does not step the height target;
+  /// 0 = the anchor's height as it is.
+  double com_height_level_time = 2.0;
   /// Readings that lag the controller's own clock (the first reading's time plus period per
   /// tick) by two ticks or more are late: their time is moved forward to it, by at most this
   /// [s], and the joint PD's damping is scaled by late_readings_damping; 0: never late.
