@@ -56,6 +56,8 @@ StackStatus StackOfTasks::solve() noexcept {
   bool identity = true;    // N_{k-1} = I (nothing removed yet): M_k = A_k, no product
   for (int k = 0; k < levels_; ++k) {
     TaskLevel& l = level_[static_cast<std::size_t>(k)];
+    // No level reads N_k after the last one: its update would be wasted work.
+    update_projector_ = k + 1 < levels_;
     const double scale = l.matrix.norm();
     if (!(scale > 0.0) || free_dimension == 0) continue;
     const int rows = static_cast<int>(l.matrix.rows());
@@ -110,7 +112,7 @@ bool StackOfTasks::whitenedLevel(const TaskMatrix& projected, const TaskGram& gr
   TaskVector whitened_error;
   whitened_error.noalias() = inverse_factor.triangularView<Eigen::Lower>() * error;
   solution_.noalias() += whitened.transpose() * whitened_error;
-  projector_.noalias() -= whitened.transpose().lazyProduct(whitened);
+  if (update_projector_) projector_.noalias() -= whitened.transpose().lazyProduct(whitened);
   return true;
 }
 
@@ -137,7 +139,7 @@ void StackOfTasks::removeDirection(const VariableVector& direction, double sigma
   const double lambda2 = ratio < 1.0 ? damping_start * damping_start * (1.0 - ratio * ratio) : 0.0;
   const double gain = sigma / (sigma * sigma + lambda2);
   solution_.noalias() += direction * (gain * projected_error);
-  projector_.noalias() -= direction * direction.transpose();
+  if (update_projector_) projector_.noalias() -= direction * direction.transpose();
 }
 
 int StackOfTasks::smallNullSpaceLevel(const TaskMatrix& matrix, const TaskVector& error,

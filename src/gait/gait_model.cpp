@@ -32,7 +32,8 @@ JointLimits jointLimits(const model::MujocoRobotModel& robot) {
 
 NominalGait buildNominalGait(const GaitParameters& parameters,
                              const model::ModelParameters& model_parameters) {
-  const model::GeneratedModel generated = model::generateModel(model_parameters);
+  const model::GeneratedModel generated =
+      model::generateModel(model_parameters, model::ModelUse::simulation);
   model::MujocoRobotModel robot(model::loadMjcfString(generated.mjcf));
   const Eigen::VectorXd standing = model::standingConfiguration(generated.posture);
   return NominalGait::build(parameters, robot, standing, jointLimits(robot));

@@ -63,8 +63,9 @@ const std::array<Eigen::Vector3d, 6> kLeftAxes{
 
 class MjcfWriter {
  public:
-  MjcfWriter(const ModelParameters& p, const ModelLayout& layout, const StandingPosture& posture)
-      : p_(p), layout_(layout), posture_(posture) {}
+  MjcfWriter(const ModelParameters& p, const ModelLayout& layout, const StandingPosture& posture,
+             ModelUse use)
+      : p_(p), layout_(layout), posture_(posture), use_(use) {}
 
   std::string write() {
     header();
@@ -79,6 +80,12 @@ class MjcfWriter {
  private:
   void line(int depth, const std::string& text) {
     out_ << std::string(static_cast<std::size_t>(2 * depth), ' ') << text << "\n";
+  }
+
+  /// A draw-only geom (class `visual`; `attributes` follow the class): left out of a model for
+  /// simulation.
+  void visualGeom(int depth, const std::string& attributes) {
+    if (use_ == ModelUse::display) line(depth, "<geom class=\"visual\" " + attributes + "/>");
   }
 
   void header() {
@@ -118,6 +125,21 @@ class MjcfWriter {
                     vec(e.principal_inertia) + "\"/>");
   }
 
+  /// One inertial for an exoskeleton body and the patient's segment strapped to it: the two
+  /// are rigidly joined, so one body with their composite inertia (in its principal frame) has
+  /// the same dynamics as a welded pair of bodies, and MuJoCo's recursions run over fewer
+  /// bodies (16 instead of 23).
+  void inertial(int depth, const InertialElement& exo, const InertialElement& patient,
+                double side_sign) {
+    const CompositeInertia c =
+        combineInertias({mirrored(exo, side_sign), mirrored(patient, side_sign)});
+    const PrincipalInertia principal = principalInertia(c.inertia);
+    const Eigen::Quaterniond& r = principal.rotation;
+    line(depth, "<inertial pos=\"" + vec(c.com) + "\" mass=\"" + num(c.mass) + "\" quat=\"" +
+                    num(r.w()) + " " + vec(r.x(), r.y(), r.z()) + "\" diaginertia=\"" +
+                    vec(principal.moments) + "\"/>");
+  }
+
   void jointElement(int depth, const Side& side, int index) {
     const std::array<const JointParameters*, 6> joints{
         &p_.joints.hip_flexion, &p_.joints.hip_abduction, &p_.joints.hip_rotation,
@@ -146,30 +168,30 @@ class MjcfWriter {
                     vec(0, s * l.hip_half_width, 0) + "\">");
     jointElement(depth + 1, side, 0);
     inertial(depth + 1, l.hip_flexion_link, s);
-    line(depth + 1, "<geom class=\"visual\" type=\"cylinder\" size=\"0.06 0.04\" pos=\"" +
-                        vec(0, s * 0.05, 0) + "\" zaxis=\"0 1 0\"/>");
+    visualGeom(depth + 1, "type=\"cylinder\" size=\"0.06 0.04\" pos=\"" + vec(0, s * 0.05, 0) +
+                              "\" zaxis=\"0 1 0\"");
 
     line(depth + 1, "<body name=\"" + n + "_hip_abduction_link\">");
     jointElement(depth + 2, side, 1);
     inertial(depth + 2, l.hip_abduction_link, s);
-    line(depth + 2, "<geom class=\"visual\" type=\"cylinder\" size=\"0.05 0.04\" pos=\"" +
-                        vec(-0.06, 0, 0) + "\" zaxis=\"1 0 0\"/>");
+    visualGeom(depth + 2, "type=\"cylinder\" size=\"0.05 0.04\" pos=\"" + vec(-0.06, 0, 0) +
+                              "\" zaxis=\"1 0 0\"");
 
     line(depth + 2, "<body name=\"" + n + "_thigh\">");
     jointElement(depth + 3, side, 2);
-    inertial(depth + 3, l.thigh, s);
+    inertial(depth + 3, l.thigh, l.patient.thigh, s);
     line(depth + 3, "<geom name=\"" + n + "_thigh\" type=\"capsule\" size=\"" +
                         num(kExoTubeRadius) + "\" fromto=\"" + vec(0, s * 0.06, -0.08) + " " +
                         vec(0, s * 0.06, -lt + 0.05) + "\"/>");
-    patientLimb(depth + 3, side, "_thigh_patient", l.patient.thigh, lt);
+    patientLimb(depth + 3, lt);
 
     line(depth + 3, "<body name=\"" + n + "_shank\" pos=\"" + vec(0, 0, -lt) + "\">");
     jointElement(depth + 4, side, 3);
-    inertial(depth + 4, l.shank, s);
+    inertial(depth + 4, l.shank, l.patient.shank, s);
     line(depth + 4, "<geom name=\"" + n + "_shank\" type=\"capsule\" size=\"" +
                         num(kExoTubeRadius) + "\" fromto=\"" + vec(0, s * 0.06, -0.03) + " " +
                         vec(0, s * 0.06, -ls + 0.08) + "\"/>");
-    patientLimb(depth + 4, side, "_shank_patient", l.patient.shank, ls);
+    patientLimb(depth + 4, ls);
 
     line(depth + 4, "<body name=\"" + n + "_ankle_link\" pos=\"" + vec(0, 0, -ls) + "\">");
     jointElement(depth + 5, side, 4);
@@ -178,17 +200,14 @@ class MjcfWriter {
 
     line(depth + 5, "<body name=\"" + n + "_foot\">");
     jointElement(depth + 6, side, 5);
-    inertial(depth + 6, l.foot, s);
-    line(depth + 6, "<geom class=\"visual\" type=\"box\" size=\"" +
-                        vec(0.5 * sole.length - 0.01, 0.5 * sole.width - 0.005, 0.01) +
-                        "\" pos=\"" + vec(0.5 * sole.length - sole.back, 0, -foot_to_sole + 0.01) +
-                        "\"/>");
-    line(depth + 6, "<body name=\"" + n + "_foot_patient\">");
-    inertial(depth + 7, l.patient.foot, s);
-    line(depth + 7, "<geom class=\"visual\" type=\"ellipsoid\" material=\"skin\" size=\"" +
-                        vec(0.5 * l.patient.foot_length, 0.045, 0.035) + "\" pos=\"" +
-                        vec(l.patient.foot.com.x(), 0, l.patient.foot.com.z()) + "\"/>");
-    line(depth + 6, "</body>");
+    inertial(depth + 6, l.foot, l.patient.foot, s);
+    visualGeom(depth + 6, "type=\"box\" size=\"" +
+                              vec(0.5 * sole.length - 0.01, 0.5 * sole.width - 0.005, 0.01) +
+                              "\" pos=\"" +
+                              vec(0.5 * sole.length - sole.back, 0, -foot_to_sole + 0.01) + "\"");
+    visualGeom(depth + 6, "type=\"ellipsoid\" material=\"skin\" size=\"" +
+                              vec(0.5 * l.patient.foot_length, 0.045, 0.035) + "\" pos=\"" +
+                              vec(l.patient.foot.com.x(), 0, l.patient.foot.com.z()) + "\"");
 
     // Sole plate: a child of the foot, so that the F/T site on its top measures the wrench
     // the foot exerts on the sole (= the ground reaction, minus the plate's own weight).
@@ -211,14 +230,11 @@ class MjcfWriter {
     line(depth, "</body>");      // hip flexion link
   }
 
-  void patientLimb(int depth, const Side& side, const char* suffix, const InertialElement& e,
-                   double carrier_length) {
-    line(depth, "<body name=\"" + side.name(suffix) + "\">");
-    inertial(depth + 1, e, side.sign);
-    line(depth + 1, "<geom class=\"visual\" type=\"capsule\" material=\"skin\" size=\"" +
-                        num(kPatientLimbRadius) + "\" fromto=\"0 0 -0.06 0 0 " +
-                        num(-carrier_length + 0.06) + "\"/>");
-    line(depth, "</body>");
+  /// The patient's thigh or shank, drawn along its carrier (an exoskeleton segment of
+  /// `carrier_length` [m]); its mass is in the carrier's inertial.
+  void patientLimb(int depth, double carrier_length) {
+    visualGeom(depth, "type=\"capsule\" material=\"skin\" size=\"" + num(kPatientLimbRadius) +
+                          "\" fromto=\"0 0 -0.06 0 0 " + num(-carrier_length + 0.06) + "\"");
   }
 
   void worldbody() {
@@ -232,7 +248,7 @@ class MjcfWriter {
              num(s.ground_friction) + " 0.005 0.0001\"/>");
     line(2, "<body name=\"pelvis\" pos=\"" + vec(posture_.pelvis_x, 0, posture_.pelvis_z) + "\">");
     line(3, "<freejoint name=\"root\"/>");
-    inertial(3, l.pelvis, 1.0);
+    inertial(3, l.pelvis, l.patient.head_arms_trunk, 1.0);
     line(3, "<geom name=\"pelvis\" type=\"box\" size=\"" +
                 vec(0.08, l.hip_half_width + 0.06, 0.06) + "\" pos=\"" + vec(-0.06, 0, 0.06) +
                 "\"/>");
@@ -240,18 +256,18 @@ class MjcfWriter {
                 vec(-0.16, 0, 0.22) + "\"/>");
     line(3, "<site name=\"pelvis\"/>");
     line(3, "<site name=\"imu\" pos=\"" + vec(p_.exo.imu_x, 0, p_.exo.imu_z) + "\"/>");
+    // Where the simulator's pushes and the practitioner's hand act: the exoskeleton pelvis's own
+    // CoM (the body's CoM includes the patient's trunk, 25 cm higher).
+    line(3, "<site name=\"pelvis_handle\" pos=\"" + vec(l.pelvis.com) + "\"/>");
 
     const PatientSegments& patient = l.patient;
     const double shoulder = patient.hip_to_shoulder_length;
-    line(3, "<body name=\"patient_head_arms_trunk\">");
-    inertial(4, patient.head_arms_trunk, 1.0);
-    line(4,
+    line(3,
          "<geom name=\"patient_trunk\" type=\"capsule\" material=\"skin\" size=\"0.13\" "
          "fromto=\"0 0 0.2 0 0 " +
              num(shoulder - 0.05) + "\"/>");
-    line(4, "<geom name=\"patient_head\" type=\"sphere\" material=\"skin\" size=\"0.1\" pos=\"" +
+    line(3, "<geom name=\"patient_head\" type=\"sphere\" material=\"skin\" size=\"0.1\" pos=\"" +
                 vec(0, 0, shoulder + 0.16) + "\"/>");
-    line(3, "</body>");
 
     leg(3, Side{control::kSideNames[0], 1.0});
     leg(3, Side{control::kSideNames[1], -1.0});
@@ -314,22 +330,23 @@ class MjcfWriter {
   const ModelParameters& p_;
   const ModelLayout& layout_;
   const StandingPosture& posture_;
+  ModelUse use_;
   std::ostringstream out_;
 };
 
 }  // namespace
 
-GeneratedModel generateModel(const ModelParameters& parameters) {
+GeneratedModel generateModel(const ModelParameters& parameters, ModelUse use) {
   validate(parameters);
   GeneratedModel generated;
   generated.layout = computeLayout(parameters);
   generated.posture = computeStandingPosture(parameters, generated.layout);
-  generated.mjcf = MjcfWriter(parameters, generated.layout, generated.posture).write();
+  generated.mjcf = MjcfWriter(parameters, generated.layout, generated.posture, use).write();
   return generated;
 }
 
-std::string generateMjcf(const ModelParameters& parameters) {
-  return generateModel(parameters).mjcf;
+std::string generateMjcf(const ModelParameters& parameters, ModelUse use) {
+  return generateModel(parameters, use).mjcf;
 }
 
 void writeMjcfFile(const ModelParameters& parameters, const std::string& path) {

@@ -1,5 +1,7 @@
 #include "exorehab/model/model_layout.hpp"
 
+#include <Eigen/Eigenvalues>
+
 namespace exorehab::model {
 namespace {
 
@@ -30,6 +32,38 @@ InertialElement hangingSegment(const AnthropometricSegment& row, double body_mas
 Eigen::Vector3d boxInertia(double mass, double a, double b, double c) noexcept {
   const double k = mass / 12.0;
   return Eigen::Vector3d(k * (b * b + c * c), k * (a * a + c * c), k * (a * a + b * b));
+}
+
+InertialElement mirrored(const InertialElement& element, double side_sign) noexcept {
+  InertialElement out = element;
+  out.com.y() *= side_sign;
+  return out;
+}
+
+CompositeInertia combineInertias(std::initializer_list<InertialElement> elements) noexcept {
+  CompositeInertia total;
+  for (const InertialElement& e : elements) {
+    total.mass += e.mass;
+    total.com += e.mass * e.com;
+  }
+  if (!(total.mass > 0.0)) return CompositeInertia{};
+  total.com /= total.mass;
+  for (const InertialElement& e : elements) {
+    const Eigen::Vector3d d = e.com - total.com;
+    total.inertia += e.principal_inertia.asDiagonal();
+    total.inertia += e.mass * (d.squaredNorm() * Eigen::Matrix3d::Identity() - d * d.transpose());
+  }
+  return total;
+}
+
+PrincipalInertia principalInertia(const Eigen::Matrix3d& inertia) noexcept {
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eigen(inertia);
+  Eigen::Matrix3d axes = eigen.eigenvectors();
+  if (axes.determinant() < 0.0) axes.col(2) = -axes.col(2);  // a rotation, not a reflection
+  PrincipalInertia out;
+  out.moments = eigen.eigenvalues();
+  out.rotation = Eigen::Quaterniond(axes).normalized();
+  return out;
 }
 
 ModelLayout computeLayout(const ModelParameters& p) {

@@ -1,9 +1,13 @@
 #include "exorehab/model/model_summary.hpp"
 
+#include <array>
 #include <iomanip>
 #include <ostream>
-#include <string_view>
+#include <string>
+#include <utility>
+#include <vector>
 
+#include "exorehab/control/joint_names.hpp"
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/model_layout.hpp"
 #include "exorehab/model/standing_posture.hpp"
@@ -11,9 +15,48 @@
 namespace exorehab::model {
 namespace {
 
-bool isPatientBody(const mjModel& m, int body) {
-  const char* name = mj_id2name(&m, mjOBJ_BODY, body);
-  return name != nullptr && std::string_view(name).find("patient") != std::string_view::npos;
+/// The exoskeleton's share of each body that carries one (the patient's segments share the
+/// pelvis, thighs, shanks and feet): the layout's exoskeleton element, with its side's sign.
+struct ExoskeletonPart {
+  std::string name;
+  const InertialElement* element;
+  double side_sign;
+};
+
+std::vector<ExoskeletonPart> exoskeletonParts(const ModelLayout& l) {
+  std::vector<ExoskeletonPart> parts{{"pelvis", &l.pelvis, 1.0}};
+  const std::array<std::pair<const char*, const InertialElement*>, 7> leg{{
+      {"_hip_flexion_link", &l.hip_flexion_link},
+      {"_hip_abduction_link", &l.hip_abduction_link},
+      {"_thigh", &l.thigh},
+      {"_shank", &l.shank},
+      {"_ankle_link", &l.ankle_link},
+      {"_foot", &l.foot},
+      {"_sole_plate", &l.sole},
+  }};
+  for (std::size_t side = 0; side < control::kSideNames.size(); ++side) {
+    const double sign = side == 0 ? 1.0 : -1.0;
+    for (const auto& [suffix, element] : leg) {
+      parts.push_back({std::string(control::kSideNames[side]) + suffix, element, sign});
+    }
+  }
+  return parts;
+}
+
+/// Where the exoskeleton's own CoM is: its elements placed by their bodies' frames.
+Eigen::Vector3d exoskeletonCenterOfMass(const mjModel& m, const mjData& d, const ModelLayout& l) {
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  double mass = 0.0;
+  for (const ExoskeletonPart& part : exoskeletonParts(l)) {
+    const int body = mj_name2id(&m, mjOBJ_BODY, part.name.c_str());
+    const Eigen::Map<const Eigen::Vector3d> origin(d.xpos + 3 * body);
+    const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> rotation(d.xmat +
+                                                                                  9 * body);
+    const InertialElement e = mirrored(*part.element, part.side_sign);
+    moment += e.mass * (origin + rotation * e.com);
+    mass += e.mass;
+  }
+  return moment / mass;
 }
 
 }  // namespace
@@ -30,20 +73,12 @@ ModelSummary summarizeModel(const ModelParameters& parameters) {
   mj_comPos(&m, &d);
 
   ModelSummary s;
-  Eigen::Vector3d exo_moment = Eigen::Vector3d::Zero();
-  for (int b = 1; b < m.nbody; ++b) {
-    const double mass = m.body_mass[b];
-    s.total_mass += mass;
-    if (isPatientBody(m, b)) {
-      s.patient_mass += mass;
-    } else {
-      s.exoskeleton_mass += mass;
-      exo_moment += mass * Eigen::Map<const Eigen::Vector3d>(d.xipos + 3 * b);
-    }
-  }
+  for (int b = 1; b < m.nbody; ++b) s.total_mass += m.body_mass[b];
+  s.patient_mass = generated.layout.patient_mass;
+  s.exoskeleton_mass = s.total_mass - s.patient_mass;
   const int pelvis = m.jnt_bodyid[0];  // root of the robot's tree: its subtree is everything
   s.com = Eigen::Map<const Eigen::Vector3d>(d.subtree_com + 3 * pelvis);
-  s.exoskeleton_com = exo_moment / s.exoskeleton_mass;
+  s.exoskeleton_com = exoskeletonCenterOfMass(m, d, generated.layout);
   s.pelvis_height = q(2);
 
   const ModelLayout& layout = generated.layout;

@@ -13,7 +13,7 @@ constexpr int kVelocitySize = 6 + control::RobotModel::kJointCount;
 }  // namespace
 
 MujocoRobotModel::MujocoRobotModel(const ModelParameters& parameters)
-    : MujocoRobotModel(loadMjcfString(generateMjcf(parameters))) {}
+    : MujocoRobotModel(loadMjcfString(generateMjcf(parameters, ModelUse::simulation))) {}
 
 MujocoRobotModel::MujocoRobotModel(MjModelPtr model) : model_(std::move(model)) {
   if (!model_) throw std::invalid_argument("MujocoRobotModel: null model");

@@ -126,16 +126,16 @@ void checkFaults(const SimulatorFaults& faults, int actuators) {
 }  // namespace
 
 Simulator::Simulator(const model::ModelParameters& plant, const SimulatorConfig& config)
-    : Simulator(
-          plant,
-          model::loadMjcfString(withGroundFaults(model::generateMjcf(plant), config.faults.ground)),
-          config) {}
+    : Simulator(plant,
+                model::loadMjcfString(withGroundFaults(
+                    model::generateMjcf(plant, model::ModelUse::simulation), config.faults.ground)),
+                config) {}
 
 Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr compiled,
                      const SimulatorConfig& config)
     : config_(config),
-      rng_(config.noise.seed),
-      torque_rng_(config.noise.seed ^ kTorqueNoiseStream),
+      noise_(config.noise.seed),
+      torque_noise_(config.noise.seed ^ kTorqueNoiseStream),
       sensor_faults_(config.faults.sensors, config.noise.seed) {
   (void)plant;
   if (!(config.control_period > 0.0)) {
@@ -168,6 +168,7 @@ Simulator::Simulator(const model::ModelParameters& plant, model::MjModelPtr comp
   sole_half_width_ = 0.5 * sole.width;
   const mjModel* m = model_.get();
   pelvis_body_ = requireId(m, mjOBJ_BODY, "pelvis");
+  pelvis_handle_site_ = requireId(m, mjOBJ_SITE, "pelvis_handle");
   floor_geom_ = requireId(m, mjOBJ_GEOM, "floor");
   bump_geom_ = mj_name2id(m, mjOBJ_GEOM, kBumpGeomName);  // -1 without a bump
   checkFaults(config.faults, m->nu);
@@ -310,9 +311,7 @@ void Simulator::step() noexcept {
       }
     }
     force += push_force_;
-    double* wrench = d->xfrc_applied + 6 * pelvis_body_;
-    for (int i = 0; i < 6; ++i) wrench[i] = 0.0;
-    for (int i = 0; i < 3; ++i) wrench[i] = force[i];
+    applyAtPelvisHandle(force);
     mj_step2(m, d);
     mj_step1(m, d);
     updateLoad();
@@ -320,6 +319,16 @@ void Simulator::step() noexcept {
   readSensors();
   updateTruth();
   fall_ = checkFall();
+}
+
+void Simulator::applyAtPelvisHandle(const Eigen::Vector3d& force) noexcept {
+  // xfrc_applied acts at the body's CoM: a force F at point p adds the torque (p - c) x F.
+  mjData* d = data_.get();
+  const Eigen::Map<const Eigen::Vector3d> handle(d->site_xpos + 3 * pelvis_handle_site_);
+  const Eigen::Map<const Eigen::Vector3d> com(d->xipos + 3 * pelvis_body_);
+  Eigen::Map<Eigen::Matrix<double, 6, 1>> wrench(d->xfrc_applied + 6 * pelvis_body_);
+  wrench.head<3>() = force;
+  wrench.tail<3>() = (handle - com).cross(force);
 }
 
 double Simulator::appliedTorque(int i) const noexcept {
@@ -383,11 +392,6 @@ GroundRectangle Simulator::supportRectangle(const std::array<bool, 2>& contact) 
   return r;
 }
 
-double Simulator::gaussian(double sigma, std::mt19937_64& rng,
-                           std::normal_distribution<double>& normal) noexcept {
-  return sigma > 0.0 ? sigma * normal(rng) : 0.0;
-}
-
 void Simulator::readSensors() noexcept {
   const mjData* d = data_.get();
   const SensorNoise& noise = config_.noise;
@@ -426,7 +430,7 @@ void Simulator::readSensors() noexcept {
   // the ctrlrange clamp and the actuator faults).
   for (int i = 0; i < 12; ++i) {
     const double delivered = i < model_->nu ? d->actuator_force[i] : 0.0;
-    r.joint_torque[i] = delivered + gaussian(noise.joint_torque, torque_rng_, torque_normal_);
+    r.joint_torque[i] = delivered + torque_noise_.scaled(noise.joint_torque);
     r.joint_torque_limit[i] = i < model_->nu
                                   ? reportedTorqueLimit(config_.faults.actuators, i,
                                                         model_->actuator_ctrlrange[2 * i + 1])

@@ -242,9 +242,11 @@ Eigen::Vector3d stepPushForce(const std::vector<StepPush>& pushes, const control
 }  // namespace
 
 bool PreparedWalk::matches(const WalkSetup& setup) const {
-  return sameGait(gait, setup.gait) && belief_mjcf == model::generateMjcf(setup.controller_model) &&
-         plant_mjcf == withGroundFaults(model::generateMjcf(setup.plant_model),
-                                        setup.simulator.faults.ground);
+  return sameGait(gait, setup.gait) &&
+         belief_mjcf == model::generateMjcf(setup.controller_model, model::ModelUse::simulation) &&
+         plant_mjcf ==
+             withGroundFaults(model::generateMjcf(setup.plant_model, model::ModelUse::simulation),
+                              setup.simulator.faults.ground);
 }
 
 std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
@@ -252,11 +254,13 @@ std::shared_ptr<const PreparedWalk> prepareWalk(const WalkSetup& setup) {
   prepared->controller_model = setup.controller_model;
   prepared->plant_model = setup.plant_model;
   prepared->gait = setup.gait;
-  const model::GeneratedModel belief_model = model::generateModel(setup.controller_model);
+  const model::GeneratedModel belief_model =
+      model::generateModel(setup.controller_model, model::ModelUse::simulation);
   prepared->belief_mjcf = belief_model.mjcf;
   // The ground faults change the plant's MJCF only (the controller keeps its flat ground).
   prepared->plant_mjcf =
-      withGroundFaults(model::generateMjcf(setup.plant_model), setup.simulator.faults.ground);
+      withGroundFaults(model::generateMjcf(setup.plant_model, model::ModelUse::simulation),
+                       setup.simulator.faults.ground);
   prepared->belief = shareModel(model::loadMjcfString(prepared->belief_mjcf));
   prepared->plant = prepared->plant_mjcf == prepared->belief_mjcf
                         ? prepared->belief

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <iostream>
 #include <numbers>
 #include <sstream>
@@ -126,7 +127,7 @@ TEST(ModelMjcf, MirroredBodiesHaveEqualMassesAndMirroredPlacements) {
     EXPECT_NEAR(xl[2], xr[2], 1e-12) << name;
     EXPECT_GT(xl[1], 0.0) << name << " should be on the left (+y)";
   }
-  EXPECT_EQ(pairs, 10);  // 2 hip links, thigh, shank, foot (each + patient), ankle link, sole
+  EXPECT_EQ(pairs, 7);  // 2 hip links, thigh, shank, ankle link, foot, sole
   EXPECT_NEAR(data->subtree_com[3 * 1 + 1], 0.0, 1e-12);
 }
 
@@ -455,6 +456,82 @@ TEST(ModelMjcf, CollapsesWithoutJointTorques) {
   placeAt(*model, *data, exorehab::model::standingConfiguration(p));
   for (int step = 0; step < 2000; ++step) mj_step(model.get(), data.get());
   EXPECT_LT(data->qpos[2], exorehab::model::standingConfiguration(p)(2) - 0.1);
+}
+
+// The composite inertial that stands for an exoskeleton segment and the patient's segment
+// strapped to it: a chain whose hinged body carries a welded child (MuJoCo adds the two itself)
+// has the mass matrix and bias forces of the same chain with one body and combineInertias'
+// inertia in its principal frame (principalInertia), at a random state. Offsets along every axis,
+// so the products of inertia count.
+TEST(ModelMjcf, CompositeInertialHasTheDynamicsOfAWeldedPair) {
+  using exorehab::model::InertialElement;
+  const InertialElement exo{3.2, Eigen::Vector3d(0.02, 0.06, -0.18),
+                            Eigen::Vector3d(0.05, 0.04, 0.01)};
+  const InertialElement limb{7.5, Eigen::Vector3d(-0.01, 0.0, -0.21),
+                             Eigen::Vector3d(0.11, 0.12, 0.02)};
+  const auto element = [](const InertialElement& e) {
+    std::ostringstream out;
+    out << "<inertial pos=\"" << e.com.transpose() << "\" mass=\"" << e.mass << "\" diaginertia=\""
+        << e.principal_inertia.transpose() << "\"/>";
+    return out.str();
+  };
+  const std::string head =
+      "<mujoco><option gravity=\"0 0 -9.81\"/><worldbody><body pos=\"0 0 1\"><freejoint/>"
+      "<inertial pos=\"0 0 0\" mass=\"10\" diaginertia=\"0.3 0.2 0.1\"/>"
+      "<body pos=\"0 0.1 0\"><joint type=\"hinge\" axis=\"0.3 -1 0.2\"/>";
+  const std::string tail = "</body></body></worldbody></mujoco>";
+  const std::string welded = head + element(exo) + "<body>" + element(limb) + "</body>" + tail;
+  const exorehab::model::CompositeInertia c = exorehab::model::combineInertias({exo, limb});
+  const exorehab::model::PrincipalInertia principal = exorehab::model::principalInertia(c.inertia);
+  const Eigen::Quaterniond& r = principal.rotation;
+  std::ostringstream merged_inertial;
+  merged_inertial << std::setprecision(17) << "<inertial pos=\"" << c.com.transpose()
+                  << "\" mass=\"" << c.mass << "\" quat=\"" << r.w() << " " << r.x() << " " << r.y()
+                  << " " << r.z() << "\" diaginertia=\"" << principal.moments.transpose() << "\"/>";
+  const std::string merged = head + merged_inertial.str() + tail;
+  const MjModelPtr a = exorehab::model::loadMjcfString(welded);
+  const MjModelPtr b = exorehab::model::loadMjcfString(merged);
+  ASSERT_EQ(a->nbody, 4);
+  ASSERT_EQ(b->nbody, 3);
+  const MjDataPtr da(mj_makeData(a.get()));
+  const MjDataPtr db(mj_makeData(b.get()));
+  const double q[8] = {0.1, -0.2, 1.1, 0.9, 0.1, -0.3, 0.2, 0.7};
+  const double v[7] = {0.3, -0.1, 0.2, 1.2, -0.8, 0.5, 2.0};
+  for (mjData* d : {da.get(), db.get()}) {
+    std::copy(q, q + 8, d->qpos);
+    std::copy(v, v + 7, d->qvel);
+  }
+  mj_forward(a.get(), da.get());
+  mj_forward(b.get(), db.get());
+  ASSERT_EQ(a->nM, b->nM);
+  for (int i = 0; i < a->nM; ++i) EXPECT_NEAR(da->qM[i], db->qM[i], 1e-12) << "M entry " << i;
+  for (int i = 0; i < a->nv; ++i) EXPECT_NEAR(da->qfrc_bias[i], db->qfrc_bias[i], 1e-11) << i;
+}
+
+// The model for simulation leaves out only draw-only geoms: the same bodies and masses, and a
+// falling walk-free robot moves bit for bit the same in both for 1.5 s (contacts included).
+TEST(ModelMjcf, SimulationModelDropsOnlyDrawnGeomsAndMovesTheSame) {
+  const ModelParameters p = patient(82.0, 1.81);
+  const MjModelPtr display = compile(p);
+  const MjModelPtr simulation = exorehab::model::loadMjcfString(
+      exorehab::model::generateMjcf(p, exorehab::model::ModelUse::simulation));
+  EXPECT_EQ(display->nbody, simulation->nbody);
+  EXPECT_LT(simulation->ngeom, display->ngeom);
+  for (int g = 0; g < simulation->ngeom; ++g) {
+    EXPECT_TRUE(simulation->geom_contype[g] != 0 || simulation->geom_conaffinity[g] != 0)
+        << "geom " << g << " collides with nothing";
+  }
+  const MjDataPtr a(mj_makeData(display.get()));
+  const MjDataPtr b(mj_makeData(simulation.get()));
+  placeAt(*display, *a, exorehab::model::standingConfiguration(p));
+  placeAt(*simulation, *b, exorehab::model::standingConfiguration(p));
+  for (int step = 0; step < 1500; ++step) {
+    mj_step(display.get(), a.get());
+    mj_step(simulation.get(), b.get());
+  }
+  EXPECT_LT(a->qpos[2], exorehab::model::standingConfiguration(p)(2) - 0.1);  // it fell
+  EXPECT_GT(a->ncon, 0);
+  for (int i = 0; i < display->nq; ++i) EXPECT_EQ(a->qpos[i], b->qpos[i]) << "qpos " << i;
 }
 
 }  // namespace

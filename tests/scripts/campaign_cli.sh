@@ -34,7 +34,7 @@ rows = list(csv.DictReader(open(d + "/cases.csv")))
 assert len(rows) == 40, len(rows)                       # 20 cases x (op, tr)
 assert [r["strategy"] for r in rows[:2]] == ["op", "tr"]
 for r in rows:
-    assert r["outcome"] in ("completed", "fell", "incomplete"), r
+    assert r["outcome"] in ("completed", "stopped_safely", "fell", "incomplete"), r
     assert 60 <= float(r["mass_kg"]) <= 90 and 1.6 <= float(r["height_m"]) <= 1.9, r
     assert len(r["efforts"].split(";")) == 3, r
 s = json.load(open(d + "/summary.json"))

@@ -94,7 +94,8 @@ class StackOfTasks {
   int levels_ = 0;
   std::array<TaskLevel, kMaxTaskLevels> level_;
   VariableVector solution_;
-  ProjectorMatrix projector_;
+  ProjectorMatrix projector_;     ///< N_k of the level being solved
+  bool update_projector_ = true;  ///< false at the last level, after which N is not read
 };
 
 }  // namespace exorehab::control

@@ -5,6 +5,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <initializer_list>
 
 #include "exorehab/control/joint_names.hpp"
 #include "exorehab/model/model_parameters.hpp"
@@ -48,6 +50,35 @@ struct ModelLayout {
 
 /// Derives the layout from validated parameters (call validate() first). Cost: a few dozen flops.
 ModelLayout computeLayout(const ModelParameters& parameters);
+
+/// Mass, CoM and inertia tensor about the CoM of rigid elements fixed in one frame.
+struct CompositeInertia {
+  double mass = 0.0;                                  ///< [kg]
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();      ///< [m]
+  Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();  ///< about `com`, frame axes [kg m^2]
+};
+
+/// The elements mirrored to a side: y -> side_sign y for each CoM (a mirror leaves principal
+/// moments along the frame's axes unchanged).
+InertialElement mirrored(const InertialElement& element, double side_sign) noexcept;
+
+/// Parallel-axis sum of rigid elements fixed in one frame, each with its principal axes along
+/// the frame's:
+///   m = sum m_i,  c = sum m_i c_i / m,
+///   I = sum [ diag(I_i) + m_i (|d_i|^2 E - d_i d_i^T) ],  d_i = c_i - c.
+/// An empty or massless set gives zeros. Cost: O(elements).
+CompositeInertia combineInertias(std::initializer_list<InertialElement> elements) noexcept;
+
+/// An inertia tensor's principal frame: I = R diag(moments) R^T with R = rotation (proper).
+struct PrincipalInertia {
+  Eigen::Vector3d moments = Eigen::Vector3d::Zero();             ///< [kg m^2], ascending
+  Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  ///< principal axes in the frame
+};
+
+/// The principal moments and axes of a symmetric inertia tensor (a symmetric eigen-decomposition,
+/// accurate to rounding: MuJoCo 2.2.2's own diagonalisation of `fullinertia` is good to about
+/// 1e-8 only). Cost: one 3 x 3 eigen-decomposition.
+PrincipalInertia principalInertia(const Eigen::Matrix3d& inertia) noexcept;
 
 /// Principal moments of a solid box of mass m [kg] and full sides a, b, c [m] along x, y, z.
 Eigen::Vector3d boxInertia(double mass, double a, double b, double c) noexcept;

@@ -1,5 +1,6 @@
 // A few numbers that describe a generated patient-exoskeleton model, for `exorehab model` and
-// for tests: masses from MuJoCo's bodies, CoM heights at the standing posture, lengths.
+// for tests: the total mass from MuJoCo's bodies (the patient's from the layout: each of the
+// patient's segments shares its carrier's body), CoM heights at the standing posture, lengths.
 #pragma once
 
 #include <Eigen/Core>

@@ -6,13 +6,13 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
-#include <random>
 #include <string>
 #include <vector>
 
 #include "exorehab/control/sensor_readings.hpp"
 #include "exorehab/model/mjcf.hpp"
 #include "exorehab/model/model_parameters.hpp"
+#include "exorehab/sim/gaussian_noise.hpp"
 #include "exorehab/sim/simulator_faults.hpp"
 
 namespace exorehab::sim {
@@ -275,19 +275,20 @@ class Simulator {
   FallReason checkFall() const noexcept;
   /// Whether geom `geom` is ground (the floor or the bump of GroundFaults).
   bool isGround(int geom) const noexcept { return geom == floor_geom_ || geom == bump_geom_; }
+  /// `force` [N, world] on the pelvis at the site pelvis_handle, as the pelvis body's wrench.
+  void applyAtPelvisHandle(const Eigen::Vector3d& force) noexcept;
   /// The exoskeleton torque actuator i applies now, after the actuator faults [N m].
   double appliedTorque(int i) const noexcept;
-  /// sigma times a draw of `normal` from `rng`; 0 (and no draw) when sigma is 0.
-  static double gaussian(double sigma, std::mt19937_64& rng,
-                         std::normal_distribution<double>& normal) noexcept;
-  /// The other sensors' noise: gaussian() from their shared generator.
-  double gaussian(double sigma) noexcept { return gaussian(sigma, rng_, normal_); }
+  /// The sensors' noise but the drives' torques: sigma times a draw of their shared stream;
+  /// 0 (and no draw) when sigma is 0.
+  double gaussian(double sigma) noexcept { return noise_.scaled(sigma); }
 
   SimulatorConfig config_;
   model::MjModelPtr model_;
   model::MjDataPtr data_;
   int substeps_ = 1;
   int pelvis_body_ = -1;
+  int pelvis_handle_site_ = -1;  ///< where pushes and the practitioner act
   int floor_geom_ = -1;
   int bump_geom_ = -1;  ///< -1: no bump
   std::array<int, 2> sole_geom_{-1, -1};
@@ -306,10 +307,8 @@ class Simulator {
   Eigen::Vector3d practitioner_position_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d practitioner_velocity_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d push_force_ = Eigen::Vector3d::Zero();
-  std::mt19937_64 rng_;
-  std::normal_distribution<double> normal_{0.0, 1.0};
-  std::mt19937_64 torque_rng_;  ///< the drives' torque readings' own noise
-  std::normal_distribution<double> torque_normal_{0.0, 1.0};
+  GaussianNoise noise_;         ///< every sensor's noise but the drives' torques
+  GaussianNoise torque_noise_;  ///< the drives' torque readings' own noise
   SensorFaultInjector sensor_faults_;
   control::SensorReadings readings_;
   TruthState truth_;
