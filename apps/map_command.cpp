@@ -2,6 +2,8 @@
 // and each (magnitude, duration) of the square-wave pace, a 10-step walk without help, then with
 // the practitioner's light help if it failed. Writes RUN_DIR/map.csv (one row per cell, under a
 // temporary name, renamed) and prints the grid. python/plot_map.py draws it.
+#include <unistd.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -25,6 +27,9 @@
 
 namespace exorehab::apps {
 namespace {
+
+/// Off a terminal, a progress line every this many cells (and at the last).
+constexpr int kPlainProgressCells = 10;
 
 struct MapOptions {
   std::string strategy = "both";
@@ -126,9 +131,20 @@ void runMapCommand(const MapOptions& options) {
   if (options.jobs < 0) throw std::invalid_argument("--jobs: expected N >= 1 (0: every core)");
   run.jobs = options.jobs == 0 ? campaign::availableCores() : options.jobs;
   std::tie(run.shard, run.shards) = parseShard(options.shard);
-  run.progress = [](int done, int total) { std::fprintf(stderr, "\r%d/%d cells", done, total); };
+  // On a terminal, one line rewritten in place; otherwise (a log file, CI) plain lines, one per
+  // tenth of the grid, not a carriage return per cell.
+  const bool terminal = ::isatty(2) != 0;
+  int printed = -1;
+  run.progress = [terminal, &printed](int done, int total) {
+    if (terminal) {
+      std::fprintf(stderr, "\r%d/%d cells", done, total);
+    } else if (done != printed && (done == total || done % kPlainProgressCells == 0)) {
+      std::fprintf(stderr, "map: %d/%d cells\n", done, total);
+    }
+    printed = done;
+  };
   const campaign::MapRunResult result = campaign::runMap(map, run);
-  std::fprintf(stderr, "\n");
+  if (terminal) std::fprintf(stderr, "\n");
   for (const std::string& failure : result.failures) {
     std::fprintf(stderr, "map: %s\n", failure.c_str());
   }

@@ -30,11 +30,11 @@ sim::WalkResult pushedWalk(const Eigen::Vector3d& force) {
   return sim::runWalk(setup);
 }
 
-/// 85 % of OP's measured margins [N] (README: forward 350, backward 231, left 375, right 175).
+/// 85 % of OP's measured margins [N] (README: forward 338, backward 241, left 319, right 178).
 /// The bisection's edge is not a guarantee below it (a 320 N left push stops safely in step 8
 /// while 300 and 340 N complete), so the test asks for no fall, not for completion.
 constexpr double kShare = 0.85;
-constexpr std::array<double, 4> kMargin = {350.0, 231.0, 375.0, 175.0};
+constexpr std::array<double, 4> kMargin = {338.0, 241.0, 319.0, 178.0};
 const std::array<Eigen::Vector3d, 4> kDirection = {
     Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
     -Eigen::Vector3d::UnitY()};

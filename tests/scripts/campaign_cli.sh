@@ -53,9 +53,10 @@ steps = sum(int(r["steps_completed"]) for r in rows)
 assert t["steps_run"] == steps, (t, steps)
 minutes = t["wall_time_s"] * t["jobs"] / 60.0
 assert abs(t["ten_step_walks_per_core_minute"] - steps / 10.0 / minutes) < 1e-6 * (1 + steps), t
-# The balance threshold: OP completes 20 of these 20 walks with the shipped controller YAML
-# (TR 15); fewer than 19 is a regression of the controller, not noise (the walks are
-# deterministic for the spec's seed).
+# The balance threshold: OP completes 19 of these 20 walks with the shipped controller YAML
+# (TR 14; 20 and 15 before the noise generator changed: case 13, a plant 6 % heavier than the
+# belief, falls warned in its third step); fewer than 19 is a regression of the controller, not
+# noise (the walks are deterministic for the spec's seed).
 op = s["strategies"]["op"]["overall"]["completed"]
 assert op >= 19, f"OP completed {op} of 20 smoke walks (threshold 19)"
 PY
