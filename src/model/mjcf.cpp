@@ -1,11 +1,15 @@
 #include "exorehab/model/mjcf.hpp"
 
+#include <algorithm>
 #include <array>
 #include <cstring>
 #include <iomanip>
 #include <numbers>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include "exorehab/common/atomic_file.hpp"
 #include "exorehab/control/joint_names.hpp"
@@ -21,6 +25,11 @@ constexpr int kMujocoErrorSize = 1000;
 constexpr double kExoTubeRadius = 0.035;
 constexpr double kPatientLimbRadius = 0.055;
 constexpr double kSiteRadius = 0.01;
+/// MuJoCo's default geom friction (sliding; torsional, rolling): the robot geoms other than the
+/// soles keep it. The floor and the soles share the torsional and rolling values.
+constexpr double kDefaultSlidingFriction = 1.0;
+constexpr double kTorsionalFriction = 0.005;  // [m]
+constexpr double kRollingFriction = 0.0001;   // [m]
 
 std::string num(double value) {
   std::ostringstream out;
@@ -70,6 +79,7 @@ class MjcfWriter {
   std::string write() {
     header();
     worldbody();
+    contacts();
     actuators();
     sensors();
     keyframe();
@@ -80,6 +90,28 @@ class MjcfWriter {
  private:
   void line(int depth, const std::string& text) {
     out_ << std::string(static_cast<std::size_t>(2 * depth), ' ') << text << "\n";
+  }
+
+  /// Geom `name` (sliding friction `friction`) may touch the floor: a contact pair of its own.
+  void touchesGround(const std::string& name, double friction = kDefaultSlidingFriction) {
+    ground_contacts_.emplace_back(name, friction);
+  }
+
+  /// The only collisions checked: the floor against each robot geom that may touch it, in the
+  /// order they were written (`collision="predefined"`: no broad phase over every body at
+  /// every step, 7 % of a walk's time). A pair's settings are those MuJoCo would mix from the
+  /// two geoms (the larger friction of each kind, the default solver parameters), so each
+  /// contact is the one a dynamic collision would make.
+  void contacts() {
+    const double ground = p_.simulation.ground_friction;
+    line(1, "<contact>");
+    for (const auto& [name, friction] : ground_contacts_) {
+      const std::string sliding = num(std::max(ground, friction));
+      line(2, "<pair geom1=\"floor\" geom2=\"" + name + "\" friction=\"" + sliding + " " + sliding +
+                  " " + num(kTorsionalFriction) + " " + num(kRollingFriction) + " " +
+                  num(kRollingFriction) + "\"/>");
+    }
+    line(1, "</contact>");
   }
 
   /// A draw-only geom (class `visual`; `attributes` follow the class): left out of a model for
@@ -96,7 +128,8 @@ class MjcfWriter {
     line(0, "<mujoco model=\"exorehab_atalante\">");
     line(1, "<compiler angle=\"radian\" inertiafromgeom=\"false\"/>");
     line(1, "<option timestep=\"" + num(s.timestep) + "\" gravity=\"0 0 " + num(-s.gravity) +
-                "\" integrator=\"Euler\" solver=\"Newton\" iterations=\"50\"/>");
+                "\" integrator=\"Euler\" solver=\"Newton\" iterations=\"50\" "
+                "collision=\"predefined\"/>");
     line(1, "<size njmax=\"" + std::to_string(s.njmax) + "\" nconmax=\"" +
                 std::to_string(s.nconmax) + "\" nstack=\"" + std::to_string(s.nstack) + "\"/>");
     line(1, "<visual><global offwidth=\"1280\" offheight=\"720\"/></visual>");
@@ -183,6 +216,7 @@ class MjcfWriter {
     line(depth + 3, "<geom name=\"" + n + "_thigh\" type=\"capsule\" size=\"" +
                         num(kExoTubeRadius) + "\" fromto=\"" + vec(0, s * 0.06, -0.08) + " " +
                         vec(0, s * 0.06, -lt + 0.05) + "\"/>");
+    touchesGround(n + "_thigh");
     patientLimb(depth + 3, lt);
 
     line(depth + 3, "<body name=\"" + n + "_shank\" pos=\"" + vec(0, 0, -lt) + "\">");
@@ -191,6 +225,7 @@ class MjcfWriter {
     line(depth + 4, "<geom name=\"" + n + "_shank\" type=\"capsule\" size=\"" +
                         num(kExoTubeRadius) + "\" fromto=\"" + vec(0, s * 0.06, -0.03) + " " +
                         vec(0, s * 0.06, -ls + 0.08) + "\"/>");
+    touchesGround(n + "_shank");
     patientLimb(depth + 4, ls);
 
     line(depth + 4, "<body name=\"" + n + "_ankle_link\" pos=\"" + vec(0, 0, -ls) + "\">");
@@ -217,7 +252,9 @@ class MjcfWriter {
     line(depth + 7, "<geom name=\"" + n + "_sole_plate\" type=\"box\" material=\"sole\" size=\"" +
                         vec(0.5 * sole.length, 0.5 * sole.width, 0.5 * sole.thickness) +
                         "\" pos=\"" + vec(0.5 * sole.length - sole.back, 0, -0.5 * sole.thickness) +
-                        "\" friction=\"" + num(sole.friction) + " 0.005 0.0001\"/>");
+                        "\" friction=\"" + num(sole.friction) + " " + num(kTorsionalFriction) +
+                        " " + num(kRollingFriction) + "\"/>");
+    touchesGround(n + "_sole_plate", sole.friction);
     line(depth + 7, "<site name=\"" + n + "_ft\"/>");
     line(depth + 7, "<site name=\"" + n + "_sole\" pos=\"" + vec(0, 0, -sole.thickness) + "\"/>");
     line(depth + 6, "</body>");
@@ -245,15 +282,18 @@ class MjcfWriter {
     line(2,
          "<geom name=\"floor\" type=\"plane\" size=\"20 20 0.1\" material=\"grid\" "
          "contype=\"1\" conaffinity=\"0\" friction=\"" +
-             num(s.ground_friction) + " 0.005 0.0001\"/>");
+             num(s.ground_friction) + " " + num(kTorsionalFriction) + " " + num(kRollingFriction) +
+             "\"/>");
     line(2, "<body name=\"pelvis\" pos=\"" + vec(posture_.pelvis_x, 0, posture_.pelvis_z) + "\">");
     line(3, "<freejoint name=\"root\"/>");
     inertial(3, l.pelvis, l.patient.head_arms_trunk, 1.0);
     line(3, "<geom name=\"pelvis\" type=\"box\" size=\"" +
                 vec(0.08, l.hip_half_width + 0.06, 0.06) + "\" pos=\"" + vec(-0.06, 0, 0.06) +
                 "\"/>");
+    touchesGround("pelvis");
     line(3, "<geom name=\"backpack\" type=\"box\" size=\"0.06 0.16 0.14\" pos=\"" +
                 vec(-0.16, 0, 0.22) + "\"/>");
+    touchesGround("backpack");
     line(3, "<site name=\"pelvis\"/>");
     line(3, "<site name=\"imu\" pos=\"" + vec(p_.exo.imu_x, 0, p_.exo.imu_z) + "\"/>");
     // Where the simulator's pushes and the practitioner's hand act: the exoskeleton pelvis's own
@@ -266,8 +306,10 @@ class MjcfWriter {
          "<geom name=\"patient_trunk\" type=\"capsule\" material=\"skin\" size=\"0.13\" "
          "fromto=\"0 0 0.2 0 0 " +
              num(shoulder - 0.05) + "\"/>");
+    touchesGround("patient_trunk");
     line(3, "<geom name=\"patient_head\" type=\"sphere\" material=\"skin\" size=\"0.1\" pos=\"" +
                 vec(0, 0, shoulder + 0.16) + "\"/>");
+    touchesGround("patient_head");
 
     leg(3, Side{control::kSideNames[0], 1.0});
     leg(3, Side{control::kSideNames[1], -1.0});
@@ -331,6 +373,7 @@ class MjcfWriter {
   const ModelLayout& layout_;
   const StandingPosture& posture_;
   ModelUse use_;
+  std::vector<std::pair<std::string, double>> ground_contacts_;  ///< (geom, sliding friction)
   std::ostringstream out_;
 };
 

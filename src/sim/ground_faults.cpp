@@ -68,6 +68,33 @@ double groundHeight(const GroundFaults& ground, double x, double y) noexcept {
   return -(normal.x() * x + normal.y() * y) / normal.z();
 }
 
+namespace {
+
+/// The model checks only its predefined contact pairs: the bump touches every geom the floor
+/// touches, with the same settings (it copies the floor's friction), its pairs after the
+/// floor's.
+std::string withBumpContacts(const std::string& mjcf) {
+  const std::string floor_pair = "<pair geom1=\"floor\"";
+  const std::size_t end = mjcf.find("</contact>");
+  if (end == std::string::npos) {
+    throw std::invalid_argument("ground faults: the plant's MJCF has no contact pairs");
+  }
+  std::string bump_pairs;
+  for (std::size_t at = mjcf.find(floor_pair); at != std::string::npos && at < end;
+       at = mjcf.find(floor_pair, at + 1)) {
+    const std::size_t line_start = mjcf.rfind('\n', at) + 1;
+    const std::size_t line_end = mjcf.find('\n', at) + 1;
+    std::string pair = mjcf.substr(line_start, line_end - line_start);
+    pair.replace(pair.find("floor"), std::string("floor").size(), kBumpGeomName);
+    bump_pairs += pair;
+  }
+  std::string out = mjcf;
+  out.insert(mjcf.rfind('\n', end) + 1, bump_pairs);
+  return out;
+}
+
+}  // namespace
+
 std::string withGroundFaults(const std::string& mjcf, const GroundFaults& ground) {
   if (!ground.any()) return mjcf;
   check(ground);
@@ -96,6 +123,7 @@ std::string withGroundFaults(const std::string& mjcf, const GroundFaults& ground
   }
   std::string out = mjcf;
   out.replace(floor, floor_line.size(), edited);
+  if (b.height > 0.0) out = withBumpContacts(out);
   return out;
 }
 

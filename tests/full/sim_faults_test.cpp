@@ -471,6 +471,58 @@ TEST(GroundFaults, WithoutFaultsTheMjcfIsUnchanged) {
   EXPECT_THROW((void)exorehab::sim::withGroundFaults(mjcf, steep), std::invalid_argument);
 }
 
+// The model checks only predefined floor (and bump) pairs: in every placement, including a
+// fall onto the back and a sole on a bump, they find the contacts MuJoCo's dynamic collision
+// (every geom pair the contype/conaffinity filter lets through) finds, with the same settings.
+TEST(GroundFaults, PredefinedPairsFindTheContactsOfDynamicCollision) {
+  const exorehab::model::ModelParameters parameters;
+  exorehab::sim::GroundFaults bump;
+  bump.bump = {0.015, 0.1, 0.1, 0.4, 0.15};  // under the left sole's front
+  const Eigen::VectorXd standing = exorehab::model::standingConfiguration(parameters);
+  Eigen::VectorXd sunk = standing, lying = standing;
+  sunk[2] -= 0.001;
+  lying[2] = 0.12;  // on its back, pelvis pitched -90 degrees
+  lying[3] = std::sqrt(0.5);
+  lying[5] = -std::sqrt(0.5);
+  for (const exorehab::sim::GroundFaults& ground : {exorehab::sim::GroundFaults{}, bump}) {
+    const std::string predefined =
+        exorehab::sim::withGroundFaults(exorehab::model::generateMjcf(parameters), ground);
+    std::string dynamic = predefined;
+    const std::string option = "collision=\"predefined\"";
+    ASSERT_NE(dynamic.find(option), std::string::npos);
+    dynamic.replace(dynamic.find(option), option.size(), "collision=\"dynamic\"");
+    const exorehab::model::MjModelPtr a = exorehab::model::loadMjcfString(predefined);
+    const exorehab::model::MjModelPtr b = exorehab::model::loadMjcfString(dynamic);
+    const exorehab::model::MjDataPtr da(mj_makeData(a.get()));
+    const exorehab::model::MjDataPtr db(mj_makeData(b.get()));
+    for (const Eigen::VectorXd& q : {sunk, lying}) {
+      for (int i = 0; i < a->nq; ++i) da->qpos[i] = db->qpos[i] = q[i];
+      mj_forward(a.get(), da.get());
+      mj_forward(b.get(), db.get());
+      ASSERT_GT(da->ncon, 0);
+      ASSERT_EQ(da->ncon, db->ncon);
+      // The same contacts, in whatever order: matched by geoms and position.
+      int matched = 0;
+      for (int i = 0; i < da->ncon; ++i) {
+        const mjContact& c = da->contact[i];
+        for (int j = 0; j < db->ncon; ++j) {
+          const mjContact& d = db->contact[j];
+          const bool same_geoms = std::min(c.geom1, c.geom2) == std::min(d.geom1, d.geom2) &&
+                                  std::max(c.geom1, c.geom2) == std::max(d.geom1, d.geom2);
+          if (!same_geoms || std::abs(c.dist - d.dist) > 1e-12) continue;
+          if (Eigen::Map<const Eigen::Vector3d>(c.pos).isApprox(
+                  Eigen::Map<const Eigen::Vector3d>(d.pos), 1e-12) &&
+              c.dim == d.dim && std::equal(c.friction, c.friction + 5, d.friction)) {
+            ++matched;
+            break;
+          }
+        }
+      }
+      EXPECT_EQ(matched, da->ncon);
+    }
+  }
+}
+
 // Every sensor and actuator fault on at once: step() still allocates nothing.
 TEST(SimulatorFaults, StepWithEveryFaultAllocatesNothing) {
   SimulatorConfig config;

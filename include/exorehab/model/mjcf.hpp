@@ -13,6 +13,8 @@
 //           left_ft (top of the sole plate, below the ankle: F/T sensor between foot and sole),
 //           left_sole (bottom of the sole, below the ankle; x forward, z up)
 //   geoms   floor, left_sole_plate (the only geoms meant to touch the floor while walking)
+//   contact pairs floor against each robot geom that may touch it (collision="predefined": no
+//           other collision is checked)
 //   sensors <joint>_pos, <joint>_vel, imu_quat, imu_gyro, imu_accel, left_ft_force,
 //           left_ft_torque (all noise-free)
 //   keyframe standing
