@@ -156,10 +156,14 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
     if (!(e_short > e_long)) continue;
     // The knot at e_short (T_min itself belongs to the first piece).
     if (i < k - 1) {
-      const bool knot_feasible = feasible_at(e_short);
+      // Tested at the E of the time it would be reported as: with a narrow polygon the margin
+      // moves by more than the slack within one rounding of T, and the minimum-energy solve
+      // recomputes E from T.
+      const double t_knot = time_of(e_short);
+      const bool knot_feasible = feasible_at(std::exp(-w * t_knot));
       if (knot_feasible && !open) {
         open = true;
-        run_lower = time_of(e_short);
+        run_lower = t_knot;
       } else if (!knot_feasible && open) {
         // The run ended inside the previous piece, short of this root: locate it.
         ok = appendRun(p, w, run_lower,
@@ -169,7 +173,7 @@ bool feasibleTimeSet(const AxisProblem& problem, double horizon, TimeIntervals& 
       }
       if (knot_feasible) {
         last_feasible = e_short;
-        last_time = time_of(e_short);
+        last_time = t_knot;
       }
     }
     // The piece (e_long, e_short).

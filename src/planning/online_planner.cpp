@@ -113,6 +113,21 @@ double snapToBoundary(const TimeIntervals& feasible, double horizon, double t) n
   return t;
 }
 
+/// The minimum-energy solve found `duration`, taken from TT, outside TT after all (the two
+/// feasibility tests disagree by rounding): no plan is reported. The axis plan is overwritten,
+/// so the stored plan is dropped too (the controller holds the measured state, as before its
+/// first plan), never an empty plan passed off as one.
+PlanStatus reportUnreachableDuration(char axis, double duration, PlannerData& data) noexcept {
+  PlanResult& result = data.result;
+  setMessage(result, "duration %.17g s of TT is unreachable on axis %c at rounding; no plan",
+             duration, axis);
+  result.feasible.count = 0;
+  result.band.count = 0;
+  data.has_plan = false;
+  result.status = PlanStatus::infeasible;
+  return result.status;
+}
+
 AxisProblem axisProblem(double omega, lip::AxisState start, lip::AxisState goal, double u_min,
                         double u_max) noexcept {
   return {omega, start, goal, u_min, u_max};
@@ -158,17 +173,18 @@ PlanStatus solve(const PlannerModel& model, const PlanRequest& request,
   const bool warm = data.has_plan;
   const EnergyStatus sx = minimumEnergyControl(px, T, warm ? &data.plan_x : nullptr, data.plan_x);
   const EnergyStatus sy = minimumEnergyControl(py, T, warm ? &data.plan_y : nullptr, data.plan_y);
+  if (sx == EnergyStatus::infeasible || sy == EnergyStatus::infeasible) {
+    return reportUnreachableDuration(sx == EnergyStatus::infeasible ? 'x' : 'y', T, data);
+  }
   data.has_plan = true;
   result.time = T;
   result.cost = data.plan_x.cost + data.plan_y.cost;
   result.terminal_error = std::max(data.plan_x.terminal_error, data.plan_y.terminal_error);
   result.newton_iterations = data.plan_x.iterations + data.plan_y.iterations;
   result.status = granted ? PlanStatus::granted : PlanStatus::overridden;
-  if (sx == EnergyStatus::not_converged || sy == EnergyStatus::not_converged ||
-      sx == EnergyStatus::infeasible || sy == EnergyStatus::infeasible) {
+  if (sx == EnergyStatus::not_converged || sy == EnergyStatus::not_converged) {
     setMessage(result, "minimum-energy control: axis %s did not converge (terminal error %.3g m)",
-               (sx == EnergyStatus::converged || sx == EnergyStatus::bang_bang) ? "y" : "x",
-               result.terminal_error);
+               sx == EnergyStatus::not_converged ? "x" : "y", result.terminal_error);
   } else if (!granted) {
     setMessage(result, "target time %.6g s is not feasible; nearest feasible duration %.6g s",
                request.target_time, T);

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "exorehab/planning/axis_problem.hpp"
+#include "exorehab/planning/feasibility_polynomials.hpp"
 #include "reference.hpp"
 
 namespace {
@@ -316,6 +317,35 @@ TEST(FeasibleTimes, UnreachableGoalGivesAnEmptySet) {
   ASSERT_TRUE(planning::feasibleTimeSet(p, kHorizon, got));
   EXPECT_TRUE(got.empty()) << ref::describe(ref::spansOf(got));
   EXPECT_EQ(checkSet(p, kHorizon, 300), "");
+}
+
+// A sole narrowed to a point (fuzz_planner found it): a pendulum that passes over the point p
+// with speed -v at 0 and +v at T from the same position, c0 = p + v / (w sinh(w T / 2)),
+// reaches its goal at about T alone, and the margin, divided by the sole's width, moves by far
+// more than kFeasibilitySlack within one rounding of T. Every end of TT must still pass the
+// margin test at the very time reported (the minimum-energy solve recomputes e^{-w T} from it).
+TEST(FeasibleTimes, EndsOfTheSetAreReachableAtTheirOwnTimeOnNarrowSoles) {
+  ref::Rng rng(47);
+  int ends = 0;
+  for (int i = 0; i < 3000; ++i) {
+    const double w = rng.uniform(2.0, 4.5);
+    const double width = std::pow(10.0, rng.uniform(-11.0, -3.0));
+    const double point = rng.uniform(-0.05, 0.05);
+    const double T = rng.uniform(0.2, 2.5);
+    const double v = rng.uniform(0.01, 0.3);
+    const double c0 = point + v / (w * std::sinh(0.5 * w * T));
+    const AxisProblem p{w, {c0, -v}, {c0, v}, point - 0.5 * width, point + 0.5 * width};
+    TimeIntervals got;
+    ASSERT_TRUE(planning::feasibleTimeSet(p, kHorizon, got));
+    for (int k = 0; k < got.count; ++k) {
+      for (double end : {got.interval[k].lower, got.interval[k].upper}) {
+        ++ends;
+        EXPECT_GE(planning::reachabilityMargin(p, end), -planning::kFeasibilitySlack)
+            << describe(p) << " end " << num(end) << " of " << describe(ref::spansOf(got));
+      }
+    }
+  }
+  EXPECT_GT(ends, 500);
 }
 
 }  // namespace

@@ -539,6 +539,66 @@ TEST(OnlinePlanner, InfeasibleKeepsThePreviousPlan) {
   }
 }
 
+// fuzz_planner's finding: a lateral sole 2.4e-11 m wide that the pendulum crosses once. TT was
+// one interval whose lower end failed the minimum-energy solve's own test, and the solve
+// reported an overridden plan whose lateral axis was empty (CoP 0, 0.48 mm off the sole). Now
+// the plan exists and keeps its CoP on the sole at every instant; on random soles of the same
+// kind, every plan the planner reports does.
+TEST(OnlinePlanner, PlansOnAPointLikeSoleKeepTheCopOnIt) {
+  const PlannerModel model{2.0000001058104089, 5.0000000000145519};
+  PlanRequest r;
+  r.start = {{-0.1, 0.2000000001218723}, {0.03, -0.05}};
+  r.goal = {{0.099999999999683814, 0.2}, {0.03, 0.05}};
+  r.polygon = {-0.057, 0.293, 0.00047679225576489946, 0.00047679227941176469};
+  r.target_time = 1e-3;
+  r.remaining_path = 0.5;
+  const auto copOnSole = [](const PlannerData& d, const PlanRequest& q) -> std::string {
+    for (int k = 0; k <= 40; ++k) {
+      const double t = d.result.time * k / 40.0;
+      const planning::PlanSample s = planning::samplePlan(d, t);
+      if (s.y.cop < q.polygon.y_min - 1e-12 || s.y.cop > q.polygon.y_max + 1e-12 ||
+          s.x.cop < q.polygon.x_min - 1e-12 || s.x.cop > q.polygon.x_max + 1e-12) {
+        return "CoP (" + num(s.x.cop) + ", " + num(s.y.cop) + ") off the sole at t=" + num(t);
+      }
+    }
+    return "";
+  };
+  PlannerData data;
+  ASSERT_EQ(planning::solve(model, r, data), PlanStatus::overridden) << statusLine(data.result);
+  EXPECT_GT(data.plan_y.piece_count, 0);
+  EXPECT_EQ(copOnSole(data, r), "") << statusLine(data.result);
+
+  ref::Rng rng(53);
+  int plans = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const PlannerModel m{rng.uniform(2.0, 4.5), 5.0};
+    const double width = std::pow(10.0, rng.uniform(-11.0, -3.0));
+    const double point = rng.uniform(-0.05, 0.05);
+    const double T = rng.uniform(0.2, 2.5);
+    const double v = rng.uniform(0.01, 0.3);
+    const double c0 = point + v / (m.omega * std::sinh(0.5 * m.omega * T));
+    PlanRequest q = r;
+    q.start.x = {0.0, 0.0};  // standing still in x: TT_x is every duration
+    q.goal.x = {0.0, 0.0};
+    q.start.y = {c0, -v};
+    q.goal.y = {c0, v};
+    q.polygon.y_min = point - 0.5 * width;
+    q.polygon.y_max = point + 0.5 * width;
+    q.target_time = rng.uniform(0.05, 3.0);
+    PlannerData d;
+    const PlanStatus status = planning::solve(m, q, d);
+    if (status != PlanStatus::granted && status != PlanStatus::overridden) {
+      EXPECT_EQ(status, PlanStatus::infeasible) << statusLine(d.result);
+      EXPECT_EQ(messageOf(d.result).find("unreachable on axis"), std::string::npos)
+          << "TT and the minimum-energy solve disagree: " << statusLine(d.result);
+      continue;
+    }
+    ++plans;
+    EXPECT_EQ(copOnSole(d, q), "") << statusLine(d.result);
+  }
+  EXPECT_GT(plans, 200);  // the others: TT_y is empty or a lone instant, which TT drops
+}
+
 // ---------------------------------------------------------------------------------------------
 // Invalid inputs.
 

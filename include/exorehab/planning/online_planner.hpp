@@ -98,7 +98,10 @@ struct PlanSample {
 ///   u^2,
 /// with TT = TT_x ∩ TT_y found in closed form per axis and u_opt per axis by Newton.
 /// Invalid input gives PlanStatus::invalid with a message naming the field; an empty TT gives
-/// PlanStatus::infeasible and leaves the previous plan in `data` untouched.
+/// PlanStatus::infeasible and leaves the previous plan in `data` untouched. Should the
+/// minimum-energy solve of an axis still find the chosen duration outside TT (the two tests
+/// disagreeing at rounding), the result is PlanStatus::infeasible too, with no interval, and the
+/// stored plan is dropped (data.has_plan false): an axis without a plan is never reported as one.
 /// No allocation, no exception, bounded iterations. Cost: about 1-2 us per solve warm.
 PlanStatus solve(const PlannerModel& model, const PlanRequest& request, PlannerData& data) noexcept;
 
