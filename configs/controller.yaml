@@ -170,7 +170,7 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   imu_disagreement: 0.1745     # the loaded support sole, through the IMU attitude and the
   imu_disagreement_time: 0.05  # encoders, tilts more than this (10 deg) this long [rad], [s]
   planner_infeasible_time: 0.15  # OP's planner infeasible this long in single support [s]; 0 off
-  dcm_margin: 0.05        # the DCM further than this outside the box of the support and the
+  dcm_margin: 0.05        # the DCM further than this outside the hull of the support and the
                           # next sole: a fall warning and a stop [m]
   touch_down_deadline: 0.3  # the swung sole must carry touch_down_force this long after its
                           # single support ended, and before the next take-off [s]

@@ -221,11 +221,11 @@ void checkPlanner(const SafetyConfig& config, planning::PlanStatus status, bool 
   }
 }
 
-void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
-              const planning::SupportPolygon& reach, SafetyMonitorData& data) noexcept {
-  const double dx = std::max({reach.x_min - dcm.x(), 0.0, dcm.x() - reach.x_max});
-  const double dy = std::max({reach.y_min - dcm.y(), 0.0, dcm.y() - reach.y_max});
-  if (std::hypot(dx, dy) > config.dcm_margin) raise(Hazard::dcm_unrecoverable, data);
+void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm, const SupportHull& reach,
+              SafetyMonitorData& data) noexcept {
+  if ((dcm - projectOntoHull(reach, dcm)).norm() > config.dcm_margin) {
+    raise(Hazard::dcm_unrecoverable, data);
+  }
 }
 
 void checkSupportTracking(const SafetyConfig& config,

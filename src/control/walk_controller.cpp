@@ -26,6 +26,7 @@ namespace {
 constexpr int kLegJoints = RobotModel::kLegJointCount;
 /// Corners of a rectangular sole.
 constexpr int kSoleCorners = 4;
+
 /// sigma* counts as at L_max within this share of it (a sum of rate x dt may stop a rounding
 /// short).
 constexpr double kPathEndTolerance = 1e-9;
@@ -156,6 +157,20 @@ WalkControllerData makeControllerData(const WalkControllerModel& model,
     data.held_soles[side] = target_robot.framePlacement(soles[side]);
   }
   return data;
+}
+
+/// The convex hull of two axis-aligned soles (world) [m].
+SupportHull hullOfTwoSoles(const planning::SupportPolygon& a,
+                           const planning::SupportPolygon& b) noexcept {
+  const std::array<Eigen::Vector2d, 2 * kSoleCorners> corners = {{{a.x_min, a.y_min},
+                                                                  {a.x_max, a.y_min},
+                                                                  {a.x_max, a.y_max},
+                                                                  {a.x_min, a.y_max},
+                                                                  {b.x_min, b.y_min},
+                                                                  {b.x_max, b.y_min},
+                                                                  {b.x_max, b.y_max},
+                                                                  {b.x_min, b.y_max}}};
+  return convexHull(corners.data(), static_cast<int>(corners.size()));
 }
 
 }  // namespace
@@ -309,9 +324,9 @@ void WalkController::reactToHazards(double now) noexcept {
   if ((found & kStoppingHazards) != 0) beginStop(firstHazard(found & kStoppingHazards), now);
 }
 
-planning::SupportPolygon WalkController::dcmReach() const noexcept {
+SupportHull WalkController::dcmReach() const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  if (!inSingleSupport()) return data_.support_polygon;  // both soles
+  if (!inSingleSupport()) return data_.cop_hull;  // both soles
   const ReferencePhase& phase = currentPhase();
   const ReferenceStep& step = model_.reference.steps[phase.step];
   // The swing sole's nominal landing, moved with the support sole's own landing error.
@@ -322,7 +337,7 @@ planning::SupportPolygon WalkController::dcmReach() const noexcept {
           : model_.reference.final_soles[static_cast<int>(opposite(step.support))];
   Eigen::Vector3d moved = landing + (data_.support_origin - step.support_sole);
   moved.head<2>() += data_.landing_offset;  // step adaptation's
-  return boundingBox(data_.support_polygon, placedSole(sole, moved, {}));
+  return hullOfTwoSoles(data_.support_polygon, placedSole(sole, moved, {}));
 }
 
 void WalkController::checkLanding(double now) noexcept {
@@ -663,16 +678,8 @@ void WalkController::holdFeetHulls() noexcept {
 
 SupportHull WalkController::feetHull(SoleMargin margin) const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  std::array<Eigen::Vector2d, 2 * kSoleCorners> corners;
-  for (int side = 0; side < 2; ++side) {
-    const planning::SupportPolygon u = placedSole(sole, data_.held_soles[side].position, margin);
-    Eigen::Vector2d* sole_corners = corners.data() + kSoleCorners * side;
-    sole_corners[0] = {u.x_min, u.y_min};
-    sole_corners[1] = {u.x_max, u.y_min};
-    sole_corners[2] = {u.x_max, u.y_max};
-    sole_corners[3] = {u.x_min, u.y_max};
-  }
-  return convexHull(corners.data(), static_cast<int>(corners.size()));
+  return hullOfTwoSoles(placedSole(sole, data_.held_soles[0].position, margin),
+                        placedSole(sole, data_.held_soles[1].position, margin));
 }
 
 void WalkController::commandCop() noexcept {

@@ -3,9 +3,12 @@
 // them allocates nothing.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <initializer_list>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include "allocation_counter.hpp"
 #include "exorehab/control/safety_monitor.hpp"
@@ -427,10 +430,19 @@ TEST(SafetyMonitor, ALaggingJointOfALoadedLegIsFoundOnlyWhenItLasts) {
   EXPECT_FALSE(run(config, 1.0, kBoth, false));  // off
 }
 
-// The DCM against the box of the reach: its Euclidean distance outside, against the margin.
+/// The hull of axis-aligned soles [m], each {x_min, x_max, y_min, y_max}.
+SupportHull hullOf(std::initializer_list<std::array<double, 4>> soles) {
+  std::vector<Eigen::Vector2d> corners;
+  for (const auto& s : soles) {
+    corners.insert(corners.end(), {{s[0], s[2]}, {s[1], s[2]}, {s[1], s[3]}, {s[0], s[3]}});
+  }
+  return convexHull(corners.data(), static_cast<int>(corners.size()));
+}
+
+// The DCM against the hull of the reach: its Euclidean distance outside, against the margin.
 TEST(SafetyMonitor, DcmBeyondTheReachByMoreThanTheMargin) {
   const SafetyConfig config;
-  const planning::SupportPolygon reach{-0.1, 0.4, -0.2, 0.05};
+  const SupportHull reach = hullOf({{-0.1, 0.4, -0.2, 0.05}});
   const auto unrecoverable = [&](const Eigen::Vector2d& dcm) {
     SafetyMonitorData data;
     checkDcm(config, dcm, reach, data);
@@ -444,6 +456,35 @@ TEST(SafetyMonitor, DcmBeyondTheReachByMoreThanTheMargin) {
   // Past a corner: each axis inside the margin, the distance beyond it (0.8 m on both: 1.13 m).
   EXPECT_TRUE(unrecoverable({0.4 + 0.8 * m, 0.05 + 0.8 * m}));
   EXPECT_FALSE(unrecoverable({0.4 + 0.7 * m, 0.05 + 0.7 * m}));  // 0.99 m
+}
+
+// Feet a step apart (case 517 of the fault campaign stopped so, the right sole 20 cm ahead):
+// the hull's rear edge runs diagonally from the left sole's rear inner corner (-0.057, 0.039)
+// to the right sole's (0.140, -0.157). A DCM 6 cm behind that edge, on its normal, is past what
+// any CoP can bring back, though it lies inside the box around both soles, which the check used
+// before; 4 cm behind it is not.
+TEST(SafetyMonitor, DcmPastTheDiagonalEdgeOfAStaggeredStance) {
+  const SafetyConfig config;
+  const SupportHull reach = hullOf({{-0.057, 0.293, 0.039, 0.161}, {0.140, 0.490, -0.157, -0.035}});
+  const Eigen::Vector2d a(-0.057, 0.039), b(0.140, -0.157);
+  const Eigen::Vector2d edge = (b - a).normalized();
+  const Eigen::Vector2d outward(edge.y(), -edge.x());  // (-0.71, -0.71): behind and right
+  ASSERT_LT(outward.x(), 0.0);
+  ASSERT_LT(outward.y(), 0.0);
+  const Eigen::Vector2d middle = 0.5 * (a + b);
+  const auto unrecoverable = [&](const Eigen::Vector2d& dcm) {
+    SafetyMonitorData data;
+    checkDcm(config, dcm, reach, data);
+    return found(closeTick(0.0, data), Hazard::dcm_unrecoverable);
+  };
+  const Eigen::Vector2d far = middle + (config.dcm_margin + 0.01) * outward;
+  const Eigen::Vector2d near = middle + (config.dcm_margin - 0.01) * outward;
+  // Both inside the box of the two soles, x in [-0.057, 0.490], y in [-0.157, 0.161].
+  ASSERT_GT(far.x(), -0.057);
+  ASSERT_GT(far.y(), -0.157);
+  EXPECT_TRUE(unrecoverable(far));
+  EXPECT_FALSE(unrecoverable(near));
+  EXPECT_FALSE(unrecoverable(middle));
 }
 
 TEST(SafetyMonitor, TickOverrunsInARow) {
@@ -535,6 +576,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
   SafetyMonitorData data;
   const SensorReadings s = standingReadings(0.0);
   const Eigen::Matrix<double, 12, 1> target = Eigen::Matrix<double, 12, 1>::Zero();
+  const SupportHull unit_hull = hullOf({{-0.1, 0.1, -0.1, 0.1}});
   exorehab::testing::CountAllocations count;
   for (int k = 0; k < 100; ++k) {
     const double now = k * kPeriod;
@@ -544,7 +586,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkImuOdometry(config, Eigen::Matrix3d::Identity(), true, now, data);
     checkGroundTilt(config, Eigen::Matrix3d::Identity(), true, true, now, data);
     checkPlanner(config, planning::PlanStatus::granted, true, now, data);
-    checkDcm(config, Eigen::Vector2d::Zero(), {-0.1, 0.1, -0.1, 0.1}, data);
+    checkDcm(config, Eigen::Vector2d::Zero(), unit_hull, data);
     checkSupportTracking(config, target, s.joint_position, 3U, now, data);
     checkActuators(config, s.joint_torque, now, data);
     recordTorqueCommand(target, target, data);

@@ -11,6 +11,7 @@
 #include <limits>
 
 #include "exorehab/control/sensor_readings.hpp"
+#include "exorehab/control/support_hull.hpp"
 #include "exorehab/planning/online_planner.hpp"
 
 namespace exorehab::control {
@@ -83,7 +84,7 @@ struct SafetyConfig {
   double imu_disagreement_time = 0.05;  ///< ... this long [s]
   /// The planner is infeasible in single support this long [s]; 0: never a hazard.
   double planner_infeasible_time = 0.15;
-  /// The DCM lies further than this outside the box of the support and the next sole [m].
+  /// The DCM lies further than this outside the hull of the support and the next sole [m].
   double dcm_margin = 0.05;
   /// The sole that a single support swung must carry touch_down_force this long after the
   /// single support ended, and before the next take-off [s]. Fast steps land late (their swing
@@ -228,11 +229,13 @@ void checkGroundTilt(const SafetyConfig& config, const Eigen::Matrix3d& sole_rot
 void checkPlanner(const SafetyConfig& config, planning::PlanStatus status, bool single_support,
                   double now, SafetyMonitorData& data) noexcept;
 
-/// The DCM `dcm` [m] against `reach` [m], the box covering the support (the support sole, or
+/// The DCM `dcm` [m] against `reach`, the convex hull [m] of the support (the support sole, or
 /// both soles) and the next step's sole, all world frame: unrecoverable when the DCM lies
-/// further than dcm_margin outside it (its distance to the box).
-void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm,
-              const planning::SupportPolygon& reach, SafetyMonitorData& data) noexcept;
+/// further than dcm_margin outside it, |xi - proj_hull(xi)| > dcm_margin. The hull, not the
+/// box around it: with the feet a step apart, the box takes in corners that no CoP can reach.
+/// Cost: O(vertices), at most 8.
+void checkDcm(const SafetyConfig& config, const Eigen::Vector2d& dcm, const SupportHull& reach,
+              SafetyMonitorData& data) noexcept;
 
 /// The loaded legs' tracking: max_j |q*_j - q_j| [rad] over the six joints of each leg whose bit
 /// is set in `loaded_legs` (bit 0 left, bit 1 right), q* the controller's joint targets and q

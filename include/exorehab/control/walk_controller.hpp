@@ -306,8 +306,8 @@ class WalkController {
   void monitorTick(const SensorReadings& sensors, double now) noexcept;
   /// Closes the monitor's tick into the log, and begins a safe stop on a stopping hazard.
   void reactToHazards(double now) noexcept;
-  /// The box the DCM must stay near: the support and the next step's sole (world) [m].
-  planning::SupportPolygon dcmReach() const noexcept;
+  /// The hull the DCM must stay near: of the support and the next step's sole (world) [m].
+  SupportHull dcmReach() const noexcept;
   /// Tracks the landed sole's first load after a single support (missed_touch_down).
   void checkLanding(double now) noexcept;
   /// Re-anchors the odometry and the targets on the sole `anchor` and holds both soles where
