@@ -26,7 +26,6 @@ namespace {
 constexpr int kLegJoints = RobotModel::kLegJointCount;
 /// Corners of a rectangular sole.
 constexpr int kSoleCorners = 4;
-
 /// sigma* counts as at L_max within this share of it (a sum of rate x dt may stop a rounding
 /// short).
 constexpr double kPathEndTolerance = 1e-9;
