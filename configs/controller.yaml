@@ -28,7 +28,8 @@ planned_transfer:         # the planned double support (double_support: planned)
   pace_max: 4.0           # [-]; above pace_max (1.4): an override may grant a step faster than
                           # the fastest v_t
 take_off:                 # when a double support before a step may end
-  max_wait: 0.3           # longest wait past its planned duration for the DCM [s]; 0: none
+  max_wait: 0.8           # longest wait past its planned duration for the DCM [s]; 0: none
+                          # (README: 0.3, 0.5 and 0.8 s measured on the fault campaign)
   dcm_tolerance: 0.03     # the step starts once |xi - xi*| is this small [m]
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 

@@ -69,7 +69,7 @@ struct PlannedTransferConfig {
 /// support before a step lasts its planned duration and then, while the measured DCM is further
 /// than `dcm_tolerance` from the reference's, at most `max_wait` more, holding the DCM reference.
 struct TakeOffConfig {
-  double max_wait = 0.3;        ///< longest wait past the planned duration [s]; 0: none
+  double max_wait = 0.8;        ///< longest wait past the planned duration [s]; 0: none
   double dcm_tolerance = 0.03;  ///< |xi - xi*| at which the step may start [m]
 };
 
