@@ -82,6 +82,8 @@ const char* toString(Hazard hazard) noexcept {
       return "late_readings";
     case Hazard::imu_offset:
       return "imu_offset";
+    case Hazard::sole_rise:
+      return "sole_rise";
   }
   return "sensor_invalid";
 }
@@ -183,6 +185,15 @@ void checkImuOffset(const SafetyConfig& config, double offset_angle,
   if (config.max_imu_offset > 0.0 && offset_angle > config.max_imu_offset) {
     raise(Hazard::imu_offset, data);
   }
+}
+
+void checkSoleRise(const SafetyConfig& config, double height_difference,
+                   double held_height_difference, bool double_support, double now,
+                   SafetyMonitorData& data) noexcept {
+  if (!(config.max_sole_rise > 0.0)) return;
+  const bool risen =
+      double_support && std::abs(height_difference - held_height_difference) > config.max_sole_rise;
+  if (heldFor(risen, now, config.sole_rise_time, data.rise_since)) raise(Hazard::sole_rise, data);
 }
 
 void checkLateReadings(const SafetyConfig& config, bool late, double now,

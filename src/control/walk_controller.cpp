@@ -199,10 +199,12 @@ const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
     // Bridged by the last safe torques; once the burst outlasts the hold time, the walk stops
     // as soon as readings come back (and a fall is warned of meanwhile).
     reactToHazards(now);
+    data_.readings_held = true;
     data_.log.status = TickStatus::held_invalid_sensors;
     return data_.joint_torques;
   }
   adoptEstimatedJoints();
+  if (data_.readings_held) resumeAfterHeldReadings();
   if (data_.tick_reported) checkTickTime(safety, data_.tick_seconds, data_.safety);
   data_.tick_reported = false;
   checkEncoders(safety, raw_sensors, data_.v_target.tail<12>(), now, data_.safety);
@@ -267,6 +269,19 @@ void WalkController::adoptEstimatedJoints() noexcept {
   }
 }
 
+void WalkController::resumeAfterHeldReadings() noexcept {
+  data_.readings_held = false;
+  const EstimatedState& s = data_.estimator.state;
+  constexpr int kJoints = RobotModel::kJointCount;
+  constexpr int kAttitude = 3;  // the base's quaternion (w, x, y, z) follows its position
+  data_.q_target.segment<4>(kAttitude) = s.q.segment<4>(kAttitude);
+  data_.q_target.tail<kJoints>() = s.q.tail<kJoints>() + data_.held_position_error;
+  data_.v_target.head<RobotModel::kBaseVelocityCount>() =
+      s.v.head<RobotModel::kBaseVelocityCount>();
+  data_.v_target.tail<kJoints>() = s.v.tail<kJoints>() + data_.held_velocity_error;
+  anchorOn(data_.estimator.anchor_side);
+}
+
 void WalkController::requestStop() noexcept {
   raise(Hazard::stop_requested, data_.safety);
 }
@@ -313,6 +328,9 @@ void WalkController::monitorTick(const SensorReadings& sensors, double now) noex
   recordTorqueCommand(data_.joint_torques, model_.drive_torque_limit, data_.safety);
   checkLateReadings(safety, data_.readings_late, now, data_.safety);
   checkImuOffset(safety, Eigen::AngleAxisd(data_.estimator.imu_offset).angle(), data_.safety);
+  checkSoleRise(safety, s.sole[0].position.z() - s.sole[1].position.z(),
+                data_.held_soles[0].position.z() - data_.held_soles[1].position.z(),
+                !inSingleSupport(), now, data_.safety);
   reactToHazards(now);
 }
 

@@ -253,6 +253,8 @@ void WalkController::computeTorques(const SensorReadings& sensors) noexcept {
   const Vector12 position_error = data_.q_target.tail<kJoints>() - sensors.joint_position;
   const Vector12 velocity_error = data_.v_target.tail<kJoints>() - sensors.joint_velocity;
   data_.joint_error = position_error.cwiseAbs().maxCoeff();
+  data_.held_position_error = position_error;
+  data_.held_velocity_error = velocity_error;
   // A derivative term acting on late readings makes the stiff joint PD chatter.
   const double damping_scale = data_.readings_late ? config.late_readings_damping : 1.0;
   data_.joint_torques = config.support_stiffness.cwiseProduct(position_error) +

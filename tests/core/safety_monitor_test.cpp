@@ -571,6 +571,37 @@ TEST(SafetyMonitor, AnImuOffsetPastTheLimitIsFoundAtOnce) {
   EXPECT_FALSE(run(config, 1.0));  // off
 }
 
+// A held sole leaving the ground: the soles' height difference off the held one by more than
+// max_sole_rise for longer than sole_rise_time in double support, either sole (the sign does
+// not matter), both heights drifting together not (the leg odometry's drift), single support
+// never; a fall warning that stops the walk; 0 turns it off.
+TEST(SafetyMonitor, AHeldSoleOffTheGroundInDoubleSupportOnlyWhenItLasts) {
+  SafetyConfig config;
+  const int ticks = static_cast<int>(std::lround(config.sole_rise_time / kPeriod));
+  // The left sole at `left` [m], the right at `right`, held at 0.01 and 0 (a sole on a bump).
+  const auto run = [&](const SafetyConfig& c, double left, double right, bool double_support,
+                       int rising_ticks) {
+    SafetyMonitorData data;
+    for (int k = 0; k < rising_ticks; ++k) {
+      checkSoleRise(c, left - right, 0.01 - 0.0, double_support, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::sole_rise);
+  };
+  const double rise = config.max_sole_rise + 0.005;  // [m]
+  EXPECT_TRUE(run(config, 0.01 + rise, 0.0, true, ticks + 2));
+  EXPECT_TRUE(run(config, 0.01, rise, true, ticks + 2));         // the other sole
+  EXPECT_TRUE(run(config, 0.01, -rise, true, ticks + 2));        // the anchor rose: the other sinks
+  EXPECT_FALSE(run(config, 0.01 + rise, 0.0, true, ticks - 2));  // not for long enough
+  EXPECT_FALSE(run(config, 0.01 + config.max_sole_rise - 0.005, 0.0, true, ticks + 2));
+  EXPECT_FALSE(run(config, 0.01 + 0.2, 0.2, true, ticks + 2));    // both drift together
+  EXPECT_FALSE(run(config, 0.01 + rise, 0.0, false, ticks + 2));  // single support
+  EXPECT_TRUE(found(kStoppingHazards, Hazard::sole_rise));
+  EXPECT_TRUE(found(kFallWarningHazards, Hazard::sole_rise));
+  config.max_sole_rise = 0.0;
+  EXPECT_FALSE(run(config, 1.0, 0.0, true, 10 * ticks));  // off
+}
+
 TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
   const SafetyConfig config;
   SafetyMonitorData data;
@@ -593,6 +624,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     checkDriveCapacity(config, s.joint_torque_limit, target, target, data);
     checkLateReadings(config, true, now, data);
     checkImuOffset(config, 0.1, data);
+    checkSoleRise(config, 0.1, 0.0, true, now, data);
     closeTick(now, data);
   }
   EXPECT_EQ(count.news() + count.mallocs(), 0);

@@ -125,9 +125,9 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
       << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::SafetyConfig), 26 * sizeof(double))
+  EXPECT_EQ(sizeof(control::SafetyConfig), 28 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1056u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1072u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -35,10 +35,11 @@ enum class Hazard : int {
   drive_capacity,             ///< a drive reports less than the remaining single supports need
   late_readings,              ///< the readings lag the controller's clock, for long
   imu_offset,                 ///< the IMU's attitude needs a large correction to level the sole
+  sole_rise,                  ///< in double support a held sole leaves the ground
 };
 
 /// Number of hazards (one bit each).
-inline constexpr int kHazardCount = 17;
+inline constexpr int kHazardCount = 18;
 
 /// A set of hazards, one bit per Hazard.
 using HazardSet = std::uint32_t;
@@ -137,6 +138,14 @@ struct SafetyConfig {
   /// beyond what a walkable floor explains (the start refuses a slope over max_ground_tilt,
   /// 0.035 rad), so the attitude the balance runs on is in doubt. 0: never a hazard.
   double max_imu_offset = 0.05;
+  /// In a double support (and standing), the soles' estimated height difference departs from
+  /// the one they are held at by more than this [m] ... : a sole the controller holds on the
+  /// ground has left it (the robot rocks from foot to foot or rolls over one sole; measured on
+  /// the difference, so that a rising anchor sole shows as much as the other). The late-landing
+  /// sole of a fast step is 1-2 cm up (17 mm in the 90th percentile, README); a staggered stance
+  /// on a 3 deg slope holds its soles 2 cm apart in height. 0: never a hazard.
+  double max_sole_rise = 0.04;
+  double sole_rise_time = 0.02;  ///< ... this long [s]
   /// Duration of the stop transfer: from the state at the stop to rest over both soles [s].
   double stop_transfer_time = 0.8;
 };
@@ -150,9 +159,9 @@ inline constexpr HazardSet kStoppingHazards =
 /// loaded support sole that the estimate sees tilted past imu_disagreement is either the robot
 /// rolling over the sole's edge or an IMU that no longer gives the attitude the balance is
 /// estimated with: either way a fall may follow.
-inline constexpr HazardSet kFallWarningHazards = bit(Hazard::sensors_lost) |
-                                                 bit(Hazard::dcm_unrecoverable) |
-                                                 bit(Hazard::imu_odometry_disagreement);
+inline constexpr HazardSet kFallWarningHazards =
+    bit(Hazard::sensors_lost) | bit(Hazard::dcm_unrecoverable) |
+    bit(Hazard::imu_odometry_disagreement) | bit(Hazard::sole_rise);
 
 /// Ticks of torque commands a drive's reading is compared with: the reading reports the
 /// previous tick's command, a late one (latency, a dropped packet) an older one; 6 covers the
@@ -184,6 +193,7 @@ struct SafetyMonitorData {
   double steep_since = -1.0;         ///< ground tilt at the start [s]; < 0 none
   double deficit_since = -1.0;       ///< a drive's torque deficit [s]; < 0 none
   double late_since = -1.0;          ///< late readings [s]; < 0 none
+  double rise_since = -1.0;          ///< a held sole off the ground [s]; < 0 none
   TorqueCommandHistory torque_commands;  ///< what the drives were asked for
   int overruns = 0;                      ///< ticks over budget in a row
   double fall_warning_time = -1.0;       ///< first fall warning [s]; < 0 none
@@ -280,6 +290,14 @@ void checkDriveCapacity(const SafetyConfig& config,
 /// imu_tilt_correction_max_rate).
 void checkImuOffset(const SafetyConfig& config, double offset_angle,
                     SafetyMonitorData& data) noexcept;
+
+/// A held sole leaving the ground in double support: |dz - dz*| > max_sole_rise for longer than
+/// sole_rise_time, with dz = z_left - z_right the soles' estimated heights and dz* those they
+/// are held at [m] (`now` [s]). `double_support`: false in single support, where nothing is
+/// checked and the count starts anew.
+void checkSoleRise(const SafetyConfig& config, double height_difference,
+                   double held_height_difference, bool double_support, double now,
+                   SafetyMonitorData& data) noexcept;
 
 /// Late readings: `late` (this tick's readings lag the controller's clock by two ticks or
 /// more) for longer than late_readings_time (0: never).

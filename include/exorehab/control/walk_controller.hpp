@@ -164,6 +164,11 @@ struct WalkControllerData {
   Vector12 feedforward_torques = Vector12::Zero();  ///< inverse-dynamics torques [N m]
   Vector12 joint_torques = Vector12::Zero();        ///< the tick's command [N m]
   double joint_error = 0.0;                         ///< largest |q* - q| over the joints [rad]
+  /// The joint PD's errors q* - q, v* - v of the last tick with plausible readings [rad],
+  /// [rad/s]: what the held torques carry through a burst of implausible readings.
+  Vector12 held_position_error = Vector12::Zero();
+  Vector12 held_velocity_error = Vector12::Zero();
+  bool readings_held = false;  ///< the last tick's readings were implausible: torques held
 
   // Safety (safety_monitor.hpp, docs/safety.md).
   SafetyMonitorData safety;
@@ -280,6 +285,13 @@ class WalkController {
   /// After estimate(): the distrusted joints' positions as estimated (solved from a flat loaded
   /// sole, else their targets), for the joint PD.
   void adoptEstimatedJoints() noexcept;
+  /// The first tick after held readings: the body moved under the held torques, so the targets
+  /// restart where it is, q* = q + e and v* = v + e' (the joints as read, with the PD errors e,
+  /// e' of the last plausible tick; the base's attitude and rates as estimated, its position
+  /// re-anchored), and both soles are held where they are estimated (flat, on the anchor's
+  /// ground). The PD's torque then resumes from the held one instead of pulling the joints
+  /// back to where they were when the readings went.
+  void resumeAfterHeldReadings() noexcept;
   // Phase machine (walk_controller.cpp).
   bool inSingleSupport() const noexcept;
   /// The phase of the nominal timeline under way (the last one once finished).
