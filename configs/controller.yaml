@@ -193,6 +193,8 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
                           # stop the walk (a latency on the sensor bus) [s]; 0: walked on
   max_imu_offset: 0.05    # the tilt offset learned to level the support sole turns the IMU's
                           # attitude further than this: a biased or drifting IMU [rad]; 0 off
+  max_imu_offset_change: 0.02  # ... or turns it further than this from where it stood at the
+                          # first take-off: an IMU bias step during the walk [rad]; 0 off
   max_sole_rise: 0.04     # in a double support the soles' height difference departs from the
   sole_rise_time: 0.02    # one they are held at by more than this, this long: a held sole has
                           # left the ground (rocking, rolling over a sole): a fall warning and a

@@ -180,11 +180,12 @@ void checkDriveCapacity(const SafetyConfig& config,
   if ((derated && too_weak).any()) raise(Hazard::drive_capacity, data);
 }
 
-void checkImuOffset(const SafetyConfig& config, double offset_angle,
+void checkImuOffset(const SafetyConfig& config, double offset_angle, double offset_change_angle,
                     SafetyMonitorData& data) noexcept {
-  if (config.max_imu_offset > 0.0 && offset_angle > config.max_imu_offset) {
-    raise(Hazard::imu_offset, data);
-  }
+  const bool large = config.max_imu_offset > 0.0 && offset_angle > config.max_imu_offset;
+  const bool changed =
+      config.max_imu_offset_change > 0.0 && offset_change_angle > config.max_imu_offset_change;
+  if (large || changed) raise(Hazard::imu_offset, data);
 }
 
 void checkSoleRise(const SafetyConfig& config, double height_difference,

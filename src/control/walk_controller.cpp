@@ -327,7 +327,13 @@ void WalkController::monitorTick(const SensorReadings& sensors, double now) noex
   }
   recordTorqueCommand(data_.joint_torques, model_.drive_torque_limit, data_.safety);
   checkLateReadings(safety, data_.readings_late, now, data_.safety);
-  checkImuOffset(safety, Eigen::AngleAxisd(data_.estimator.imu_offset).angle(), data_.safety);
+  // The offset's change since the first take-off (phase 1), when it set the reference.
+  const Eigen::Quaterniond& offset = data_.estimator.imu_offset;
+  const double change =
+      data_.phase_index > 0
+          ? Eigen::AngleAxisd(offset * data_.take_off_imu_offset.inverse()).angle()
+          : 0.0;
+  checkImuOffset(safety, Eigen::AngleAxisd(offset).angle(), change, data_.safety);
   checkSoleRise(safety, s.sole[0].position.z() - s.sole[1].position.z(),
                 data_.held_soles[0].position.z() - data_.held_soles[1].position.z(),
                 !inSingleSupport(), now, data_.safety);
@@ -509,6 +515,7 @@ void WalkController::startPhase(int index, double now) noexcept {
     return;
   }
   const ReferenceStep& step = model_.reference.steps[phase.step];
+  if (phase.step == 0) data_.take_off_imu_offset = data_.estimator.imu_offset;
   data_.patient_path = 0.0;
   data_.path_end_time = -1.0;
   data_.raised_landing = false;

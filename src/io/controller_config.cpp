@@ -177,6 +177,7 @@ void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& 
   t.push_back({"safety.drive_capacity_margin", &c.drive_capacity_margin, 0.0, 10.0, false, "-"});
   t.push_back({"safety.late_readings_time", &c.late_readings_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.max_imu_offset", &c.max_imu_offset, 0.0, 3.2, false, "rad"});
+  t.push_back({"safety.max_imu_offset_change", &c.max_imu_offset_change, 0.0, 3.2, false, "rad"});
   t.push_back({"safety.max_sole_rise", &c.max_sole_rise, 0.0, 1.0, false, "m"});
   t.push_back({"safety.sole_rise_time", &c.sole_rise_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.sensor_hold_time", &c.sensor_hold_time, 0.0, 1.0, false, "s"});

@@ -553,22 +553,27 @@ TEST(SafetyMonitor, LateReadingsAreAHazardOnlyWhenTheyLast) {
   EXPECT_FALSE(run(config, 10 * ticks, -1));  // off
 }
 
-// The IMU offset: the learned correction's angle past max_imu_offset is the hazard at once, at
-// or under it none; 0 turns it off.
+// The IMU offset: the learned correction's angle past max_imu_offset, or its change since the
+// first take-off past max_imu_offset_change, is the hazard at once, at or under them none; 0
+// turns each off.
 TEST(SafetyMonitor, AnImuOffsetPastTheLimitIsFoundAtOnce) {
   SafetyConfig config;
-  const auto run = [&](const SafetyConfig& c, double angle) {
+  const auto run = [&](const SafetyConfig& c, double angle, double change) {
     SafetyMonitorData data;
-    checkImuOffset(c, angle, data);
+    checkImuOffset(c, angle, change, data);
     return found(closeTick(0.0, data), Hazard::imu_offset);
   };
-  EXPECT_TRUE(run(config, config.max_imu_offset + 1e-3));
-  EXPECT_FALSE(run(config, config.max_imu_offset));
-  EXPECT_FALSE(run(config, 0.0));
+  EXPECT_TRUE(run(config, config.max_imu_offset + 1e-3, 0.0));
+  EXPECT_FALSE(run(config, config.max_imu_offset, 0.0));
+  EXPECT_FALSE(run(config, 0.0, 0.0));
+  EXPECT_TRUE(run(config, 0.0, config.max_imu_offset_change + 1e-3));  // a step during the walk
+  EXPECT_FALSE(run(config, 0.0, config.max_imu_offset_change));
   EXPECT_TRUE(found(kStoppingHazards, Hazard::imu_offset));
   EXPECT_FALSE(found(kFallWarningHazards, Hazard::imu_offset));
+  config.max_imu_offset_change = 0.0;
+  EXPECT_FALSE(run(config, 0.0, 1.0));  // the change's check off
   config.max_imu_offset = 0.0;
-  EXPECT_FALSE(run(config, 1.0));  // off
+  EXPECT_FALSE(run(config, 1.0, 0.0));  // off
 }
 
 // A held sole leaving the ground: the soles' height difference off the held one by more than
@@ -623,7 +628,7 @@ TEST(SafetyMonitor, ATickOfEveryDetectorAllocatesNothing) {
     recordTorqueCommand(target, target, data);
     checkDriveCapacity(config, s.joint_torque_limit, target, target, data);
     checkLateReadings(config, true, now, data);
-    checkImuOffset(config, 0.1, data);
+    checkImuOffset(config, 0.1, 0.1, data);
     checkSoleRise(config, 0.1, 0.0, true, now, data);
     closeTick(now, data);
   }

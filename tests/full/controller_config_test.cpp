@@ -125,7 +125,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
       << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::SafetyConfig), 28 * sizeof(double))
+  EXPECT_EQ(sizeof(control::SafetyConfig), 29 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(WalkControllerConfig), 1072u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "

@@ -79,7 +79,7 @@ sim::WalkResult faultyWalk(const sim::SensorFaults& faults) {
 // NaN readings: a burst shorter than safety.sensor_hold_time is bridged by the last safe
 // torques and the walk completes; a longer one loses the sensors, warns of a fall, and the walk
 // stops once the readings are back. A tilted IMU attitude (0.25 rad, past the 10 deg the
-// support sole may tilt) disagrees with the leg odometry and stops the walk.
+// support sole may tilt) stops the walk and disagrees with the leg odometry.
 TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
   constexpr double kStart = 3.0;  // [s], the second single support
   const control::SafetyConfig safety;
@@ -101,8 +101,13 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
   tilted.imu_bias = {0.25, sim::FaultAxis::x, kStart};
   const sim::WalkResult disagreeing = faultyWalk(tilted);
   EXPECT_TRUE(disagreeing.stopped_safely) << "fell: " << sim::toString(disagreeing.fall);
-  EXPECT_EQ(disagreeing.stop_reason, control::Hazard::imu_odometry_disagreement);
-  EXPECT_GT(disagreeing.stop_time, kStart + safety.imu_disagreement_time);
+  // The offset learning the tilt moves past max_imu_offset_change first (imu_offset); the
+  // disagreement is found as well, and with it the fall warning.
+  EXPECT_EQ(disagreeing.stop_reason, control::Hazard::imu_offset);
+  EXPECT_NE(disagreeing.hazards_seen & control::bit(control::Hazard::imu_odometry_disagreement),
+            0u);
+  EXPECT_GT(disagreeing.fall_warning_time, kStart + safety.imu_disagreement_time);
+  EXPECT_GT(disagreeing.stop_time, kStart);
   EXPECT_LT(disagreeing.stop_time, kStart + 0.2);
 }
 
@@ -308,25 +313,66 @@ TEST(SafeStop, AnEncoderThatComesBackIsReadAgain) {
 // and once it turns the attitude by more than max_imu_offset the walk stops (imu_offset). The
 // drift's own angle, rate x t, passes the limit at max_imu_offset / rate; the offset follows it
 // with a lag of about imu_tilt_correction_time, so the stop comes within that (and a tick) of
-// it, and the robot stands. Without the detector the same walk completes on the offset alone.
+// it, and the robot stands. The offset's change since the first take-off (max_imu_offset_change,
+// off for that timing) stops the same drift sooner. Without either detector the same walk
+// completes on the offset alone.
 TEST(SafeStop, ADriftingImuStopsTheWalkOnceItsCorrectionPassesTheLimit) {
   constexpr double kRate = 0.02;  // [rad/s], pitch: the fault campaign's largest
   const control::SafetyConfig safety;
   const double reached = safety.max_imu_offset / kRate;                     // [s]
   const double lag = sim::WalkSetup{}.controller.imu_tilt_correction_time;  // [s]
+  const auto driftingWalk = [](double rate, bool change_checked) {
+    sim::WalkSetup setup = sixStepWalk();
+    setup.simulator.faults.sensors.imu_drift = {rate, sim::FaultAxis::y, 0.0};
+    if (!change_checked) setup.controller.safety.max_imu_offset_change = 0.0;
+    return sim::runWalk(setup);
+  };
   for (const double rate : {kRate, -kRate}) {
-    sim::SensorFaults drift;
-    drift.imu_drift = {rate, sim::FaultAxis::y, 0.0};
-    const sim::WalkResult r = faultyWalk(drift);
+    const sim::WalkResult r = driftingWalk(rate, false);
     EXPECT_TRUE(r.stopped_safely) << rate << " fell: " << sim::toString(r.fall);
     EXPECT_EQ(r.stop_reason, control::Hazard::imu_offset) << rate;
     EXPECT_GT(r.stop_time, reached) << rate;
     EXPECT_LT(r.stop_time, reached + lag + 0.2) << rate;
+    const sim::WalkResult sooner = driftingWalk(rate, true);
+    EXPECT_TRUE(sooner.stopped_safely) << rate << " fell: " << sim::toString(sooner.fall);
+    EXPECT_EQ(sooner.stop_reason, control::Hazard::imu_offset) << rate;
+    EXPECT_LT(sooner.stop_time, r.stop_time) << rate;
   }
   sim::WalkSetup unchecked = sixStepWalk();
   unchecked.simulator.faults.sensors.imu_drift = {kRate, sim::FaultAxis::y, 0.0};
   unchecked.controller.safety.max_imu_offset = 0.0;
+  unchecked.controller.safety.max_imu_offset_change = 0.0;
   EXPECT_TRUE(sim::runWalk(unchecked).completed);
+}
+
+// An IMU bias step during the walk (a pitch of 1.5 max_imu_offset_change at 3 s, under
+// max_imu_offset): the offset learns it (time constant imu_tilt_correction_time), and once it
+// has turned by max_imu_offset_change from the first take-off's the walk stops (imu_offset)
+// and the robot stands. Without that check the same walk walks on with the corrected attitude
+// and nothing found.
+TEST(SafeStop, AnImuBiasStepDuringTheWalkStopsItOnceTheCorrectionHasMoved) {
+  constexpr double kStart = 3.0;  // [s], the second single support
+  const control::SafetyConfig safety;
+  const double angle = 1.5 * safety.max_imu_offset_change;  // [rad]
+  ASSERT_LT(angle, safety.max_imu_offset);
+  const double lag = sim::WalkSetup{}.controller.imu_tilt_correction_time;  // [s]
+  for (const double sign : {1.0, -1.0}) {
+    sim::SensorFaults bias;
+    bias.imu_bias = {sign * angle, sim::FaultAxis::y, kStart};
+    const sim::WalkResult r = faultyWalk(bias);
+    EXPECT_TRUE(r.stopped_safely) << sign << " fell: " << sim::toString(r.fall);
+    EXPECT_EQ(r.stop_reason, control::Hazard::imu_offset) << sign;
+    // A first-order approach to the step passes 2/3 of it after ln 3 time constants (1.1),
+    // later where the learning waits for a flat loaded sole.
+    EXPECT_GT(r.stop_time, kStart + 0.5 * lag) << sign;
+    EXPECT_LT(r.stop_time, kStart + 4.0 * lag) << sign;
+  }
+  sim::WalkSetup unchecked = sixStepWalk();
+  unchecked.simulator.faults.sensors.imu_bias = {angle, sim::FaultAxis::y, kStart};
+  unchecked.controller.safety.max_imu_offset_change = 0.0;
+  const sim::WalkResult walked_on = sim::runWalk(unchecked);
+  EXPECT_TRUE(walked_on.completed);
+  EXPECT_EQ(walked_on.hazards_seen & control::bit(control::Hazard::imu_offset), 0u);
 }
 
 }  // namespace

@@ -138,6 +138,12 @@ struct SafetyConfig {
   /// beyond what a walkable floor explains (the start refuses a slope over max_ground_tilt,
   /// 0.035 rad), so the attitude the balance runs on is in doubt. 0: never a hazard.
   double max_imu_offset = 0.05;
+  /// ... or turns it by more than this [rad] from where it stood at the first take-off: the
+  /// offset levels the floor the walk starts on within a few tenths of a second standing, and
+  /// a uniform floor does not change it after; a bias step of the IMU during the walk does (the
+  /// fault campaign's 0.03 rad pitch step of case 168 made OP hold a step back for 1.5 s and
+  /// fall). 0: only max_imu_offset.
+  double max_imu_offset_change = 0.02;
   /// In a double support (and standing), the soles' estimated height difference departs from
   /// the one they are held at by more than this [m] ... : a sole the controller holds on the
   /// ground has left it (the robot rocks from foot to foot or rolls over one sole; measured on
@@ -286,9 +292,10 @@ void checkDriveCapacity(const SafetyConfig& config,
                         const Eigen::Matrix<double, 12, 1>& need, SafetyMonitorData& data) noexcept;
 
 /// A large IMU correction: `offset_angle` (the learned tilt offset's rotation angle [rad])
-/// above max_imu_offset. Found at once: the offset itself moves slowly (at most
-/// imu_tilt_correction_max_rate).
-void checkImuOffset(const SafetyConfig& config, double offset_angle,
+/// above max_imu_offset, or `offset_change_angle` (its rotation from the offset at the first
+/// take-off [rad]; 0 before it) above max_imu_offset_change (when > 0). Found at once: the offset
+/// itself moves slowly (at most imu_tilt_correction_max_rate).
+void checkImuOffset(const SafetyConfig& config, double offset_angle, double offset_change_angle,
                     SafetyMonitorData& data) noexcept;
 
 /// A held sole leaving the ground in double support: |dz - dz*| > max_sole_rise for longer than

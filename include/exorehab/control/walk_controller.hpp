@@ -181,6 +181,8 @@ struct WalkControllerData {
   /// The last single support ended on a touch-down on higher ground (unexpected_ground): the
   /// double support holds that sole where it stands.
   bool raised_landing = false;
+  /// The estimator's IMU tilt offset at the first take-off (identity before it).
+  Eigen::Quaterniond take_off_imu_offset = Eigen::Quaterniond::Identity();
   double com_ground_level = 0.0;  ///< the CoM height target's ground level [m]
   double landing_deadline = 0.0;  ///< by when it must [s]
 
