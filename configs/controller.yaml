@@ -103,6 +103,12 @@ unexpected_ground:        # a swing sole landing on ground higher than planned (
   press_depth: 0.005      # the landed sole is then held this far below where it stands, so that
                           # it stays loaded despite the odometry's millimetres of error [m]
 
+patient_landing:          # a loaded landing the patient has made before the granted path's end
+  enabled: true           # (docs/design.md, "Landing"): the single support ends there
+  min_path_share: 0.9     # once the patient's progress is at the path's end and the granted one
+                          # at least this share of it [-] ...
+  min_load_share: 0.5     # ... the swing sole carrying this share of both soles' force [-]
+
 pace_min: 0.25            # lower saturation of v_t, fraction of the step's nominal speed [-]
 pace_max: 1.4             # upper saturation of v_t, fraction of the step's mean nominal speed [-]:
                           # a little under the nominal profile's peak, so the fastest swings are
@@ -132,6 +138,10 @@ late_readings_damping: 0.5  # ... and the joint PD's damping scaled by this [-] 
                           # term on late readings makes the stiff PD chatter)
 max_step_extension: 4.0   # single support ends at the latest after this x its nominal
                           # duration [-]
+landed_leg_from_encoders: false  # true: at the double support after a step the landed leg's
+                          # joint targets start at its encoders, not at the swing path's targets
+                          # (README, "The patient's landing": better on the segment grid and to
+                          # the left, two fault cases worse)
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
 feedforward_min_load_share: 0.05  # in double support the feedforward's weight split gives each
                           # foot at least this share (at most 1 minus it) [-]: a foot on the

@@ -52,6 +52,7 @@ WalkOutcome summarizeWalk(control::Strategy strategy, const sim::WalkResult& r) 
   w.outcome = io::walkOutcome(r);
   w.steps_completed = r.steps_completed;
   w.steps_planned = r.steps_planned;
+  w.patient_landings = r.patient_landings;
   w.fall_reason = sim::toString(r.fall);
   w.fall_time = r.fall == sim::FallReason::none ? 0.0 : r.fall_time;
   w.stop_reason = r.stop_time >= 0.0 ? control::toString(r.stop_reason) : "";
@@ -104,6 +105,7 @@ Json caseRecordJson(const CaseRecord& record, const CampaignCase& c) {
          {"stop_time_s", w.stop_time},
          {"fall_warning_time_s", w.warning_time},
          {"hazards", w.hazards},
+         {"patient_landings", w.patient_landings},
          {"single_support_s", {w.single_support_min, w.single_support_mean, w.single_support_max}},
          {"max_help_force_N", w.max_help_force},
          {"max_cop_tracking_error_m", w.max_cop_tracking_error},
@@ -133,6 +135,7 @@ CaseRecord caseRecordFromJson(const Json& j) {
       o.stop_time = w.value("stop_time_s", -1.0);
       o.warning_time = w.value("fall_warning_time_s", -1.0);
       o.hazards = w.value("hazards", std::string());
+      o.patient_landings = w.value("patient_landings", 0);  // records before the count: none
       const Json& ss = w.at("single_support_s");
       o.single_support_min = ss.at(0).get<double>();
       o.single_support_mean = ss.at(1).get<double>();
@@ -204,7 +207,7 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
       << ",outcome,steps_completed,steps_planned,fall_reason,"
          "fall_time_s,single_support_min_s,single_support_mean_s,single_support_max_s,"
          "max_help_force_N,max_cop_tracking_error_m,overridden_share,error,stop_reason,"
-         "stop_time_s,fall_warning_time_s,hazards,solve_p99_us,wall_time_s\n";
+         "stop_time_s,fall_warning_time_s,hazards,patient_landings,solve_p99_us,wall_time_s\n";
   for (const CaseRecord& record : records) {
     const CampaignCase c = drawCase(spec, record.index);
     std::string efforts;
@@ -236,7 +239,8 @@ void writeCasesCsv(std::ostream& out, const CampaignSpec& spec,
           << csvNumber(w.max_help_force) << ',' << csvNumber(w.max_cop_tracking_error) << ','
           << csvNumber(w.overridden_share) << ',' << error << ',' << w.stop_reason << ','
           << csvTime(w.stop_time) << ',' << csvTime(w.warning_time) << ',' << w.hazards << ','
-          << csvNumber(w.solve_p99_us) << ',' << csvNumber(w.wall_time) << '\n';
+          << w.patient_landings << ',' << csvNumber(w.solve_p99_us) << ',' << csvNumber(w.wall_time)
+          << '\n';
     }
   }
 }

@@ -282,6 +282,16 @@ void WalkController::resumeAfterHeldReadings() noexcept {
   anchorOn(data_.estimator.anchor_side);
 }
 
+void WalkController::adoptLandedLeg(Side landed) noexcept {
+  const EstimatedState& s = data_.estimator.state;
+  if (!s.valid) return;
+  const int leg = kLegJoints * static_cast<int>(landed);
+  data_.q_target.segment<kLegJoints>(RobotModel::kBaseCoordinateCount + leg) =
+      s.q.segment<kLegJoints>(RobotModel::kBaseCoordinateCount + leg);
+  data_.v_target.segment<kLegJoints>(RobotModel::kBaseVelocityCount + leg) =
+      s.v.segment<kLegJoints>(RobotModel::kBaseVelocityCount + leg);
+}
+
 void WalkController::requestStop() noexcept {
   raise(Hazard::stop_requested, data_.safety);
 }
@@ -455,13 +465,15 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
   const double nominal = step.touch_down - step.take_off;
   if (path_done && data_.path_end_time < 0.0) data_.path_end_time = now;
   const bool raised = touched && !path_done && !stopping() && raisedLanding(step, swing);
+  const bool landed = touched && !path_done && !stopping() && landedWithThePatient(step, swing);
   // During a safe stop a touch-down ends the step wherever the path is: both feet down is the
   // stop's aim (a sagging body puts the swing sole on the ground early). So does one on higher
-  // ground than planned, which stops the walk.
-  const bool done = ((path_done || stopping() || raised) && touched) ||
+  // ground than planned, which stops the walk, and a loaded landing the patient has made.
+  const bool done = ((path_done || stopping() || raised || landed) && touched) ||
                     (path_done && now - data_.path_end_time > config.touch_down_wait) ||
                     elapsed > config.max_step_extension * nominal;
   if (done) {
+    if (landed) ++data_.patient_landings;
     recordStep(step, elapsed);
     data_.landing_pending = !touched;
     data_.landing_deadline = now + config.safety.touch_down_deadline;
@@ -479,6 +491,13 @@ bool WalkController::raisedLanding(const ReferenceStep& step, int swing) noexcep
   data_.raised_landing = true;
   raise(Hazard::unexpected_ground, data_.safety);
   return true;
+}
+
+bool WalkController::landedWithThePatient(const ReferenceStep& step, int swing) const noexcept {
+  const double length = step.swing_path.length();
+  const auto& force = data_.estimator.state.normal_force;
+  return patientLanded(model_.config.patient_landing, data_.patient_path / length,
+                       data_.reference.path / length, force[swing], force[1 - swing]);
 }
 
 void WalkController::recordStep(const ReferenceStep& step, double elapsed) noexcept {
@@ -500,6 +519,11 @@ void WalkController::startPhase(int index, double now) noexcept {
   // Re-anchor the odometry and the target model on the support foot at take-off (a foot that
   // just landed may still bounce or slide; in double support the previous anchor stays).
   const bool take_off = phase.kind == PhaseKind::single_support;
+  const bool after_step =
+      index > 0 && model_.reference.phases[index - 1].kind == PhaseKind::single_support;
+  if (!take_off && after_step && model_.config.landed_leg_from_encoders) {
+    adoptLandedLeg(opposite(model_.reference.phases[index - 1].support));
+  }
   anchorOn(take_off || index == 0 ? phase.support : data_.estimator.anchor_side);
   if (!take_off) {
     const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];

@@ -157,6 +157,13 @@ void addStepAdaptation(std::vector<ControllerParameterEntry>& t, control::StepAd
   t.push_back({"step_adaptation.max_rate", &c.max_rate, 0.0, 10.0, true, "m/s"});
 }
 
+/// The patient's landing keys (`patient_landing.*`, docs/design.md).
+void addPatientLanding(std::vector<ControllerParameterEntry>& t, control::PatientLandingConfig& c) {
+  t.push_back({"patient_landing.enabled", &c.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"patient_landing.min_path_share", &c.min_path_share, 0.0, 1.0, false, "-"});
+  t.push_back({"patient_landing.min_load_share", &c.min_load_share, 0.0, 1.0, false, "-"});
+}
+
 /// The unexpected ground's keys (`unexpected_ground.*`, docs/safety.md).
 void addUnexpectedGround(std::vector<ControllerParameterEntry>& t,
                          control::UnexpectedGroundConfig& c) {
@@ -243,6 +250,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
   addStepAdaptation(t, c.step_adaptation);
   addUnexpectedGround(t, c.unexpected_ground);
+  addPatientLanding(t, c.patient_landing);
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});
   t.push_back({"pace_max", &c.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"polygon_margin.forward", &c.polygon_margin.forward, 0.0, 0.1, false, "m"});
@@ -256,6 +264,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"late_readings_damping", &c.late_readings_damping, 0.0, 1.0, false, "-"});
   t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});
   t.push_back({"feedforward", &c.feedforward, 0.0, 0.0, false, ""});
+  t.push_back({"landed_leg_from_encoders", &c.landed_leg_from_encoders, 0.0, 0.0, false, ""});
   t.push_back({"feedforward_min_load_share", &c.feedforward_min_load_share, 0.0, 0.5, false, "-"});
   t.push_back({"planner_horizon", &c.planner_horizon, 0.0, 60.0, true, "s"});
   t.push_back({"tr_filter_time", &c.tr_filter_time, 0.0, 1.0, false, "s"});

@@ -182,6 +182,7 @@ Json walkSummaryJson(const sim::WalkResult& result, const WalkRunInfo& info) {
   summary["pace"] = info.pace;
   summary["steps_completed"] = result.steps_completed;
   summary["steps_planned"] = result.steps_planned;
+  summary["patient_landings"] = result.patient_landings;
   summary["single_support_durations_s"] = numbers(result.single_support_durations);
   summary["max_reference_cop_outside_m"] = number(result.max_reference_cop_outside);
   summary["end_of_step_com_error_m"] = numbers(result.end_of_step_com_errors);

@@ -461,6 +461,7 @@ WalkResult SteppedWalk::result() const {
   result.wall_time =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - s.wall_start).count();
   result.steps_completed = s.controller.stepsCompleted();
+  result.patient_landings = s.controller.patientLandings();
   result.single_support_durations = s.controller.singleSupportDurations();
   result.end_of_step_com_errors = s.controller.endOfStepComErrors();
   const bool still = s.simulator.truth().com_velocity.head<2>().norm() < s.setup.still_velocity;

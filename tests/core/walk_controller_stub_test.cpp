@@ -26,8 +26,10 @@ namespace planning = exorehab::planning;
 
 /// How the stub plant's swing sole meets the ground.
 enum class Landing {
-  at_path_end,  ///< loaded from the tick after sigma* reaches L_max
-  never,        ///< never loaded (the controller must end the step by itself)
+  at_path_end,   ///< loaded from the tick after sigma* reaches L_max
+  never,         ///< never loaded (the controller must end the step by itself)
+  with_patient,  ///< loaded from the tick after the patient's sigma reaches L_max, with sigma*
+                 ///< at 90 % of it or more (a plant whose legs are longer than the model's)
 };
 
 /// A controller on two stubs, and the loop of a plant that follows its targets.
@@ -69,9 +71,11 @@ struct StubLoop {
     std::array<double, 2> force{};
     force[static_cast<int>(last.support)] = weight;
     const double length = walk.steps[last.step].swing_path.length();
-    if (landing == Landing::at_path_end && last.sigma_ref >= length * (1.0 - 1e-9)) {
-      force[static_cast<int>(opposite(last.support))] = weight / 2;
-    }
+    const bool at_path_end = landing != Landing::never && last.sigma_ref >= length * (1.0 - 1e-9);
+    const bool with_patient = landing == Landing::with_patient &&
+                              last.sigma >= length * (1.0 - 1e-9) && last.sigma_ref >= 0.9 * length;
+    if (at_path_end) force[static_cast<int>(opposite(last.support))] = weight / 2;
+    if (with_patient) force = {weight / 2, weight / 2};  // the landed sole takes half the weight
     return force;
   }
   SensorReadings sensors() const {
@@ -160,6 +164,44 @@ TEST(WalkControllerPhases, WithoutTouchDownTheStepEndsAfterTheWaitOrTheLongestSt
     ASSERT_GE(loop.controller.singleSupportDurations().size(), 1u);
     EXPECT_NEAR(loop.controller.singleSupportDurations()[0],
                 config.max_step_extension * SyntheticWalk::kSingleSupport, 2.5e-3);
+  }
+}
+
+// OP slows the swing where the patient pushes, so that the patient's sigma reaches the path's
+// end before sigma*. A sole loaded then, before sigma* = L_max, has landed (patient_landing):
+// the single support ends at the first tick that reads it, sigma* short of L_max; without the
+// rule it goes on until sigma* reaches L_max, the landed sole held in the air by the plan.
+TEST(WalkControllerPhases, ALoadedLandingThePatientHasMadeEndsTheSingleSupport) {
+  for (const bool enabled : {true, false}) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.patient_landing.enabled = enabled;
+    StubLoop loop(config);
+    loop.landing = Landing::with_patient;
+    loop.run(1.5, 1.4);
+    const std::vector<std::size_t> switches = phaseSwitches(loop.logs);
+    ASSERT_GE(switches.size(), 2u) << enabled;
+    const std::size_t end = switches[1];  // the first tick of the double support after step 0
+    const TickLog& last_single = loop.logs[end - 1];
+    ASSERT_EQ(last_single.phase, PhaseKind::single_support);
+    const double length = loop.walk.steps[0].swing_path.length();
+    // The first tick whose forces carry the landing: the one after the patient's sigma reached
+    // L_max with sigma* past 90 % (Landing::with_patient, written out again).
+    std::size_t landed = 0;
+    for (std::size_t i = switches[0]; i < end && landed == 0; ++i) {
+      const TickLog& log = loop.logs[i];
+      if (log.sigma >= length * (1.0 - 1e-9) && log.sigma_ref >= 0.9 * length) landed = i + 1;
+    }
+    ASSERT_GT(landed, 0u) << "the patient never got ahead of sigma*: the test walks nothing";
+    ASSERT_LT(loop.logs[landed - 1].sigma_ref, length * (1.0 - 1e-6));
+    if (enabled) {
+      EXPECT_EQ(end, landed) << "the step ends at the tick that reads the loaded sole";
+      EXPECT_LT(last_single.sigma_ref, length * (1.0 - 1e-6));
+      EXPECT_GE(loop.controller.patientLandings(), 1);
+    } else {
+      EXPECT_EQ(loop.controller.patientLandings(), 0);
+      EXPECT_GT(end, landed);
+      EXPECT_GE(last_single.sigma_ref, length * (1.0 - 1e-9));
+    }
   }
 }
 

@@ -125,9 +125,12 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
       << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::PatientLandingConfig), 3 * sizeof(double))
+      << "PatientLandingConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 29 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1072u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1104u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

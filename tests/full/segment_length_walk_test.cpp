@@ -66,3 +66,59 @@ TEST(SegmentLengths, ALongThighLandsEveryStepOnTimeWithTheHeightAboveTheSupport)
 }
 
 }  // namespace
+
+// A shank set long with the thigh short (the segment grid's failing corner, docs/design.md
+// "Landing"): the sole is down before the swing path says so, and the swing leg's joint targets
+// P(sigma*) lie below the ground. At the double support the support PD then presses that sole
+// in (a spike of two body weights, then a bounce); with `landed_leg_from_encoders` the landed
+// leg's targets start at its encoders and the landing stays near the weight it carries. Physics
+// is the reference: the simulator's sole force readings in each double support's first 20 ms.
+struct LandingForces {
+  double largest = 0.0;  ///< the landed sole's largest reading in those 20 ms, every landing [N]
+  double weight = 0.0;   ///< both soles' mean reading standing before the first step [N]
+};
+LandingForces landingForces(bool from_encoders) {
+  sim::WalkSetup setup = exorehab::testing::sixStepWalk();
+  setup.gait.footsteps.steps = 4;
+  setup.plant_model.exo.thigh_length *= 0.95;
+  setup.plant_model.exo.shank_length *= 1.025;
+  setup.simulator.noise.seed = 2;
+  setup.controller.landed_leg_from_encoders = from_encoders;
+  constexpr int kLandingTicks = 20;  // 20 ms at the 1 kHz control period
+  auto previous = std::make_shared<sim::TickRow>();
+  auto since_landing = std::make_shared<int>(kLandingTicks);
+  auto landed = std::make_shared<int>(0);
+  auto forces = std::make_shared<LandingForces>();
+  auto standing_ticks = std::make_shared<int>(0);
+  setup.on_tick = [=](const sim::TickRow& row, sim::WalkInput&) {
+    constexpr double kSettled = 0.5, kFirstTakeOff = 1.0;  // standing, settled [s]
+    if (row.log.time >= kSettled && row.log.time < kFirstTakeOff) {
+      forces->weight += row.log.sole_force[0] + row.log.sole_force[1];
+      ++*standing_ticks;
+    }
+    const bool was_single = previous->log.phase == control::PhaseKind::single_support;
+    if (was_single && row.log.phase == control::PhaseKind::double_support) {
+      *since_landing = 0;
+      *landed = previous->log.support == control::Side::left ? 1 : 0;
+    }
+    if (*since_landing < kLandingTicks) {
+      ++*since_landing;
+      forces->largest =
+          std::max(forces->largest, row.log.sole_force[static_cast<std::size_t>(*landed)]);
+    }
+    *previous = row;
+    return true;
+  };
+  sim::runWalk(setup);
+  forces->weight /= std::max(*standing_ticks, 1);
+  return *forces;
+}
+
+TEST(SegmentLengths, ALandedLegsTargetsFromItsEncodersDoNotPressTheSoleIn) {
+  const LandingForces pressed = landingForces(false);
+  const LandingForces adopted = landingForces(true);
+  ASSERT_GT(pressed.weight, 500.0);
+  EXPECT_GT(pressed.largest, 1.5 * pressed.weight)
+      << "the swing path's targets press the landed sole in";
+  EXPECT_LT(adopted.largest, adopted.weight) << "from the encoders: at most the weight it carries";
+}

@@ -286,6 +286,7 @@ TEST(WalkSummary, HasTheDocumentedKeysInOrder) {
                                           "pace",
                                           "steps_completed",
                                           "steps_planned",
+                                          "patient_landings",
                                           "single_support_durations_s",
                                           "max_reference_cop_outside_m",
                                           "end_of_step_com_error_m",

@@ -22,6 +22,7 @@ struct WalkOutcome {
   std::string outcome = "error";  ///< completed | stopped_safely | fell | incomplete | error
   std::string error;              ///< what went wrong, for outcome "error"
   int steps_completed = 0, steps_planned = 0;
+  int patient_landings = 0;  ///< single supports ended at a patient's landing
   std::string fall_reason = "none";
   double fall_time = 0.0;      ///< [s]
   std::string stop_reason;     ///< the hazard that started a safe stop; "" without one

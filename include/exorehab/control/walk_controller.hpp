@@ -114,6 +114,7 @@ struct WalkControllerData {
   double landing_waited = 0.0;      ///< how long the clock has waited [s]
   bool finished = false;            ///< the last phase is over: the robot stands
   int steps_completed = 0;          ///< single supports ended
+  int patient_landings = 0;         ///< ... of which at a patient's landing (patient_landing)
   double path_end_time = -1.0;      ///< when sigma* reached L_max in this step [s]; < 0 not yet
   double previous_step_pace = 1.0;  ///< nominal / actual duration of the last single support
   std::vector<double> single_support_durations;  ///< per step, measured [s]
@@ -220,6 +221,8 @@ class WalkController {
   const TickLog& log() const noexcept { return data_.log; }
   bool finished() const noexcept { return data_.finished; }
   int stepsCompleted() const noexcept { return data_.steps_completed; }
+  /// Single supports ended at a loaded landing the patient made before sigma* = L_max.
+  int patientLandings() const noexcept { return data_.patient_landings; }
   /// Measured single-support durations so far [s] (fixed capacity: one per step).
   const std::vector<double>& singleSupportDurations() const noexcept {
     return data_.single_support_durations;
@@ -311,6 +314,12 @@ class WalkController {
   /// Whether the loaded swing sole `swing` has met ground higher than planned before its path's
   /// end (config.unexpected_ground); if so, raises unexpected_ground and marks the landing.
   bool raisedLanding(const ReferenceStep& step, int swing) noexcept;
+  /// Whether the swing sole has landed, loaded, once the patient has swung the whole path and
+  /// before the granted path's end (config.patient_landing).
+  bool landedWithThePatient(const ReferenceStep& step, int swing) const noexcept;
+  /// The landed leg's joint targets and rates set to the estimate's (its encoders), at the
+  /// double support that follows a step (config.landed_leg_from_encoders).
+  void adoptLandedLeg(Side landed) noexcept;
   void startPhase(int index, double now) noexcept;
   /// Starts the stop's transfer to rest in the current double support, from now.
   void startStopTransfer(double now) noexcept;

@@ -6,6 +6,7 @@
 
 #include "exorehab/control/dcm_admittance.hpp"
 #include "exorehab/control/foot_force_control.hpp"
+#include "exorehab/control/patient_landing.hpp"
 #include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/step_adaptation.hpp"
 #include "exorehab/control/support_hull.hpp"
@@ -90,6 +91,7 @@ struct WalkControllerConfig {
   FootForceControlConfig foot_force;         ///< force difference control and foot damping
   StepAdaptationConfig step_adaptation;      ///< the swing sole lands where the DCM error asks
   UnexpectedGroundConfig unexpected_ground;  ///< a landing on ground higher than planned
+  PatientLandingConfig patient_landing;      ///< a loaded landing the patient has made early
   double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
   double pace_max = 1.4;   ///< [-] (README: above it the fastest swings landed late)
   /// Shrink of the sole for the planner, the LIP CoP and the transfers (forward: toe and heel,
@@ -119,6 +121,10 @@ struct WalkControllerConfig {
   double late_readings_damping = 0.5;
   double max_step_extension = 4.0;  ///< SS ends at the latest after this x nominal duration [-]
   bool feedforward = true;          ///< add floating-base inverse dynamics of the targets to the PD
+  /// At the double support after a step, the landed leg's joint targets start at its measured
+  /// joints instead of the swing path's targets (which a sole already on the ground cannot
+  /// reach). Off: README, "The patient's landing", measures both.
+  bool landed_leg_from_encoders = false;
   /// In double support, the feedforward gives each foot at least this share of the weight, at
   /// most 1 minus it [-].
   double feedforward_min_load_share = 0.05;

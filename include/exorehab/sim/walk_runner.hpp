@@ -161,6 +161,7 @@ struct WalkResult {
   double fall_time = 0.0;  ///< [s]
   int steps_completed = 0;
   int steps_planned = 0;
+  int patient_landings = 0;  ///< single supports ended at a patient's landing (docs/design.md)
   std::vector<double> single_support_durations;  ///< [s]
   std::vector<double> end_of_step_com_errors;    ///< [m]
   double max_reference_cop_outside = 0.0;        ///< largest distance of u* outside U [m]
