@@ -189,9 +189,10 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   tick_overruns: 5        # caller reports tick times: a real-time loop; so many in a row [-])
   support_tracking_error: 0.08  # a joint of a leg carrying the robot further than this from its
   support_tracking_time: 0.05   # target this long: the drive cannot hold it [rad], [s]; 0 off
-  max_ground_tilt: 0.035  # standing before the first step, a loaded sole seen through the IMU's
+  max_ground_tilt: 0.026  # standing before the first step, a loaded sole seen through the IMU's
   ground_tilt_time: 0.2   # own attitude tilted more than this [rad] for this long [s]: the ground
-                          # is too steep to walk on (2 deg: the walk's measured limit, docs/faults.md)
+                          # is too steep to walk on (1.5 deg: the walk's measured limit,
+                          # docs/faults.md; 2 deg until this release)
   actuator_deficit: 10.0  # a drive's delivered torque further than this from every command of
   actuator_deficit_time: 0.05  # the last 6 ticks (clamped to its rating) this long: it cannot
                           # deliver (a cut limit, lost power) [N m], [s]; 0 off

@@ -107,9 +107,9 @@ struct SafetyConfig {
   double support_tracking_time = 0.05;  ///< ... this long [s]
   /// Standing before the first step, a loaded sole seen through the IMU's own attitude (before
   /// the estimator's tilt offset levels it) and the encoders tilts more than this from the
-  /// horizontal [rad] (2 deg: the walk's measured limit; on a slope-only campaign the walks on
-  /// more fell in 26 of 42 cases, those on less in 1 of 18, docs/faults.md) ...
-  double max_ground_tilt = 0.035;
+  /// horizontal [rad] (1.5 deg: the walk's measured limit; the fault campaign drawn with seed
+  /// 21 fell on 5 of its slopes of 1.5-2.1 deg, docs/faults.md; 2 deg until this release) ...
+  double max_ground_tilt = 0.026;
   double ground_tilt_time = 0.2;  ///< ... this long [s]
   /// A drive's delivered torque (its reading) lies further than this from every torque it was
   /// asked for over the last kTorqueHistoryTicks ticks, each clamped to its rated limit [N m]
