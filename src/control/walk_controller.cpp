@@ -464,8 +464,9 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
   const bool touched = data_.estimator.state.normal_force[swing] > config.touch_down_force;
   const double nominal = step.touch_down - step.take_off;
   if (path_done && data_.path_end_time < 0.0) data_.path_end_time = now;
-  const bool raised = touched && !path_done && !stopping() && raisedLanding(step, swing);
-  const bool landed = touched && !path_done && !stopping() && landedWithThePatient(step, swing);
+  const bool early_touch = touched && !path_done && !stopping();
+  const bool raised = early_touch && raisedLanding(step, swing);
+  const bool landed = early_touch && landedWithThePatient(step, swing);
   // During a safe stop a touch-down ends the step wherever the path is: both feet down is the
   // stop's aim (a sagging body puts the swing sole on the ground early). So does one on higher
   // ground than planned, which stops the walk, and a loaded landing the patient has made.
@@ -526,8 +527,7 @@ void WalkController::startPhase(int index, double now) noexcept {
   }
   anchorOn(take_off || index == 0 ? phase.support : data_.estimator.anchor_side);
   if (!take_off) {
-    const ReferencePhase& previous = model_.reference.phases[std::max(index - 1, 0)];
-    data_.awaiting_landing = index > 0 && previous.kind == PhaseKind::single_support;
+    data_.awaiting_landing = after_step;
     data_.landing_waited = 0.0;
     if (stopping()) {
       startStopTransfer(now);

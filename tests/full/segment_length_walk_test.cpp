@@ -85,33 +85,36 @@ LandingForces landingForces(bool from_encoders) {
   setup.simulator.noise.seed = 2;
   setup.controller.landed_leg_from_encoders = from_encoders;
   constexpr int kLandingTicks = 20;  // 20 ms at the 1 kHz control period
-  auto previous = std::make_shared<sim::TickRow>();
-  auto since_landing = std::make_shared<int>(kLandingTicks);
-  auto landed = std::make_shared<int>(0);
-  auto forces = std::make_shared<LandingForces>();
-  auto standing_ticks = std::make_shared<int>(0);
-  setup.on_tick = [=](const sim::TickRow& row, sim::WalkInput&) {
+  struct Watch {
+    sim::TickRow previous;
+    int since_landing = kLandingTicks;  // ticks into the current landing's window
+    std::size_t landed = 0;             // the landed sole, by Side
+    int standing_ticks = 0;
+    LandingForces forces;
+  };
+  auto watch = std::make_shared<Watch>();
+  setup.on_tick = [watch](const sim::TickRow& row, sim::WalkInput&) {
     constexpr double kSettled = 0.5, kFirstTakeOff = 1.0;  // standing, settled [s]
+    Watch& w = *watch;
     if (row.log.time >= kSettled && row.log.time < kFirstTakeOff) {
-      forces->weight += row.log.sole_force[0] + row.log.sole_force[1];
-      ++*standing_ticks;
+      w.forces.weight += row.log.sole_force[0] + row.log.sole_force[1];
+      ++w.standing_ticks;
     }
-    const bool was_single = previous->log.phase == control::PhaseKind::single_support;
+    const bool was_single = w.previous.log.phase == control::PhaseKind::single_support;
     if (was_single && row.log.phase == control::PhaseKind::double_support) {
-      *since_landing = 0;
-      *landed = previous->log.support == control::Side::left ? 1 : 0;
+      w.since_landing = 0;
+      w.landed = w.previous.log.support == control::Side::left ? 1 : 0;
     }
-    if (*since_landing < kLandingTicks) {
-      ++*since_landing;
-      forces->largest =
-          std::max(forces->largest, row.log.sole_force[static_cast<std::size_t>(*landed)]);
+    if (w.since_landing < kLandingTicks) {
+      ++w.since_landing;
+      w.forces.largest = std::max(w.forces.largest, row.log.sole_force[w.landed]);
     }
-    *previous = row;
+    w.previous = row;
     return true;
   };
   sim::runWalk(setup);
-  forces->weight /= std::max(*standing_ticks, 1);
-  return *forces;
+  watch->forces.weight /= std::max(watch->standing_ticks, 1);
+  return watch->forces;
 }
 
 TEST(SegmentLengths, ALandedLegsTargetsFromItsEncodersDoNotPressTheSoleIn) {
