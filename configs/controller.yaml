@@ -142,6 +142,9 @@ landed_leg_from_encoders: false  # true: at the double support after a step the 
                           # joint targets start at its encoders, not at the swing path's targets
                           # (README, "The patient's landing": better on the segment grid and to
                           # the left, two fault cases worse)
+finish_plan_after_landing: false  # true: a double support after a landing before sigma* =
+                          # L_max first plays the rest of OP's single-support plan, then the
+                          # transfer (README, "Measured and not kept: the rest of the plan")
 feedforward: true         # add the floating-base inverse dynamics of the targets to the PD
 feedforward_min_load_share: 0.05  # in double support the feedforward's weight split gives each
                           # foot at least this share (at most 1 minus it) [-]: a foot on the
@@ -169,6 +172,9 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
                           # lying flat (at its target on a leg in the air) instead of read
   sensor_hold_time: 0.02  # NaN or out-of-range readings are bridged by the last safe torques
                           # this long at most; longer: sensors_lost, a stop and a fall warning [s]
+  imu_coast_time: 0.2     # the IMU implausible, the encoders good: the walk goes on with the
+                          # IMU's last plausible readings this long at most [s] (0: no coasting)
+  force_coast_time: 0.2   # the same for the soles' force/torque sensors [s]
   max_joint_speed: 30     # an encoder rate above this is out of range [rad/s]
   max_imu_rate: 20        # a gyroscope rate above this is out of range [rad/s]
   max_specific_force: 100 # an accelerometer reading above this (about 10 g) [m/s^2]

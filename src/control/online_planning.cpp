@@ -90,11 +90,30 @@ void OnlinePlanningReference::followPlan(const ReferenceInput& input,
     lip.cop = clampToPolygon(lip.dcm, placedSole(step.polygon, origin, polygon_margin_));
     return;
   }
+  lip = samplePlanAtAge(origin);
+}
+
+LipReference OnlinePlanningReference::samplePlanAtAge(
+    const Eigen::Vector3d& origin) const noexcept {
   const planning::PlanSample sample = planner_.sample(plan_age_);
+  LipReference lip;
   lip.com = Eigen::Vector2d(sample.x.com, sample.y.com) + origin.head<2>();
   lip.com_velocity = Eigen::Vector2d(sample.x.velocity, sample.y.velocity);
   lip.cop = Eigen::Vector2d(sample.x.cop, sample.y.cop) + origin.head<2>();
   lip.dcm = Eigen::Vector2d(sample.x.dcm, sample.y.dcm) + origin.head<2>();
+  return lip;
+}
+
+double OnlinePlanningReference::planTimeLeft() const noexcept {
+  const planning::PlannerData& data = planner_.data();
+  return data.has_plan ? std::max(data.plan_x.duration - plan_age_, 0.0) : 0.0;
+}
+
+void OnlinePlanningReference::followPlanRest(const ReferenceInput& input,
+                                             ReferenceState& state) noexcept {
+  if (!planner_.data().has_plan) return;
+  plan_age_ += period_;
+  state.lip = samplePlanAtAge(input.support_origin);
 }
 
 void OnlinePlanningReference::update(const ReferenceInput& input, ReferenceState& state) noexcept {

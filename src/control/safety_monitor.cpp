@@ -46,6 +46,23 @@ bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
 
 }  // namespace
 
+bool imuPlausible(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  const double norm = s.imu_orientation.norm();
+  return s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
+         s.imu_linear_acceleration.allFinite() &&
+         s.imu_angular_velocity.norm() <= config.max_imu_rate &&
+         s.imu_linear_acceleration.norm() <= config.max_specific_force &&
+         norm >= kQuaternionNormMin && norm <= kQuaternionNormMax;
+}
+
+bool solesPlausible(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  for (const SoleWrench& sole : s.sole) {
+    if (!sole.force.allFinite() || !sole.torque.allFinite()) return false;
+    if (sole.force.norm() > config.max_sole_force) return false;
+  }
+  return true;
+}
+
 const char* toString(Hazard hazard) noexcept {
   switch (hazard) {
     case Hazard::sensor_invalid:

@@ -189,12 +189,13 @@ WalkController::WalkController(const WalkControllerConfig& config, RobotModel& e
 
 const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
                                      double pace_ratio) noexcept {
-  const SensorReadings& sensors = withoutStuckEncoders(compensateLatency(raw_sensors));
+  const SensorReadings& readings = withCoasting(raw_sensors);
+  const SensorReadings& sensors = withoutStuckEncoders(compensateLatency(readings));
   const double now = sensors.time;
   data_.log.time = now;
   const SafetyConfig& safety = model_.config.safety;
   data_.estimator.distrusted_joints = distrustedJoints();
-  if (!readingsPlausible(safety, raw_sensors, now, data_.safety) ||
+  if (!readingsPlausible(safety, readings, now, data_.safety) ||
       !control::estimate(model_.estimator, estimation_robot_, sensors, data_.estimator)) {
     // Bridged by the last safe torques; once the burst outlasts the hold time, the walk stops
     // as soon as readings come back (and a fall is warned of meanwhile).
@@ -254,6 +255,69 @@ const SensorReadings& WalkController::withoutStuckEncoders(const SensorReadings&
         data_.v_target[RobotModel::kBaseVelocityCount + j];
   }
   return data_.compensated_sensors;
+}
+
+namespace {
+
+/// Whether a group missing since `lost_since` [s] (now its first tick when < 0, set here) is
+/// still coasted at `now`: it had plausible readings, and for at most `coast_time` [s] (> 0).
+bool stillCoasted(bool had_readings, double coast_time, double now, double& lost_since) noexcept {
+  if (lost_since < 0.0) lost_since = now;
+  return had_readings && coast_time > 0.0 && now - lost_since <= coast_time;
+}
+
+/// The hazard a group's implausible readings record: NaN/Inf, or out of range.
+Hazard implausibility(bool finite) noexcept {
+  return finite ? Hazard::sensor_out_of_range : Hazard::sensor_invalid;
+}
+
+}  // namespace
+
+const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors) noexcept {
+  const SafetyConfig& safety = model_.config.safety;
+  WalkControllerData::CoastedReadings& c = data_.coasted;
+  SensorReadings& last = c.last;
+  const bool imu_good = imuPlausible(safety, sensors);
+  const bool soles_good = solesPlausible(safety, sensors);
+  if (imu_good) {
+    last.imu_orientation = sensors.imu_orientation;
+    last.imu_angular_velocity = sensors.imu_angular_velocity;
+    last.imu_linear_acceleration = sensors.imu_linear_acceleration;
+    c.has_imu = true;
+    c.imu_lost_since = -1.0;
+  }
+  if (soles_good) {
+    last.sole = sensors.sole;
+    c.has_soles = true;
+    c.soles_lost_since = -1.0;
+  }
+  const double now = sensors.time;
+  const bool imu =
+      !imu_good && stillCoasted(c.has_imu, safety.imu_coast_time, now, c.imu_lost_since);
+  const bool soles =
+      !soles_good && stillCoasted(c.has_soles, safety.force_coast_time, now, c.soles_lost_since);
+  if (!imu && !soles) return sensors;
+  // The other readings are checked as they came (readingsPlausible() in tick()).
+  SensorReadings& held = data_.coasted_sensors;
+  held = sensors;
+  if (imu) {
+    held.imu_orientation = last.imu_orientation;
+    held.imu_angular_velocity = last.imu_angular_velocity;
+    held.imu_linear_acceleration = last.imu_linear_acceleration;
+    raise(implausibility(sensors.imu_orientation.coeffs().allFinite() &&
+                         sensors.imu_angular_velocity.allFinite() &&
+                         sensors.imu_linear_acceleration.allFinite()),
+          data_.safety);
+  }
+  if (soles) {
+    held.sole = last.sole;
+    bool finite = true;
+    for (const SoleWrench& sole : sensors.sole) {
+      finite = finite && sole.force.allFinite() && sole.torque.allFinite();
+    }
+    raise(implausibility(finite), data_.safety);
+  }
+  return held;
 }
 
 unsigned WalkController::distrustedJoints() const noexcept {
@@ -405,7 +469,8 @@ double WalkController::nominalTime(double now) const noexcept {
   const double elapsed = now - data_.phase_start;
   const double duration = data_.reference.phase_duration;
   const double scale = duration > 0.0 ? (phase.end - phase.start) / duration : 1.0;
-  return std::min(phase.start + elapsed * scale, phase.end);
+  // Before phase_start (the rest of the last plan played first), the transfer's start.
+  return std::clamp(phase.start + elapsed * scale, phase.start, phase.end);
 }
 
 void WalkController::updatePhase(double now) noexcept {
@@ -529,10 +594,12 @@ void WalkController::startPhase(int index, double now) noexcept {
   if (!take_off) {
     data_.awaiting_landing = after_step;
     data_.landing_waited = 0.0;
+    data_.playing_plan_rest = false;
     if (stopping()) {
       startStopTransfer(now);
     } else {
       holdFeetHulls();
+      if (after_step) playPlanRest(now);
       double_support_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock),
                                             data_.reference);
     }
@@ -558,10 +625,23 @@ void WalkController::startPhase(int index, double now) noexcept {
   data_.landing_offset.setZero();
 }
 
+void WalkController::playPlanRest(double now) noexcept {
+  const WalkControllerConfig& config = model_.config;
+  if (!config.finish_plan_after_landing ||
+      config.double_support != DoubleSupportReference::nominal) {
+    return;
+  }
+  const double left = single_support_reference_->planTimeLeft();
+  if (left <= 0.0) return;
+  data_.playing_plan_rest = true;
+  data_.phase_start = now + left;  // the transfer's clock starts where the plan ends
+}
+
 void WalkController::startStopTransfer(double now) noexcept {
   data_.stop_transfer = true;
   data_.phase_start = now;
   data_.awaiting_landing = false;  // the stop's clock runs from now, landed or not
+  data_.playing_plan_rest = false;
   holdFeetHulls();
   data_.reference.plan = PlanReport{};  // also when a stop starts within a phase
   stop_reference_->startPhase(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
@@ -686,9 +766,15 @@ void WalkController::referenceSingleSupport(const SensorReadings& sensors, doubl
 
 void WalkController::referenceDoubleSupport(double now) noexcept {
   data_.target_velocity = 0.0;
-  ReferenceStrategy& strategy =
-      data_.stop_transfer && !data_.finished ? *stop_reference_ : *double_support_reference_;
-  strategy.update(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
+  if (data_.playing_plan_rest && now >= data_.phase_start) data_.playing_plan_rest = false;
+  const bool stop = data_.stop_transfer && !data_.finished;
+  if (data_.playing_plan_rest && !stop) {
+    single_support_reference_->followPlanRest(referenceInput(now, 0.0, kNoPatientClock),
+                                              data_.reference);
+  } else {
+    ReferenceStrategy& strategy = stop ? *stop_reference_ : *double_support_reference_;
+    strategy.update(referenceInput(now, 0.0, kNoPatientClock), data_.reference);
+  }
   data_.reference.plan.solve_us = 0.0;
   if (now - data_.phase_start > data_.reference.phase_duration && !data_.finished &&
       !data_.stop_transfer) {

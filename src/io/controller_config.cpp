@@ -188,6 +188,8 @@ void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& 
   t.push_back({"safety.max_sole_rise", &c.max_sole_rise, 0.0, 1.0, false, "m"});
   t.push_back({"safety.sole_rise_time", &c.sole_rise_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.sensor_hold_time", &c.sensor_hold_time, 0.0, 1.0, false, "s"});
+  t.push_back({"safety.imu_coast_time", &c.imu_coast_time, 0.0, 1.0, false, "s"});
+  t.push_back({"safety.force_coast_time", &c.force_coast_time, 0.0, 1.0, false, "s"});
   t.push_back({"safety.max_joint_speed", &c.max_joint_speed, 0.0, 1e3, true, "rad/s"});
   t.push_back({"safety.max_imu_rate", &c.max_imu_rate, 0.0, 1e3, true, "rad/s"});
   t.push_back({"safety.max_specific_force", &c.max_specific_force, 0.0, 1e4, true, "m/s^2"});
@@ -265,6 +267,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"max_step_extension", &c.max_step_extension, 1.0, 10.0, false, "-"});
   t.push_back({"feedforward", &c.feedforward, 0.0, 0.0, false, ""});
   t.push_back({"landed_leg_from_encoders", &c.landed_leg_from_encoders, 0.0, 0.0, false, ""});
+  t.push_back({"finish_plan_after_landing", &c.finish_plan_after_landing, 0.0, 0.0, false, ""});
   t.push_back({"feedforward_min_load_share", &c.feedforward_min_load_share, 0.0, 0.5, false, "-"});
   t.push_back({"planner_horizon", &c.planner_horizon, 0.0, 60.0, true, "s"});
   t.push_back({"tr_filter_time", &c.tr_filter_time, 0.0, 1.0, false, "s"});

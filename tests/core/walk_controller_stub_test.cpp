@@ -205,6 +205,52 @@ TEST(WalkControllerPhases, ALoadedLandingThePatientHasMadeEndsTheSingleSupport) 
   }
 }
 
+// After a landing before sigma* = L_max, OP's plan had time left. With
+// finish_plan_after_landing the double support plays that rest first, so that c* and xi* go on
+// from where they were (without it they jump to the nominal end-of-step state), and the
+// transfer's clock starts where the plan ends: the double support lasts the plan's time left
+// longer, and c* does not step where the transfer takes over (the plan ends at the nominal
+// end-of-step state, where the moved nominal transfer starts).
+TEST(WalkControllerPhases, AfterAnEarlyLandingTheRestOfThePlanIsPlayedFirst) {
+  struct Seen {
+    double time_left = 0.0;    // the last single-support tick's T_opt [s]
+    double dcm_jump = 0.0;     // |xi*| change into the double support [m]
+    double largest_com = 0.0;  // largest per-tick |c*| change in the double support [m]
+    double duration = 0.0;     // of the double support after step 0 [s]
+  };
+  const auto walk = [](bool finish_plan) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.finish_plan_after_landing = finish_plan;
+    StubLoop loop(config);
+    loop.landing = Landing::with_patient;
+    loop.run(2.0, 1.4);
+    const std::vector<std::size_t> switches = phaseSwitches(loop.logs);
+    EXPECT_GE(switches.size(), 3u);
+    Seen seen;
+    if (switches.size() < 3u) return seen;
+    const std::vector<TickLog>& logs = loop.logs;
+    const std::size_t begin = switches[1], end = switches[2];
+    seen.time_left = logs[begin - 1].planned_time;
+    seen.dcm_jump = (logs[begin].dcm_ref - logs[begin - 1].dcm_ref).norm();
+    for (std::size_t i = begin + 1; i < end; ++i) {
+      seen.largest_com = std::max(seen.largest_com, (logs[i].com_ref - logs[i - 1].com_ref).norm());
+    }
+    seen.duration = logs[end].time - logs[begin].time;
+    EXPECT_GE(loop.controller.patientLandings(), 1) << finish_plan;
+    return seen;
+  };
+  const Seen off = walk(false);
+  const Seen on = walk(true);
+  ASSERT_GT(on.time_left, 0.02) << "the landing must leave the plan time to play";
+  EXPECT_NEAR(on.time_left, off.time_left, 1e-9) << "the single supports are the same walk";
+  // One tick of the plan moves xi* by at most xi*' dt (a few tenths of a millimetre at these
+  // speeds); the jump to the nominal end-of-step state is the plan's time left of motion.
+  EXPECT_LT(on.dcm_jump, 1e-3);
+  EXPECT_GT(off.dcm_jump, 5.0 * on.dcm_jump + 1e-3);
+  EXPECT_LT(on.largest_com, 1e-3) << "c* steps where the transfer takes over";
+  EXPECT_NEAR(on.duration - off.duration, on.time_left, 0.002);
+}
+
 /// Largest per-tick change of c* and xi* away from the phase switches [m].
 struct InPhaseSteps {
   double com = 0.0, dcm = 0.0;
@@ -313,11 +359,47 @@ TEST(WalkControllerTick, InvalidSensorsHoldTheLastTorques) {
                               ? loop.controller.tick(loop.sensors(), 1.0)
                               : Vector12::Zero();
   SensorReadings broken = loop.sensors();
-  broken.sole[0].force.x() = std::numeric_limits<double>::quiet_NaN();
+  broken.joint_velocity[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(loop.controller.tick(broken, 1.0), before);
   EXPECT_EQ(loop.controller.log().status, TickStatus::held_invalid_sensors);
   loop.controller.tick(loop.sensors(), 1.0);
   EXPECT_EQ(loop.controller.log().status, TickStatus::ok);
+}
+
+// A sole's force reading NaN, the encoders good: the tick runs on the soles' last plausible
+// readings (safety.force_coast_time): the same estimated sole forces and torques as a tick given
+// those readings (the fresh ones, but for the NaN, read 100 N more on that sole); the NaN is
+// recorded as sensor_invalid. With the coast off, the torques are held.
+TEST(WalkControllerTick, ASoleReadingLostAloneIsCoastedOnItsLastOne) {
+  for (const bool coast : {true, false}) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    if (!coast) config.safety.force_coast_time = 0.0;
+    StubLoop loop(config);
+    StubLoop twin(config);  // the same walk, given the soles' last readings instead of the NaN
+    loop.run(0.5, 1.0);
+    twin.run(0.5, 1.0);
+    const SensorReadings good = loop.sensors();
+    const Vector12 before = loop.controller.tick(good, 1.0);
+    twin.controller.tick(good, 1.0);
+    SensorReadings next = loop.sensors();
+    next.time = good.time + config.period;
+    next.sole[0].force.z() += 100.0;  // [N]
+    SensorReadings broken = next;
+    broken.sole[0].force.x() = std::numeric_limits<double>::quiet_NaN();
+    SensorReadings held_soles = next;
+    held_soles.sole = good.sole;
+    const Vector12 torques = loop.controller.tick(broken, 1.0);
+    if (coast) {
+      EXPECT_EQ(loop.controller.log().status, TickStatus::ok);
+      EXPECT_EQ(torques, twin.controller.tick(held_soles, 1.0));
+      EXPECT_EQ(loop.controller.data().estimator.state.normal_force,
+                twin.controller.data().estimator.state.normal_force);
+      EXPECT_NE(loop.controller.log().hazards & bit(Hazard::sensor_invalid), 0u);
+    } else {
+      EXPECT_EQ(loop.controller.log().status, TickStatus::held_invalid_sensors);
+      EXPECT_EQ(torques, before);
+    }
+  }
 }
 
 /// The point the robot rests over after a walk or a safe stop: the nominal final CoM moved

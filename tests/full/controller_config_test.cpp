@@ -128,9 +128,9 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::PatientLandingConfig), 3 * sizeof(double))
       << "PatientLandingConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::SafetyConfig), 29 * sizeof(double))
+  EXPECT_EQ(sizeof(control::SafetyConfig), 31 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1104u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1120u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -111,6 +111,53 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
   EXPECT_LT(disagreeing.stop_time, kStart + 0.2);
 }
 
+/// A 6-step OP walk whose `group` of sensors alone reads NaN for `duration` [s] from `start`
+/// [s], that group coasted at most `coast_time` [s] (the other group at its default).
+sim::WalkResult burstWalk(sim::SensorGroup group, double start, double duration,
+                          double coast_time) {
+  sim::WalkSetup setup = sixStepWalk();
+  setup.simulator.faults.sensors.nan_burst = {group, {start, duration}};
+  control::SafetyConfig& safety = setup.controller.safety;
+  (group == sim::SensorGroup::imu ? safety.imu_coast_time : safety.force_coast_time) = coast_time;
+  return sim::runWalk(setup);
+}
+
+// The IMU, or the soles' force/torque sensors, alone lost for 150 ms: coasted on their last
+// readings (the defaults), the walk completes with sensor_invalid its only finding (the soles'
+// burst spans the touch-down of step 1, at about 3.16 s: the single support ends at the path's
+// end without it, and the landing is read when the readings return, within
+// touch_down_deadline); without coasting the burst outlasts the torque hold,
+// loses the sensors and stops the walk (or fells it); with a coast shorter than the burst, the
+// readings count as implausible once it ends, and the sensors are lost sensor_hold_time later.
+TEST(SafeStop, AnImuOrSoleSensorBurstIsCoastedOnItsLastReadings) {
+  constexpr double kDuration = 0.15;  // [s]
+  const control::SafetyConfig safety;
+  ASSERT_GE(safety.imu_coast_time, kDuration);
+  ASSERT_GE(safety.force_coast_time, kDuration);
+  // The second single support (2.24-3.16 s); for the soles, from its end into the transfer.
+  for (const auto& [group, start] :
+       {std::pair{sim::SensorGroup::imu, 3.0}, std::pair{sim::SensorGroup::force, 3.1}}) {
+    const char* name = sim::toString(group);
+    const sim::WalkResult coasted = burstWalk(group, start, kDuration, kDuration + 0.05);
+    EXPECT_TRUE(coasted.completed) << name << " fell: " << sim::toString(coasted.fall);
+    EXPECT_EQ(coasted.hazards_seen, control::bit(control::Hazard::sensor_invalid)) << name;
+
+    const sim::WalkResult held = burstWalk(group, start, kDuration, 0.0);
+    EXPECT_FALSE(held.completed) << name;
+    EXPECT_EQ(held.stop_reason, control::Hazard::sensors_lost) << name;
+    EXPECT_NEAR(held.stop_time, start + safety.sensor_hold_time, 2.5e-3) << name;
+
+    constexpr double kShortCoast = 0.05;  // [s]
+    const sim::WalkResult short_coast = burstWalk(group, start, kDuration, kShortCoast);
+    EXPECT_FALSE(short_coast.completed) << name;
+    EXPECT_EQ(short_coast.stop_reason, control::Hazard::sensors_lost) << name;
+    // Each of the three thresholds (the burst's start, the coast's end, the hold's end) is
+    // passed at the tick after it: 3 ms late at most.
+    EXPECT_NEAR(short_coast.stop_time, start + kShortCoast + safety.sensor_hold_time, 3.5e-3)
+        << name;
+  }
+}
+
 /// A 6-step OP walk at the nominal pace with `joint`'s drive limited to half its torque, the
 /// support-tracking detector at `tracking_error` [rad], the drives' deficit detector at
 /// `deficit` [N m] and their capacity check at `capacity_margin` [-] (0: off).

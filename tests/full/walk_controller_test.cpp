@@ -29,7 +29,9 @@ struct Loop {
   control::WalkController controller;
 
   explicit Loop(control::Strategy strategy, bool adapting_steps = false)
-      : controller(config(strategy, adapting_steps), belief, belief_targets, reference, start) {
+      : Loop(config(strategy, adapting_steps)) {}
+  explicit Loop(const control::WalkControllerConfig& c)
+      : controller(c, belief, belief_targets, reference, start) {
     simulator.reset(simulator.placedOnGround(start), Eigen::VectorXd::Zero(18));
   }
   static control::WalkControllerConfig config(control::Strategy strategy, bool adapting_steps) {
@@ -102,7 +104,9 @@ TEST(WalkController, TickWithStepAdaptationAllocatesNothing) {
   EXPECT_TRUE(adapted) << "the window never adapted a step";
 }
 
-// A NaN in the readings: the controller holds its last safe torques and says so, then resumes.
+// A NaN in an encoder: the controller holds its last safe torques and says so, then resumes. An
+// infinite IMU attitude with the IMU's coast off is held the same way; with it (the default) the
+// tick runs on the IMU's last readings.
 TEST(WalkController, NanSensorHoldsLastTorques) {
   Loop loop(control::Strategy::online_planning);
   loop.run(300);
@@ -116,9 +120,18 @@ TEST(WalkController, NanSensorHoldsLastTorques) {
   broken = loop.simulator.sensors();
   broken.imu_orientation.coeffs().setConstant(std::numeric_limits<double>::infinity());
   loop.controller.tick(broken, 1.0);
-  EXPECT_EQ(loop.controller.log().status, control::TickStatus::held_invalid_sensors);
+  EXPECT_EQ(loop.controller.log().status, control::TickStatus::ok) << "coasted";
   loop.controller.tick(loop.simulator.sensors(), 1.0);
   EXPECT_EQ(loop.controller.log().status, control::TickStatus::ok);
+
+  control::WalkControllerConfig no_coast = Loop::config(control::Strategy::online_planning, false);
+  no_coast.safety.imu_coast_time = 0.0;
+  Loop uncoasted(no_coast);
+  uncoasted.run(300);
+  broken = uncoasted.simulator.sensors();
+  broken.imu_orientation.coeffs().setConstant(std::numeric_limits<double>::infinity());
+  uncoasted.controller.tick(broken, 1.0);
+  EXPECT_EQ(uncoasted.controller.log().status, control::TickStatus::held_invalid_sensors);
 }
 
 // Every encoder lost for 80 ms late in the first double support (the weight leaving one sole, as

@@ -24,6 +24,12 @@ class OnlinePlanningReference final : public ReferenceStrategy {
   void startPhase(const ReferenceInput& input, ReferenceState& state) noexcept override;
   void update(const ReferenceInput& input, ReferenceState& state) noexcept override;
 
+  /// T_opt minus the stored plan's age [s] (0 without a plan).
+  double planTimeLeft() const noexcept override;
+  /// c*, c*', u*, xi* of the stored plan one period older, in the frame of the support sole at
+  /// take-off (which the controller keeps until the next single support).
+  void followPlanRest(const ReferenceInput& input, ReferenceState& state) noexcept override;
+
   const planning::OnlinePlanner& planner() const noexcept { return planner_; }
 
  private:
@@ -37,6 +43,9 @@ class OnlinePlanningReference final : public ReferenceStrategy {
   /// c*, c*', u*, xi* of the stored plan at its age, or the measured state before the step's
   /// first plan (the patient's pace granted).
   void followPlan(const ReferenceInput& input, ReferenceState& state) noexcept;
+  /// c*, c*', u*, xi* of the stored plan at its age, in the world frame (origin: the support
+  /// sole at take-off).
+  LipReference samplePlanAtAge(const Eigen::Vector3d& origin) const noexcept;
   /// sigma*, sigma*' and tau* one period on, at the granted rate (path_speed) or ratio
   /// (nominal_profile).
   void advance(const guide::ArcLengthPath& path, ReferenceState& state) const noexcept;

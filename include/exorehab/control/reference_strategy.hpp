@@ -91,6 +91,16 @@ class ReferenceStrategy {
   /// Whether a pre-recorded pace drives the strategy's own clock (the patient's v_t taken as it
   /// is, at the patient's clock) rather than through sigma* (v_t saturated, at s^-1(sigma*)).
   virtual bool followsPatientClock() const noexcept { return false; }
+
+  /// A single support that ends before its plan does (a landing before sigma* = L_max): the
+  /// plan's time left at the phase's last tick [s]; 0 for a strategy that keeps no plan.
+  virtual double planTimeLeft() const noexcept { return 0.0; }
+
+  /// One tick of that rest, played after the phase ended (docs/design.md, "Landing"): the plan
+  /// sampled one period further on, no solve; writes `state.lip`. Only called after a
+  /// planTimeLeft() > 0.
+  virtual void followPlanRest(const ReferenceInput& /*input*/, ReferenceState& /*state*/) noexcept {
+  }
 };
 
 /// The single-support strategy of `config.strategy`. Configuration time.

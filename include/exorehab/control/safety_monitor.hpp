@@ -66,6 +66,14 @@ struct SafetyConfig {
   bool solve_stuck_joints = true;
   /// Implausible readings are bridged by the last safe torques at most this long [s].
   double sensor_hold_time = 0.02;
+  /// While the IMU's readings are implausible (NaN, out of range) and the encoders' are good,
+  /// the controller goes on with the IMU's last plausible readings at most this long [s]
+  /// (sensor_invalid or sensor_out_of_range is still recorded); longer, the readings count as
+  /// implausible (torques held, then sensors_lost). 0: no coasting. The fault campaign's bursts
+  /// last 0.01-0.2 s.
+  double imu_coast_time = 0.2;
+  /// The same for the soles' force/torque sensors (both, as one group) [s].
+  double force_coast_time = 0.2;
   double max_joint_speed = 30.0;     ///< an encoder rate above this is out of range [rad/s]
   double max_imu_rate = 20.0;        ///< a gyroscope reading above this is out of range [rad/s]
   double max_specific_force = 100;   ///< an accelerometer reading above this (about 10 g) [m/s^2]
@@ -207,6 +215,14 @@ struct SafetyMonitorData {
 
 /// Resets the monitor to "nothing found, nothing remembered".
 void resetSafetyMonitor(SafetyMonitorData& data) noexcept;
+
+/// Whether the IMU's readings alone are finite and within range (the gyroscope below
+/// max_imu_rate, the accelerometer below max_specific_force, the quaternion of norm 0.5 to 1.5).
+bool imuPlausible(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
+
+/// Whether both soles' force/torque readings alone are finite and the forces below
+/// max_sole_force.
+bool solesPlausible(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
 
 /// Whether every reading is finite (the drives' reported limits: not NaN; +infinity is "none
 /// reported") and within range: joint rates below max_joint_speed, the gyroscope below

@@ -107,10 +107,13 @@ struct WalkControllerData {
   explicit WalkControllerData(int velocity_size);
 
   // Estimation and phases.
-  EstimatorData estimator;          ///< estimation's memory and the estimated state
-  int phase_index = 0;              ///< the current phase of the nominal timeline
-  double phase_start = 0.0;         ///< its actual start [s]
-  bool awaiting_landing = false;    ///< the transfer's clock waits for the landing sole
+  EstimatorData estimator;        ///< estimation's memory and the estimated state
+  int phase_index = 0;            ///< the current phase of the nominal timeline
+  double phase_start = 0.0;       ///< its actual start [s]
+  bool awaiting_landing = false;  ///< the transfer's clock waits for the landing sole
+  /// Until phase_start, the double support plays the rest of the single support's plan
+  /// (config.finish_plan_after_landing); the transfer's clock starts at phase_start.
+  bool playing_plan_rest = false;
   double landing_waited = 0.0;      ///< how long the clock has waited [s]
   bool finished = false;            ///< the last phase is over: the robot stands
   int steps_completed = 0;          ///< single supports ended
@@ -192,7 +195,15 @@ struct WalkControllerData {
   long ticks_run = 0;                  ///< ticks run so far
   double clock_start = 0.0;            ///< the first reading's time [s]
   SensorReadings compensated_sensors;  ///< this tick's readings moved to the own clock
-  bool readings_late = false;          ///< this tick's readings lag by kLateReadingTicks or more
+  SensorReadings coasted_sensors;      ///< this tick's readings with a group's held (withCoasting)
+  /// The last plausible readings of the groups that are coasted (the IMU, the soles), and since
+  /// when each has been missing [s] (< 0: it is not).
+  struct CoastedReadings {
+    SensorReadings last;  ///< its IMU and sole fields: the last plausible ones
+    bool has_imu = false, has_soles = false;
+    double imu_lost_since = -1.0, soles_lost_since = -1.0;
+  } coasted;
+  bool readings_late = false;  ///< this tick's readings lag by kLateReadingTicks or more
 
   TickLog log;
 };
@@ -287,6 +298,11 @@ class WalkController {
   /// Replaces the readings of distrustedJoints() (the last tick's findings) by their targets q*,
   /// v*, in a copy (the readings stay as they came). Returns `sensors` when there are none.
   const SensorReadings& withoutStuckEncoders(const SensorReadings& sensors) noexcept;
+  /// While the IMU's readings are implausible, at most config.safety.imu_coast_time, and the
+  /// soles' at most force_coast_time: the readings with that group's last plausible ones, in a
+  /// copy (sensor_invalid or sensor_out_of_range recorded; the other readings are checked as
+  /// they are). Else `sensors`, whose plausible groups are kept for later.
+  const SensorReadings& withCoasting(const SensorReadings& sensors) noexcept;
   /// After estimate(): the distrusted joints' positions as estimated (solved from a flat loaded
   /// sole, else their targets), for the joint PD.
   void adoptEstimatedJoints() noexcept;
@@ -323,6 +339,9 @@ class WalkController {
   void startPhase(int index, double now) noexcept;
   /// Starts the stop's transfer to rest in the current double support, from now.
   void startStopTransfer(double now) noexcept;
+  /// At a double support after a step, with config.finish_plan_after_landing: the single
+  /// support's plan time left is played first, the transfer's clock delayed by it.
+  void playPlanRest(double now) noexcept;
   /// Begins a safe stop for `reason` at `now` [s] (once; config.safety.safe_stop).
   void beginStop(Hazard reason, double now) noexcept;
   /// The detectors that need the tick's estimate and reference, then the reaction to them.

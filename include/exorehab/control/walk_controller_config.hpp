@@ -125,6 +125,13 @@ struct WalkControllerConfig {
   /// joints instead of the swing path's targets (which a sole already on the ground cannot
   /// reach). Off: README, "The patient's landing", measures both.
   bool landed_leg_from_encoders = false;
+  /// A double support after a step that ended before its plan did (a landing before
+  /// sigma* = L_max) first plays the rest of that plan, then the transfer, whose clock starts
+  /// there: the reference goes on from where the single support's plan was instead of jumping
+  /// to the nominal end-of-step state (docs/design.md, "Landing"). OP with the moved nominal
+  /// transfer only. Off: the campaigns do not move with it (README, "Measured and not kept:
+  /// the rest of the plan").
+  bool finish_plan_after_landing = false;
   /// In double support, the feedforward gives each foot at least this share of the weight, at
   /// most 1 minus it [-].
   double feedforward_min_load_share = 0.05;
