@@ -266,6 +266,18 @@ bool stillCoasted(bool had_readings, double coast_time, double now, double& lost
   return had_readings && coast_time > 0.0 && now - lost_since <= coast_time;
 }
 
+/// Whether the IMU's readings are all finite.
+bool imuFinite(const SensorReadings& s) noexcept {
+  return s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
+         s.imu_linear_acceleration.allFinite();
+}
+
+/// Whether both soles' force/torque readings are all finite.
+bool solesFinite(const SensorReadings& s) noexcept {
+  return s.sole[0].force.allFinite() && s.sole[0].torque.allFinite() &&
+         s.sole[1].force.allFinite() && s.sole[1].torque.allFinite();
+}
+
 /// The hazard a group's implausible readings record: NaN/Inf, or out of range.
 Hazard implausibility(bool finite) noexcept {
   return finite ? Hazard::sensor_out_of_range : Hazard::sensor_invalid;
@@ -273,24 +285,29 @@ Hazard implausibility(bool finite) noexcept {
 
 }  // namespace
 
-const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors) noexcept {
-  const SafetyConfig& safety = model_.config.safety;
+void WalkController::rememberPlausibleGroups(const SensorReadings& sensors, bool imu,
+                                             bool soles) noexcept {
   WalkControllerData::CoastedReadings& c = data_.coasted;
-  SensorReadings& last = c.last;
-  const bool imu_good = imuPlausible(safety, sensors);
-  const bool soles_good = solesPlausible(safety, sensors);
-  if (imu_good) {
-    last.imu_orientation = sensors.imu_orientation;
-    last.imu_angular_velocity = sensors.imu_angular_velocity;
-    last.imu_linear_acceleration = sensors.imu_linear_acceleration;
+  if (imu) {
+    c.last.imu_orientation = sensors.imu_orientation;
+    c.last.imu_angular_velocity = sensors.imu_angular_velocity;
+    c.last.imu_linear_acceleration = sensors.imu_linear_acceleration;
     c.has_imu = true;
     c.imu_lost_since = -1.0;
   }
-  if (soles_good) {
-    last.sole = sensors.sole;
+  if (soles) {
+    c.last.sole = sensors.sole;
     c.has_soles = true;
     c.soles_lost_since = -1.0;
   }
+}
+
+const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors) noexcept {
+  const SafetyConfig& safety = model_.config.safety;
+  WalkControllerData::CoastedReadings& c = data_.coasted;
+  const bool imu_good = imuPlausible(safety, sensors);
+  const bool soles_good = solesPlausible(safety, sensors);
+  rememberPlausibleGroups(sensors, imu_good, soles_good);
   const double now = sensors.time;
   const bool imu =
       !imu_good && stillCoasted(c.has_imu, safety.imu_coast_time, now, c.imu_lost_since);
@@ -301,21 +318,14 @@ const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors
   SensorReadings& held = data_.coasted_sensors;
   held = sensors;
   if (imu) {
-    held.imu_orientation = last.imu_orientation;
-    held.imu_angular_velocity = last.imu_angular_velocity;
-    held.imu_linear_acceleration = last.imu_linear_acceleration;
-    raise(implausibility(sensors.imu_orientation.coeffs().allFinite() &&
-                         sensors.imu_angular_velocity.allFinite() &&
-                         sensors.imu_linear_acceleration.allFinite()),
-          data_.safety);
+    held.imu_orientation = c.last.imu_orientation;
+    held.imu_angular_velocity = c.last.imu_angular_velocity;
+    held.imu_linear_acceleration = c.last.imu_linear_acceleration;
+    raise(implausibility(imuFinite(sensors)), data_.safety);
   }
   if (soles) {
-    held.sole = last.sole;
-    bool finite = true;
-    for (const SoleWrench& sole : sensors.sole) {
-      finite = finite && sole.force.allFinite() && sole.torque.allFinite();
-    }
-    raise(implausibility(finite), data_.safety);
+    held.sole = c.last.sole;
+    raise(implausibility(solesFinite(sensors)), data_.safety);
   }
   return held;
 }

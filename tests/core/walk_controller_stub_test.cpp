@@ -322,7 +322,8 @@ TEST(WalkControllerPhases, ReferenceAcrossPhaseSwitches) {
 }
 
 // The tick allocates nothing and never leaves its numbers finite-less, in every strategy:
-// TR, OP from the previous plan or from the estimate, OP with the planned transfer.
+// TR, OP from the previous plan or from the estimate, OP with the planned transfer; also while
+// the IMU and a sole's readings are coasted and while an encoder's NaN holds the torques.
 TEST(WalkControllerTick, AllocatesNothingInEveryStrategy) {
   std::vector<WalkControllerConfig> configs(4, StubLoop::configFor(Strategy::online_planning));
   configs[0].strategy = Strategy::time_rescaling;
@@ -336,7 +337,14 @@ TEST(WalkControllerTick, AllocatesNothingInEveryStrategy) {
       exorehab::testing::CountAllocations count;
       for (int i = 0; i < 2000; ++i) {
         count.pause();
-        const SensorReadings sensors = loop.sensors();
+        SensorReadings sensors = loop.sensors();
+        // 30 ticks of the IMU and a sole lost (coasted), then 5 of an encoder (torques held).
+        constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+        if (i >= 1000 && i < 1030) {
+          sensors.imu_angular_velocity.x() = kNan;
+          sensors.sole[1].torque.y() = kNan;
+        }
+        if (i >= 1500 && i < 1505) sensors.joint_position[4] = kNan;
         count.resume();
         const Vector12& torque = loop.controller.tick(sensors, 1.0);
         count.pause();

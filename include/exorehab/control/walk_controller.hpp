@@ -303,6 +303,9 @@ class WalkController {
   /// copy (sensor_invalid or sensor_out_of_range recorded; the other readings are checked as
   /// they are). Else `sensors`, whose plausible groups are kept for later.
   const SensorReadings& withCoasting(const SensorReadings& sensors) noexcept;
+  /// Keeps the IMU's readings (`imu`) and the soles' (`soles`) of `sensors` as the last
+  /// plausible ones, and ends that group's coast.
+  void rememberPlausibleGroups(const SensorReadings& sensors, bool imu, bool soles) noexcept;
   /// After estimate(): the distrusted joints' positions as estimated (solved from a flat loaded
   /// sole, else their targets), for the joint PD.
   void adoptEstimatedJoints() noexcept;
