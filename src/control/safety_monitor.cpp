@@ -25,42 +25,59 @@ bool heldFor(bool holds, double now, double duration, double& since) noexcept {
   return now - since > duration;
 }
 
-bool allFinite(const SensorReadings& s) noexcept {
-  return s.joint_position.allFinite() && s.joint_velocity.allFinite() &&
-         s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
-         s.imu_linear_acceleration.allFinite() && s.sole[0].force.allFinite() &&
-         s.sole[0].torque.allFinite() && s.sole[1].force.allFinite() &&
-         s.sole[1].torque.allFinite() && s.joint_torque.allFinite() &&
-         !s.joint_torque_limit.hasNaN();  // +infinity: a drive that reports no limit
-}
-
-bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
-  const double norm = s.imu_orientation.norm();
-  return s.joint_velocity.cwiseAbs().maxCoeff() <= config.max_joint_speed &&
-         s.imu_angular_velocity.norm() <= config.max_imu_rate &&
-         s.imu_linear_acceleration.norm() <= config.max_specific_force &&
-         s.sole[0].force.norm() <= config.max_sole_force &&
-         s.sole[1].force.norm() <= config.max_sole_force && norm >= kQuaternionNormMin &&
-         norm <= kQuaternionNormMax;
-}
-
-}  // namespace
-
-bool imuPlausible(const SafetyConfig& config, const SensorReadings& s) noexcept {
-  const double norm = s.imu_orientation.norm();
+bool imuFinite(const SensorReadings& s) noexcept {
   return s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
-         s.imu_linear_acceleration.allFinite() &&
-         s.imu_angular_velocity.norm() <= config.max_imu_rate &&
+         s.imu_linear_acceleration.allFinite();
+}
+
+bool imuInRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  const double norm = s.imu_orientation.norm();
+  return s.imu_angular_velocity.norm() <= config.max_imu_rate &&
          s.imu_linear_acceleration.norm() <= config.max_specific_force &&
          norm >= kQuaternionNormMin && norm <= kQuaternionNormMax;
 }
 
-bool solesPlausible(const SafetyConfig& config, const SensorReadings& s) noexcept {
-  for (const SoleWrench& sole : s.sole) {
-    if (!sole.force.allFinite() || !sole.torque.allFinite()) return false;
-    if (sole.force.norm() > config.max_sole_force) return false;
-  }
-  return true;
+bool solesFinite(const SensorReadings& s) noexcept {
+  return s.sole[0].force.allFinite() && s.sole[0].torque.allFinite() &&
+         s.sole[1].force.allFinite() && s.sole[1].torque.allFinite();
+}
+
+bool solesInRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  return s.sole[0].force.norm() <= config.max_sole_force &&
+         s.sole[1].force.norm() <= config.max_sole_force;
+}
+
+bool allFinite(const SensorReadings& s) noexcept {
+  return s.joint_position.allFinite() && s.joint_velocity.allFinite() && imuFinite(s) &&
+         solesFinite(s) && s.joint_torque.allFinite() &&
+         !s.joint_torque_limit.hasNaN();  // +infinity: a drive that reports no limit
+}
+
+bool inRange(const SafetyConfig& config, const SensorReadings& s) noexcept {
+  return s.joint_velocity.cwiseAbs().maxCoeff() <= config.max_joint_speed &&
+         imuInRange(config, s) && solesInRange(config, s);
+}
+
+/// A group's check from its two tests.
+ReadingCheck checkOf(bool finite, bool in_range) noexcept {
+  if (!finite) return ReadingCheck::non_finite;
+  return in_range ? ReadingCheck::plausible : ReadingCheck::out_of_range;
+}
+
+}  // namespace
+
+ReadingCheck checkImu(const SafetyConfig& config, const SensorReadings& sensors) noexcept {
+  const bool finite = imuFinite(sensors);
+  return checkOf(finite, finite && imuInRange(config, sensors));
+}
+
+ReadingCheck checkSoles(const SafetyConfig& config, const SensorReadings& sensors) noexcept {
+  const bool finite = solesFinite(sensors);
+  return checkOf(finite, finite && solesInRange(config, sensors));
+}
+
+Hazard hazardOf(ReadingCheck check) noexcept {
+  return check == ReadingCheck::non_finite ? Hazard::sensor_invalid : Hazard::sensor_out_of_range;
 }
 
 const char* toString(Hazard hazard) noexcept {
@@ -116,12 +133,9 @@ void resetSafetyMonitor(SafetyMonitorData& data) noexcept {
 bool readingsPlausible(const SafetyConfig& config, const SensorReadings& sensors, double now,
                        SafetyMonitorData& data) noexcept {
   const bool finite = allFinite(sensors);
-  const bool plausible = finite && inRange(config, sensors);
-  if (!finite) {
-    raise(Hazard::sensor_invalid, data);
-  } else if (!plausible) {
-    raise(Hazard::sensor_out_of_range, data);
-  }
+  const ReadingCheck check = checkOf(finite, finite && inRange(config, sensors));
+  const bool plausible = check == ReadingCheck::plausible;
+  if (!plausible) raise(hazardOf(check), data);
   if (heldFor(!plausible, now, config.sensor_hold_time, data.implausible_since)) {
     raise(Hazard::sensors_lost, data);
   }

@@ -266,23 +266,6 @@ bool stillCoasted(bool had_readings, double coast_time, double now, double& lost
   return had_readings && coast_time > 0.0 && now - lost_since <= coast_time;
 }
 
-/// Whether the IMU's readings are all finite.
-bool imuFinite(const SensorReadings& s) noexcept {
-  return s.imu_orientation.coeffs().allFinite() && s.imu_angular_velocity.allFinite() &&
-         s.imu_linear_acceleration.allFinite();
-}
-
-/// Whether both soles' force/torque readings are all finite.
-bool solesFinite(const SensorReadings& s) noexcept {
-  return s.sole[0].force.allFinite() && s.sole[0].torque.allFinite() &&
-         s.sole[1].force.allFinite() && s.sole[1].torque.allFinite();
-}
-
-/// The hazard a group's implausible readings record: NaN/Inf, or out of range.
-Hazard implausibility(bool finite) noexcept {
-  return finite ? Hazard::sensor_out_of_range : Hazard::sensor_invalid;
-}
-
 }  // namespace
 
 void WalkController::rememberPlausibleGroups(const SensorReadings& sensors, bool imu,
@@ -305,8 +288,10 @@ void WalkController::rememberPlausibleGroups(const SensorReadings& sensors, bool
 const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors) noexcept {
   const SafetyConfig& safety = model_.config.safety;
   WalkControllerData::CoastedReadings& c = data_.coasted;
-  const bool imu_good = imuPlausible(safety, sensors);
-  const bool soles_good = solesPlausible(safety, sensors);
+  const ReadingCheck imu_check = checkImu(safety, sensors);
+  const ReadingCheck soles_check = checkSoles(safety, sensors);
+  const bool imu_good = imu_check == ReadingCheck::plausible;
+  const bool soles_good = soles_check == ReadingCheck::plausible;
   rememberPlausibleGroups(sensors, imu_good, soles_good);
   const double now = sensors.time;
   const bool imu =
@@ -321,11 +306,11 @@ const SensorReadings& WalkController::withCoasting(const SensorReadings& sensors
     held.imu_orientation = c.last.imu_orientation;
     held.imu_angular_velocity = c.last.imu_angular_velocity;
     held.imu_linear_acceleration = c.last.imu_linear_acceleration;
-    raise(implausibility(imuFinite(sensors)), data_.safety);
+    raise(hazardOf(imu_check), data_.safety);
   }
   if (soles) {
     held.sole = c.last.sole;
-    raise(implausibility(solesFinite(sensors)), data_.safety);
+    raise(hazardOf(soles_check), data_.safety);
   }
   return held;
 }

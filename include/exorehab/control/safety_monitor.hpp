@@ -216,13 +216,18 @@ struct SafetyMonitorData {
 /// Resets the monitor to "nothing found, nothing remembered".
 void resetSafetyMonitor(SafetyMonitorData& data) noexcept;
 
-/// Whether the IMU's readings alone are finite and within range (the gyroscope below
-/// max_imu_rate, the accelerometer below max_specific_force, the quaternion of norm 0.5 to 1.5).
-bool imuPlausible(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
+/// How one group of readings stands.
+enum class ReadingCheck { plausible, non_finite, out_of_range };
 
-/// Whether both soles' force/torque readings alone are finite and the forces below
-/// max_sole_force.
-bool solesPlausible(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
+/// The IMU's readings alone: finite, and within range (the gyroscope below max_imu_rate, the
+/// accelerometer below max_specific_force, the quaternion of norm 0.5 to 1.5)?
+ReadingCheck checkImu(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
+
+/// Both soles' force/torque readings alone: finite, and the forces below max_sole_force?
+ReadingCheck checkSoles(const SafetyConfig& config, const SensorReadings& sensors) noexcept;
+
+/// The hazard an implausible group records: sensor_invalid (NaN/Inf) or sensor_out_of_range.
+Hazard hazardOf(ReadingCheck check) noexcept;
 
 /// Whether every reading is finite (the drives' reported limits: not NaN; +infinity is "none
 /// reported") and within range: joint rates below max_joint_speed, the gyroscope below
