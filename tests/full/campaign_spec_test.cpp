@@ -3,12 +3,14 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <map>
 #include <set>
 #include <string>
 
 #include "exorehab/campaign/campaign_results.hpp"
 #include "exorehab/campaign/campaign_spec.hpp"
+#include "exorehab/io/controller_config.hpp"
 
 namespace exorehab::campaign {
 namespace {
@@ -46,6 +48,22 @@ TEST(CampaignSpec, RefusesBadInputNamingTheKey) {
   EXPECT_NE(errorOf("[1, 2]\n").find("expected a YAML map"), std::string::npos);
   EXPECT_NE(errorOf("patient:\n  mass:\n").find("'patient.mass' has no value"), std::string::npos);
   EXPECT_EQ(errorOf("cases: 3\npatient: {mass: {uniform: [60, 90]}}\n"), "");
+}
+
+// Every spec shipped under configs/campaigns/ loads (README names each), and its name is its
+// file's: a key renamed in the loader cannot leave a committed campaign that no longer runs.
+TEST(CampaignSpec, EveryShippedSpecLoads) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(io::defaultControllerConfigPath()).parent_path() / "campaigns";
+  int specs = 0;
+  for (const fs::directory_entry& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    CampaignSpec spec;
+    ASSERT_NO_THROW(spec = loadCampaignSpec(entry.path().string())) << entry.path();
+    EXPECT_EQ(spec.name, entry.path().stem().string()) << entry.path();
+    ++specs;
+  }
+  EXPECT_GE(specs, 5) << dir;  // smoke, patients, robustness, faults, segment_corner
 }
 
 TEST(CampaignSpec, DumpParsesBackToTheSameSpec) {
