@@ -70,11 +70,15 @@ tasks:                    # task-space feedback of the stack of tasks (SoT1, SoT
 
 foot_force:               # foot force control (docs/design.md): moves the soles' holds so that
                           # the measured forces follow the commanded ones
-  enabled: false          # true: on in double support (leaks back to zero in single support)
+  enabled: true           # on in double support (leaks back to zero in single support);
+                          # false: only in stops (in_stops)
   in_stops: true          # on in a stop's double support even when not enabled: standing to
                           # rest over both feet, where the robot otherwise rocks foot to foot
                           # (not once the IMU's attitude is distrusted: the holds tilt in the
                           # estimate's frame)
+  cop_from_weight_split: true  # each sole's CoP target: false, u_d clamped into the sole
+                          # (its edge facing u_d); true, its centre moved by what the weight split
+                          # leaves of u_d (docs/design.md, "Foot force control")
   force_difference_admittance: 0.0001  # K_f: rate of the soles' height difference per newton of
                           # error in the difference of their normal forces [m/(N s)]
   cop_admittance: 0.002   # K_c: tilt rate of a sole per newton-metre of error of its CoP [rad/(N m s)]

@@ -34,8 +34,7 @@ void updateFootForceControl(const FootForceControlConfig& config, double period,
     if (input.double_support && s.loaded[side]) {
       // theta' = K_c F_i (e_y -> -roll, e_x -> +pitch), e = R_i^T (p_i* - p_i).
       const FramePlacement& hold = input.soles[side];
-      const Eigen::Vector2d target =
-          clampToPolygon(input.cop_command, placedSole(input.sole, hold.position, input.margin));
+      const Eigen::Vector2d target = footForceCopTarget(config, input, static_cast<Side>(side));
       const Eigen::Vector3d world_error(target.x() - s.sole_cop[side].x(),
                                         target.y() - s.sole_cop[side].y(), 0.0);
       const Eigen::Vector3d error = hold.rotation.transpose() * world_error;
@@ -47,6 +46,25 @@ void updateFootForceControl(const FootForceControlConfig& config, double period,
                                          period, config.max_tilt);
     }
   }
+}
+
+Eigen::Vector2d footForceCopTarget(const FootForceControlConfig& config,
+                                   const FootForceInput& input, Side side) noexcept {
+  const FramePlacement& hold = input.soles[static_cast<int>(side)];
+  Eigen::Vector2d target = input.cop_command;
+  if (config.cop_from_weight_split) {
+    // p_i* = c_i + (u_d - s_L c_L - s_R c_R): the sole centres at their holds.
+    const lip::SupportPolygon& sole = input.sole;
+    const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
+                                 0.0);
+    const auto centreOf = [&](int i) -> Eigen::Vector2d {
+      return (input.soles[i].position + input.soles[i].rotation * centre).head<2>();
+    };
+    const double left = input.left_share;
+    const Eigen::Vector2d shared = left * centreOf(0) + (1.0 - left) * centreOf(1);
+    target = centreOf(static_cast<int>(side)) + (input.cop_command - shared);
+  }
+  return clampToPolygon(target, placedSole(input.sole, hold.position, input.margin));
 }
 
 FramePlacement adjustedSole(const FramePlacement& held, Side side,

@@ -242,6 +242,8 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"tasks.posture_damping", &c.tasks.posture_damping, 0.0, 1e4, false, "1/s"});
   t.push_back({"foot_force.enabled", &c.foot_force.enabled, 0.0, 0.0, false, ""});
   t.push_back({"foot_force.in_stops", &c.foot_force.in_stops, 0.0, 0.0, false, ""});
+  t.push_back({"foot_force.cop_from_weight_split", &c.foot_force.cop_from_weight_split, 0.0, 0.0,
+               false, ""});
   t.push_back({"foot_force.force_difference_admittance", &c.foot_force.force_difference_admittance,
                0.0, 0.1, false, "m/(N s)"});
   t.push_back(

@@ -43,6 +43,7 @@ struct Scene {
 
 TEST(FootForceControl, OnePeriodFollowsBothEquations) {
   Scene scene;
+  scene.config.cop_from_weight_split = false;  // the targets: u_d clamped into each sole
   FootForceState state;
   state.height_difference = 0.004;
   state.tilt[0] = {0.01, -0.02};
@@ -65,6 +66,43 @@ TEST(FootForceControl, OnePeriodFollowsBothEquations) {
   const Eigen::Vector2d right_rate = kc * 150.0 * Eigen::Vector2d(-0.05, -0.01);
   EXPECT_NEAR(state.tilt[1].x(), dt * right_rate.x(), 1e-15);
   EXPECT_NEAR(state.tilt[1].y(), dt * right_rate.y(), 1e-15);
+}
+
+// With cop_from_weight_split each sole's target is its centre moved by what the weight split
+// leaves of u_d. Scene: left centre (0.075, 0.1), right (0.375, -0.1); s_L = 0.5 puts the split
+// at (0.225, 0); u_d (0.10, 0) leaves (-0.125, 0), so the targets are (-0.05, 0.1) and (0.25,
+// -0.1), then clamped into the soles shrunk by 1 cm: (-0.04, 0.1) and (0.26, -0.1). Neither is
+// sent to an edge across the stance, which the nearest-point targets of the test above are.
+TEST(FootForceControl, WeightSplitTargetsAreTheCentresMovedByWhatTheSplitLeaves) {
+  Scene scene;
+  scene.config.cop_from_weight_split = true;
+  const FootForceInput input = scene.input(true, 0.5);
+  const Eigen::Vector2d left = footForceCopTarget(scene.config, input, Side::left);
+  const Eigen::Vector2d right = footForceCopTarget(scene.config, input, Side::right);
+  EXPECT_NEAR(left.x(), -0.04, 1e-12);
+  EXPECT_NEAR(left.y(), 0.1, 1e-12);
+  EXPECT_NEAR(right.x(), 0.26, 1e-12);
+  EXPECT_NEAR(right.y(), -0.1, 1e-12);
+  // Unclamped, the shares' mean of the targets is u_d: u_d moved into both soles' reach.
+  scene.cop_command = {0.24, 0.01};
+  const FootForceInput inside = scene.input(true, 0.3);
+  const Eigen::Vector2d mean = 0.3 * footForceCopTarget(scene.config, inside, Side::left) +
+                               0.7 * footForceCopTarget(scene.config, inside, Side::right);
+  EXPECT_NEAR((mean - scene.cop_command).norm(), 0.0, 1e-12);
+  // The default is the sole's point nearest u_d: the left sole's inner edge, shrunk.
+  scene.config.cop_from_weight_split = false;
+  EXPECT_NEAR(footForceCopTarget(scene.config, inside, Side::left).y(), 0.05, 1e-12);
+  // The tilt follows the target: the left sole, loaded 600 N with its CoP measured at (0.02,
+  // 0.1), now pitches toward its target and does not roll.
+  scene.config.cop_from_weight_split = true;
+  FootForceState state;
+  updateFootForceControl(scene.config, scene.period, inside, state);
+  const Eigen::Vector2d target = footForceCopTarget(scene.config, inside, Side::left);
+  const Eigen::Vector2d error = target - Eigen::Vector2d(0.02, 0.1);
+  EXPECT_NEAR(state.tilt[0].x(), scene.period * scene.config.cop_admittance * 600.0 * -error.y(),
+              1e-15);
+  EXPECT_NEAR(state.tilt[0].y(), scene.period * scene.config.cop_admittance * 600.0 * error.x(),
+              1e-15);
 }
 
 TEST(FootForceControl, ALandedSoleCarryingNothingIsPushedDownButNotTilted) {

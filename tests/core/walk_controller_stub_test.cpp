@@ -50,6 +50,9 @@ struct StubLoop {
     // 3 cm): with 3 cm its lateral swing reaches the planner's edges and OP's take-off plans start
     // further from xi*, which the continuity bounds below are not about.
     config.polygon_margin = {.forward = 0.01, .lateral = 0.01};
+    // The stub's sole forces do not answer the holds, so a force loop on them only winds up to
+    // its limits: the foot force control is off while walking here (tested on its own).
+    config.foot_force.enabled = false;
     return config;
   }
   explicit StubLoop(const WalkControllerConfig& config)
@@ -491,12 +494,24 @@ TEST(WalkControllerSafeStop, AStopsOdometryMovesToTheLoadedSole) {
   EXPECT_LT((loop.controller.data().estimator.anchor - other_sole).norm(), 1e-6);
 }
 
-// The foot force control, off while walking (`foot_force.enabled: false`), acts in a stop's
-// double support (`in_stops`): soles loaded 80/20 where the command shares them evenly move the
-// holds' height difference; walking, or with in_stops off, the holds stay as they are.
-TEST(WalkControllerSafeStop, TheFootForceControlActsInStopsOnly) {
+// The foot force control turned off while walking (`foot_force.enabled: false`) still acts in a
+// stop's double support (`in_stops`): soles loaded 80/20 where the command shares them evenly
+// move the holds' height difference; walking, or with in_stops off, the holds stay as they are.
+// On while walking (the default), the same loads move them in the walk's first double support.
+TEST(WalkControllerSafeStop, TheFootForceControlActsInStopsOnlyWhenOffWhileWalking) {
+  {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.foot_force.enabled = WalkControllerConfig{}.foot_force.enabled;
+    ASSERT_TRUE(config.foot_force.enabled);
+    StubLoop loop(config);
+    const double weight = StubRobot::kMass * StubRobot::kGravity;
+    loop.forces_override = std::array<double, 2>{0.8 * weight, 0.2 * weight};
+    loop.run(0.1, 1.0);
+    EXPECT_GT(std::abs(loop.controller.data().foot_force.height_difference), 1e-5);
+  }
   for (const bool in_stops : {true, false}) {
     WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.foot_force.enabled = false;
     config.foot_force.in_stops = in_stops;
     StubLoop loop(config);
     const double weight = StubRobot::kMass * StubRobot::kGravity;

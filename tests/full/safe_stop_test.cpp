@@ -101,11 +101,17 @@ TEST(SafeStop, SensorFaultsAreBridgedOrStopTheWalk) {
   tilted.imu_bias = {0.25, sim::FaultAxis::x, kStart};
   const sim::WalkResult disagreeing = faultyWalk(tilted);
   EXPECT_TRUE(disagreeing.stopped_safely) << "fell: " << sim::toString(disagreeing.fall);
-  // The offset learning the tilt moves past max_imu_offset_change first (imu_offset); the
-  // disagreement is found as well, and with it the fall warning.
-  EXPECT_EQ(disagreeing.stop_reason, control::Hazard::imu_offset);
+  // Both IMU detectors find it: the offset learning the tilt moves past max_imu_offset_change
+  // (imu_offset), and the support sole seen through the attitude tilts past 10 deg (the
+  // disagreement, and with it the fall warning). Which is first is a matter of milliseconds:
+  // imu_offset before the foot force control acted in the walking double supports, the
+  // disagreement since.
+  EXPECT_TRUE(disagreeing.stop_reason == control::Hazard::imu_offset ||
+              disagreeing.stop_reason == control::Hazard::imu_odometry_disagreement)
+      << control::toString(disagreeing.stop_reason);
   EXPECT_NE(disagreeing.hazards_seen & control::bit(control::Hazard::imu_odometry_disagreement),
             0u);
+  EXPECT_NE(disagreeing.hazards_seen & control::bit(control::Hazard::imu_offset), 0u);
   EXPECT_GT(disagreeing.fall_warning_time, kStart + safety.imu_disagreement_time);
   EXPECT_GT(disagreeing.stop_time, kStart);
   EXPECT_LT(disagreeing.stop_time, kStart + 0.2);

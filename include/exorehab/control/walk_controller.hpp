@@ -261,8 +261,9 @@ class WalkController {
     const FootForceControlConfig& config = model_.config.foot_force;
     constexpr HazardSet kAttitudeDistrusted =
         bit(Hazard::imu_odometry_disagreement) | bit(Hazard::imu_offset);
-    return config.enabled ||
-           (config.in_stops && stopping() && (data_.safety.seen & kAttitudeDistrusted) == 0);
+    // Not once the IMU's attitude is distrusted: the holds tilt in the estimate's frame.
+    return (config.enabled || (config.in_stops && stopping())) &&
+           (data_.safety.seen & kAttitudeDistrusted) == 0;
   }
   /// Whether the safe stop is over: the robot stands, short of its steps.
   bool stopped() const noexcept { return stopping() && data_.finished; }
