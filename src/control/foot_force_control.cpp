@@ -31,7 +31,7 @@ void updateFootForceControl(const FootForceControlConfig& config, double period,
                                       period, config.max_height_difference);
   for (int side = 0; side < 2; ++side) {
     Eigen::Vector2d tilt_rate = Eigen::Vector2d::Zero();
-    if (input.double_support && s.loaded[side]) {
+    if (input.double_support && input.tilt_soles && s.loaded[side]) {
       // theta' = K_c F_i (e_y -> -roll, e_x -> +pitch), e = R_i^T (p_i* - p_i).
       const FramePlacement& hold = input.soles[side];
       const Eigen::Vector2d target = footForceCopTarget(config, input, static_cast<Side>(side));
@@ -54,15 +54,10 @@ Eigen::Vector2d footForceCopTarget(const FootForceControlConfig& config,
   Eigen::Vector2d target = input.cop_command;
   if (config.cop_from_weight_split) {
     // p_i* = c_i + (u_d - s_L c_L - s_R c_R): the sole centres at their holds.
-    const lip::SupportPolygon& sole = input.sole;
-    const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
-                                 0.0);
-    const auto centreOf = [&](int i) -> Eigen::Vector2d {
-      return (input.soles[i].position + input.soles[i].rotation * centre).head<2>();
-    };
-    const double left = input.left_share;
-    const Eigen::Vector2d shared = left * centreOf(0) + (1.0 - left) * centreOf(1);
-    target = centreOf(static_cast<int>(side)) + (input.cop_command - shared);
+    const Eigen::Vector2d left = soleCentre(input.sole, input.soles[0]);
+    const Eigen::Vector2d right = soleCentre(input.sole, input.soles[1]);
+    const Eigen::Vector2d shared = input.left_share * left + (1.0 - input.left_share) * right;
+    target = (side == Side::left ? left : right) + (input.cop_command - shared);
   }
   return clampToPolygon(target, placedSole(input.sole, hold.position, input.margin));
 }

@@ -108,6 +108,13 @@ planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
           origin.y() + sole.y_min + margin.lateral, origin.y() + sole.y_max - margin.lateral};
 }
 
+Eigen::Vector2d soleCentre(const planning::SupportPolygon& sole,
+                           const FramePlacement& hold) noexcept {
+  const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
+                               0.0);
+  return (hold.position + hold.rotation * centre).head<2>();
+}
+
 planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,
                                      const planning::SupportPolygon& b) noexcept {
   return {std::min(a.x_min, b.x_min), std::max(a.x_max, b.x_max), std::min(a.y_min, b.y_min),

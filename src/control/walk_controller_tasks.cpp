@@ -151,7 +151,8 @@ void WalkController::controlFootForces() noexcept {
                              .estimate = data_.estimator.state,
                              .left_share = single ? kEvenShare : leftLoadShare(),
                              .cop_command = data_.cop_command,
-                             .margin = model_.config.polygon_margin};
+                             .margin = model_.config.polygon_margin,
+                             .tilt_soles = footTiltsOn()};
   updateFootForceControl(config, model_.config.period, input, data_.foot_force);
 }
 
@@ -219,11 +220,8 @@ double WalkController::leftLoadShare() const noexcept {
   // the ankles: with the feet a step apart, the frames would put a CoP at the rear sole's
   // centre about a quarter of the way across).
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  const Eigen::Vector3d centre(0.5 * (sole.x_min + sole.x_max), 0.5 * (sole.y_min + sole.y_max),
-                               0.0);
-  const std::array<FramePlacement, 2>& soles = data_.held_soles;
-  const Eigen::Vector2d left = (soles[0].position + soles[0].rotation * centre).head<2>();
-  const Eigen::Vector2d right = (soles[1].position + soles[1].rotation * centre).head<2>();
+  const Eigen::Vector2d left = soleCentre(sole, data_.held_soles[0]);
+  const Eigen::Vector2d right = soleCentre(sole, data_.held_soles[1]);
   const Eigen::Vector2d across = left - right;
   const double least = model_.config.feedforward_min_load_share;
   return std::clamp(across.squaredNorm() > 0.0

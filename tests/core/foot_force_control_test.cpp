@@ -117,6 +117,27 @@ TEST(FootForceControl, ALandedSoleCarryingNothingIsPushedDownButNotTilted) {
   EXPECT_EQ(state.tilt[0], Eigen::Vector2d::Zero());
 }
 
+// Without tilt_soles (the IMU's attitude distrusted), the foot damping only leaks its tilts to
+// zero, and the force difference control moves the height difference as it would with it.
+TEST(FootForceControl, WithoutSoleTiltsOnlyTheHeightDifferenceActs) {
+  Scene scene;
+  FootForceState tilting, level;
+  tilting.tilt[0] = level.tilt[0] = {0.01, -0.02};
+  FootForceInput input = scene.input(true, 0.3);
+  updateFootForceControl(scene.config, scene.period, input, tilting);
+  input.tilt_soles = false;
+  updateFootForceControl(scene.config, scene.period, input, level);
+  const double decay = 1.0 - scene.period / scene.config.leak_time;
+  EXPECT_NEAR(level.tilt[0].x(), 0.01 * decay, 1e-15);
+  EXPECT_NEAR(level.tilt[0].y(), -0.02 * decay, 1e-15);
+  EXPECT_EQ(level.tilt[1], Eigen::Vector2d::Zero());
+  EXPECT_NE(tilting.tilt[1], Eigen::Vector2d::Zero()) << "with them, the loaded right sole tilts";
+  // dz' = -K_f [(2 * 0.3 - 1) 750 - 450] from zero, in both.
+  const double dz = scene.period * scene.config.force_difference_admittance * 750.0;
+  EXPECT_NEAR(level.height_difference, dz, 1e-15);
+  EXPECT_EQ(level.height_difference, tilting.height_difference);
+}
+
 TEST(FootForceControl, SingleSupportOnlyLeaksAndLimitsHold) {
   Scene scene;
   FootForceState state;

@@ -2,6 +2,7 @@
 // against brute-force references written here (support functions over many directions).
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <random>
 
@@ -13,6 +14,7 @@ using exorehab::control::convexHull;
 using exorehab::control::hullContains;
 using exorehab::control::placedSole;
 using exorehab::control::projectOntoHull;
+using exorehab::control::soleCentre;
 using exorehab::control::SoleMargin;
 using exorehab::control::SupportHull;
 using exorehab::control::widestRectangleHalfWidth;
@@ -124,6 +126,20 @@ TEST(SupportHull, PlacedSoleShrinksEachAxisByItsOwnMargin) {
   const exorehab::planning::SupportPolygon whole = placedSole(sole, origin, {});
   EXPECT_NEAR((whole.x_max - whole.x_min) - (u.x_max - u.x_min), 0.07, 1e-12);
   EXPECT_NEAR((whole.y_max - whole.y_min) - (u.y_max - u.y_min), 0.02, 1e-12);
+}
+
+// The centre of a sole turned by 90 deg about z: the rectangle's mid-point (0.118, 0) in the
+// sole frame lands at (x, y) = (1.0, -0.2 + 0.118) in the world.
+TEST(SupportHull, SoleCentreIsTheRectanglesMidPointAtTheHold) {
+  const exorehab::planning::SupportPolygon sole{-0.057, 0.293, -0.061, 0.061};
+  exorehab::control::FramePlacement hold;
+  hold.position = {1.0, -0.2, 0.05};
+  hold.rotation = Eigen::AngleAxisd(0.5 * M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Vector2d centre = soleCentre(sole, hold);
+  EXPECT_NEAR(centre.x(), 1.0, 1e-12);
+  EXPECT_NEAR(centre.y(), -0.2 + 0.118, 1e-12);
+  hold.rotation.setIdentity();
+  EXPECT_NEAR(soleCentre(sole, hold).x(), 1.0 + 0.118, 1e-12);
 }
 
 }  // namespace

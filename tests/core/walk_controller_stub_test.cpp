@@ -5,6 +5,7 @@
 // in every strategy.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -526,6 +527,59 @@ TEST(WalkControllerSafeStop, TheFootForceControlActsInStopsOnlyWhenOffWhileWalki
       EXPECT_GT(moved, 1e-5) << "the uneven load moves the holds";
     } else {
       EXPECT_EQ(moved, 0.0);
+    }
+  }
+}
+
+// The IMU turned by `angle` about x in the first double support, the soles loaded 80/20 where
+// the command shares them otherwise. 0.08 rad is past max_imu_offset (0.05) and short of the
+// 10 deg of the disagreement: imu_offset is raised (the tilted estimate also finds the start's
+// ground too steep: either stops the walk), the foot force control's height difference keeps
+// following the loads, and the soles' tilts leak back toward zero (the holds tilt in the
+// estimate's frame; the loads are swapped then). 0.25 rad: the IMU and the leg odometry disagree,
+// and from then on the control no longer moves the holds.
+TEST(WalkControllerSafeStop, AnImuOffsetEndsTheSoleTiltsAndADisagreementTheFootForceControl) {
+  for (const double angle : {0.08, 0.25}) {
+    WalkControllerConfig config = StubLoop::configFor(Strategy::online_planning);
+    config.foot_force.enabled = true;
+    StubLoop loop(config);
+    const double weight = StubRobot::kMass * StubRobot::kGravity;
+    loop.forces_override = std::array<double, 2>{0.8 * weight, 0.2 * weight};
+    loop.run(0.05, 1.0);
+    const FootForceState& offsets = loop.controller.data().foot_force;
+    const auto tilts = [&] { return offsets.tilt[0].norm() + offsets.tilt[1].norm(); };
+    ASSERT_GT(tilts(), 1e-3) << "the soles tilt first";
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitX()));
+    std::optional<FootForceState> at_disagreement;  // the offsets when it was found
+    double tilts_at_offset = -1.0;                  // their size when imu_offset was raised
+    double difference_at_offset = 0.0;              // and the height difference then [m]
+    for (int i = 0; i < 1500; ++i) {
+      SensorReadings sensors = loop.sensors();
+      sensors.imu_orientation = turn * sensors.imu_orientation;
+      loop.controller.tick(sensors, 1.0);
+      const HazardSet seen = loop.controller.safety().seen;
+      if ((seen & bit(Hazard::imu_odometry_disagreement)) != 0 && !at_disagreement) {
+        at_disagreement = offsets;
+      }
+      if ((seen & bit(Hazard::imu_offset)) != 0 && tilts_at_offset < 0.0) {
+        tilts_at_offset = tilts();
+        difference_at_offset = offsets.height_difference;
+        loop.forces_override = std::array<double, 2>{0.2 * weight, 0.8 * weight};  // swapped
+      }
+      loop.time += SyntheticWalk::kPeriod;
+    }
+    ASSERT_TRUE(loop.controller.stopping()) << angle;
+    if (angle < config.safety.imu_disagreement) {
+      ASSERT_GT(tilts_at_offset, 0.0) << "imu_offset is raised";
+      EXPECT_EQ(loop.controller.safety().seen & bit(Hazard::imu_odometry_disagreement), 0u);
+      // Only the leak acts on the tilts from then on: down by e^(-t / T_l) or more.
+      EXPECT_LT(tilts(), 1e-3 * tilts_at_offset);
+      EXPECT_GT(std::abs(offsets.height_difference - difference_at_offset), 1e-3)
+          << "the loads, then swapped, still move it";
+    } else {
+      ASSERT_TRUE(at_disagreement.has_value());
+      EXPECT_EQ(offsets.height_difference, at_disagreement->height_difference);
+      EXPECT_EQ(offsets.tilt, at_disagreement->tilt);
     }
   }
 }

@@ -57,6 +57,7 @@ struct FootForceInput {
   double left_share;                           ///< s_L, the left sole's share of the weight [-]
   const Eigen::Vector2d& cop_command;          ///< u_d [m]
   SoleMargin margin;                           ///< shrink of the soles for the CoP targets [m]
+  bool tilt_soles = true;                      ///< false: the foot damping only leaks to zero
 };
 
 /// One control period dt [s] of both admittances; in single support only the leaks act.
@@ -70,8 +71,9 @@ struct FootForceInput {
 /// c_i the sole's centre (footForceCopTarget()). A sole asked for more load goes down, a sole
 /// asked to move its CoP toward its toes pitches them down. In double support the height difference
 /// acts even on a sole that carries nothing yet (the one that just landed is pushed to its share);
-/// a sole the estimate does not count as loaded keeps only the leak of its tilt (its CoP is not
-/// measured). Both offsets are saturated at the configured limits. Allocation-free, O(1).
+/// a sole the estimate does not count as loaded, or every sole without `tilt_soles`, keeps only
+/// the leak of its tilt (its CoP is not measured, or not trusted). Both offsets are saturated at
+/// the configured limits. Allocation-free, O(1).
 void updateFootForceControl(const FootForceControlConfig& config, double period,
                             const FootForceInput& input, FootForceState& state) noexcept;
 

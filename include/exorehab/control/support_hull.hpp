@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <array>
 
+#include "exorehab/control/robot_model.hpp"
 #include "exorehab/planning/online_planner.hpp"
 
 namespace exorehab::control {
@@ -42,6 +43,11 @@ struct SoleMargin {
 /// and the heel, lateral at both edges; world-aligned soles on flat ground) [m].
 planning::SupportPolygon placedSole(const planning::SupportPolygon& sole,
                                     const Eigen::Vector3d& origin, SoleMargin margin) noexcept;
+
+/// c = p + R (x_mid, y_mid, 0): the centre of the sole's rectangle (sole frame) at `hold`,
+/// horizontal [m, world]. The sole frame sits under the ankle, not at this centre. O(1).
+Eigen::Vector2d soleCentre(const planning::SupportPolygon& sole,
+                           const FramePlacement& hold) noexcept;
 
 /// The smallest rectangle holding both [m].
 planning::SupportPolygon boundingBox(const planning::SupportPolygon& a,

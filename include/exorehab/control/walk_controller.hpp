@@ -255,15 +255,24 @@ class WalkController {
   /// Whether a safe stop is under way or over.
   bool stopping() const noexcept { return data_.stop_time >= 0.0; }
   /// Whether the foot force control acts at this tick: `foot_force.enabled`, or a stop with
-  /// `foot_force.in_stops` whose estimated attitude is trusted (no IMU-odometry disagreement
-  /// nor IMU offset seen: the holds it tilts are set in the estimate's frame).
+  /// `foot_force.in_stops`; in either case not once the IMU and the leg odometry disagreed. The
+  /// attitude is then wrong by more than a sole may tilt, and so are the estimated CoM and the
+  /// weight split the force difference control asks for (a 0.25 rad bias about x, its split
+  /// followed, tips the standing robot over the sole it unloads).
   bool footForceControlOn() const noexcept {
     const FootForceControlConfig& config = model_.config.foot_force;
+    return (config.enabled || (config.in_stops && stopping())) &&
+           (data_.safety.seen & bit(Hazard::imu_odometry_disagreement)) == 0;
+  }
+  /// Whether its foot damping may tilt the soles: not once the IMU's attitude is distrusted at
+  /// all (also an IMU offset past its bounds of 1-3 deg), since the holds tilt in the
+  /// estimate's frame. The force difference control reads only the soles' normal forces, and
+  /// its split stays right within such an offset: it stays on (a stop over both feet without it
+  /// rocks from foot to foot).
+  bool footTiltsOn() const noexcept {
     constexpr HazardSet kAttitudeDistrusted =
         bit(Hazard::imu_odometry_disagreement) | bit(Hazard::imu_offset);
-    // Not once the IMU's attitude is distrusted: the holds tilt in the estimate's frame.
-    return (config.enabled || (config.in_stops && stopping())) &&
-           (data_.safety.seen & kAttitudeDistrusted) == 0;
+    return (data_.safety.seen & kAttitudeDistrusted) == 0;
   }
   /// Whether the safe stop is over: the robot stands, short of its steps.
   bool stopped() const noexcept { return stopping() && data_.finished; }
