@@ -68,6 +68,15 @@ tasks:                    # task-space feedback of the stack of tasks (SoT1, SoT
   posture_stiffness: 25   # posture (standing configuration / nominal gait) [1/s^2]
   posture_damping: 10     # [1/s]
 
+torque_observer:          # the swing leg's external joint torques (docs/design.md, "Patient
+                          # torque observer"): the patient's, from the momentum balance
+  enabled: true           # observe in every single support (the walk log's observed_* columns)
+  feedforward: false      # feed the estimate forward: the support carries the reaction of the
+                          # swing it drives (README "Patient torque observer": measured off)
+  gain: 25                # K [1/s]: follows a torque step as 1 - exp(-K t) (40 ms)
+  velocity_fusion_time: 0.02  # T [s]: the pelvis velocity it reads is the leg odometry's below
+                          # 1 / T, the accelerometer's integral above (0: odometry alone)
+
 foot_force:               # foot force control (docs/design.md): moves the soles' holds so that
                           # the measured forces follow the commanded ones
   enabled: true           # on in double support (leaks back to zero in single support);

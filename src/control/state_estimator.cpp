@@ -24,6 +24,12 @@ EstimatorModel makeEstimatorModel(RobotModel& model, const Eigen::VectorXd& q) {
   }
   e.pelvis_frame = model.frameId("pelvis");
   if (e.pelvis_frame < 0) throw std::invalid_argument("estimator: the model needs frame pelvis");
+  const int imu = model.frameId("imu");
+  if (imu >= 0) {
+    const FramePlacement pelvis = model.framePlacement(e.pelvis_frame);
+    e.imu_position =
+        pelvis.rotation.transpose() * (model.framePlacement(imu).position - pelvis.position);
+  }
   return e;
 }
 

@@ -210,6 +210,7 @@ const Vector12& WalkController::tick(const SensorReadings& raw_sensors,
   data_.tick_reported = false;
   checkEncoders(safety, raw_sensors, data_.v_target.tail<12>(), now, data_.safety);
   updatePhase(now);
+  observeSwingLeg(sensors);
   waitForLanding();
   anchorOnTheLoadedSole();
   if (inSingleSupport()) {
@@ -339,6 +340,12 @@ void WalkController::resumeAfterHeldReadings() noexcept {
       s.v.head<RobotModel::kBaseVelocityCount>();
   data_.v_target.tail<kJoints>() = s.v.tail<kJoints>() + data_.held_velocity_error;
   anchorOn(data_.estimator.anchor_side);
+  // The held ticks' torques and accelerations were never integrated: the momentum balance and
+  // the velocity fusion restart from here.
+  data_.torque_observer.fusing = false;
+  if (data_.torque_observer.leg >= 0) {
+    startTorqueObserver(data_.torque_observer.leg, data_.torque_observer);
+  }
 }
 
 void WalkController::adoptLandedLeg(Side landed) noexcept {
@@ -586,6 +593,11 @@ void WalkController::startPhase(int index, double now) noexcept {
     adoptLandedLeg(opposite(model_.reference.phases[index - 1].support));
   }
   anchorOn(take_off || index == 0 ? phase.support : data_.estimator.anchor_side);
+  if (take_off && model_.config.torque_observer.enabled) {
+    startTorqueObserver(static_cast<int>(opposite(phase.support)), data_.torque_observer);
+  } else {
+    stopTorqueObserver(data_.torque_observer);
+  }
   if (!take_off) {
     data_.awaiting_landing = after_step;
     data_.landing_waited = 0.0;
@@ -825,6 +837,27 @@ void WalkController::commandCop() noexcept {
                                         : projectOntoHull(data_.cop_hull, cop);
 }
 
+void WalkController::observeSwingLeg(const SensorReadings& sensors) noexcept {
+  const TorqueObserverConfig& config = model_.config.torque_observer;
+  if (!config.enabled) return;
+  TorqueObserverData& observer = data_.torque_observer;
+  const EstimatedState& s = data_.estimator.state;
+  const double dt = model_.config.period;
+  // Every tick, so that the fused base velocity has settled at the take-off.
+  const Eigen::Matrix3d attitude = data_.estimator.orientation.toRotationMatrix();
+  const Eigen::Vector3d odometry = s.v.head<3>();
+  const Eigen::Vector3d angular = s.v.segment<3>(3);
+  observer.velocity = s.v;
+  observer.velocity.head<3>() = fuseBaseVelocity(
+      config,
+      {odometry, attitude, angular, sensors.imu_linear_acceleration, model_.estimator.imu_position},
+      dt, observer);
+  if (observer.leg < 0) return;
+  estimation_robot_.update(s.q, observer.velocity);
+  updateTorqueObserver(config, estimation_robot_, observer.velocity, sensors.joint_torque, dt,
+                       observer);
+}
+
 void WalkController::writeLog() noexcept {
   const ReferencePhase& phase = currentPhase();
   const bool single = inSingleSupport();
@@ -835,6 +868,7 @@ void WalkController::writeLog() noexcept {
   log.support = phase.support;
   log.step = single ? phase.step : -1;
   log.sigma = data_.patient_path;
+  log.observed_torque = data_.torque_observer.estimate;
   log.sigma_ref = reference.path;
   log.target_velocity = data_.target_velocity;
   log.granted_velocity = single ? reference.path_rate : 0.0;

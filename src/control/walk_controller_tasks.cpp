@@ -43,7 +43,9 @@ WalkControllerData::WalkControllerData(int velocity_size)
       frame_jacobian(Eigen::MatrixXd::Zero(kFrameRows, velocity_size)),
       com_jacobian(Eigen::MatrixXd::Zero(3, velocity_size)),
       contact_jacobian(ContactJacobian::Zero(2 * kFrameRows, velocity_size)),
-      inverse_dynamics(Eigen::VectorXd::Zero(velocity_size)) {}
+      torque_observer(velocity_size),
+      inverse_dynamics(Eigen::VectorXd::Zero(velocity_size)),
+      feedforward_acceleration(Eigen::VectorXd::Zero(velocity_size)) {}
 
 ContactWrenches splitContactWrench(const ContactJacobian& contact_jacobian, int contact_count,
                                    const Eigen::Matrix<double, 6, 1>& base_effort,
@@ -230,9 +232,23 @@ double WalkController::leftLoadShare() const noexcept {
                     least, 1.0 - least);
 }
 
+void WalkController::addObservedSwingAcceleration() noexcept {
+  const TorqueObserverData& observer = data_.torque_observer;
+  const int column = kBaseVelocities + kLegJoints * observer.leg;
+  const Matrix6 swing_mass = observer.mass.block<kLegJoints, kLegJoints>(column, column);
+  data_.feedforward_acceleration.segment<kLegJoints>(column) +=
+      swing_mass.ldlt().solve(observer.estimate);
+}
+
 void WalkController::computeFeedforward() noexcept {
   // tau = (M a + h)_joints - J_c,joints^T f, the contact wrenches f balancing the base rows.
-  target_robot_.inverseDynamics(data_.target_acceleration, data_.inverse_dynamics);
+  // With the observed torque fed forward, a carries the swing leg's share of it and the swing
+  // leg's torque gives tau_hat back: the patient moves the leg, the support carries the base.
+  const bool observed = model_.config.torque_observer.feedforward && inSingleSupport() &&
+                        data_.torque_observer.leg >= 0;
+  data_.feedforward_acceleration = data_.target_acceleration;
+  if (observed) addObservedSwingAcceleration();
+  target_robot_.inverseDynamics(data_.feedforward_acceleration, data_.inverse_dynamics);
   const Eigen::Matrix<double, kBaseVelocities, 1> base =
       data_.inverse_dynamics.head<kBaseVelocities>();
   const int contacts = data_.contact_count;
@@ -243,6 +259,10 @@ void WalkController::computeFeedforward() noexcept {
   data_.feedforward_torques.noalias() -=
       data_.contact_jacobian.topRows(kFrameRows * contacts).rightCols(joints).transpose() *
       wrench.head(kFrameRows * contacts);
+  if (observed) {
+    data_.feedforward_torques.segment<kLegJoints>(kLegJoints * data_.torque_observer.leg) -=
+        data_.torque_observer.estimate;
+  }
   if (!data_.feedforward_torques.allFinite()) data_.feedforward_torques.setZero();
 }
 

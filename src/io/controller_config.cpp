@@ -240,6 +240,11 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"tasks.pelvis_damping", &c.tasks.pelvis_damping, 0.0, 1e4, false, "1/s"});
   t.push_back({"tasks.posture_stiffness", &c.tasks.posture_stiffness, 0.0, 1e5, false, "1/s^2"});
   t.push_back({"tasks.posture_damping", &c.tasks.posture_damping, 0.0, 1e4, false, "1/s"});
+  t.push_back({"torque_observer.enabled", &c.torque_observer.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"torque_observer.feedforward", &c.torque_observer.feedforward, 0.0, 0.0, false, ""});
+  t.push_back({"torque_observer.gain", &c.torque_observer.gain, 0.0, 1000.0, true, "1/s"});
+  t.push_back({"torque_observer.velocity_fusion_time", &c.torque_observer.velocity_fusion_time, 0.0,
+               10.0, false, "s"});
   t.push_back({"foot_force.enabled", &c.foot_force.enabled, 0.0, 0.0, false, ""});
   t.push_back({"foot_force.in_stops", &c.foot_force.in_stops, 0.0, 0.0, false, ""});
   t.push_back({"foot_force.cop_from_weight_split", &c.foot_force.cop_from_weight_split, 0.0, 0.0,

@@ -30,25 +30,62 @@ Json numbers(const std::vector<double>& values) {
 }  // namespace
 
 const std::vector<std::string_view>& walkLogColumns() {
-  static const std::vector<std::string_view> columns{
-      "time",          "phase",          "support",
-      "step",          "sigma",          "sigma_ref",
-      "v_t",           "sigma_ref_rate", "T_t",
-      "T_opt",         "band_min",       "band_max",
-      "com_x",         "com_y",          "com_vx",
-      "com_vy",        "xi_x",           "xi_y",
-      "xi_ref_x",      "xi_ref_y",       "com_ref_x",
-      "com_ref_y",     "cop_x",          "cop_y",
-      "u_d_x",         "u_d_y",          "u_ref_x",
-      "u_ref_y",       "polygon_x_min",  "polygon_x_max",
-      "polygon_y_min", "polygon_y_max",  "planner_status",
-      "solve_us",      "tick_us",        "help_force",
-      "fallen",        "tick_status",    "joint_error",
-      "com_truth_x",   "com_truth_y",    "patient_torque",
-      "force_left",    "force_right",    "sole_left_z",
-      "sole_right_z",  "hazards",        "fall_warning",
-      "band_count",    "band_gap_min",   "band_gap_max",
-      "step_offset_x", "step_offset_y"};
+  static const std::vector<std::string_view> columns{"time",
+                                                     "phase",
+                                                     "support",
+                                                     "step",
+                                                     "sigma",
+                                                     "sigma_ref",
+                                                     "v_t",
+                                                     "sigma_ref_rate",
+                                                     "T_t",
+                                                     "T_opt",
+                                                     "band_min",
+                                                     "band_max",
+                                                     "com_x",
+                                                     "com_y",
+                                                     "com_vx",
+                                                     "com_vy",
+                                                     "xi_x",
+                                                     "xi_y",
+                                                     "xi_ref_x",
+                                                     "xi_ref_y",
+                                                     "com_ref_x",
+                                                     "com_ref_y",
+                                                     "cop_x",
+                                                     "cop_y",
+                                                     "u_d_x",
+                                                     "u_d_y",
+                                                     "u_ref_x",
+                                                     "u_ref_y",
+                                                     "polygon_x_min",
+                                                     "polygon_x_max",
+                                                     "polygon_y_min",
+                                                     "polygon_y_max",
+                                                     "planner_status",
+                                                     "solve_us",
+                                                     "tick_us",
+                                                     "help_force",
+                                                     "fallen",
+                                                     "tick_status",
+                                                     "joint_error",
+                                                     "com_truth_x",
+                                                     "com_truth_y",
+                                                     "patient_torque",
+                                                     "force_left",
+                                                     "force_right",
+                                                     "sole_left_z",
+                                                     "sole_right_z",
+                                                     "hazards",
+                                                     "fall_warning",
+                                                     "band_count",
+                                                     "band_gap_min",
+                                                     "band_gap_max",
+                                                     "step_offset_x",
+                                                     "step_offset_y",
+                                                     "observed_torque",
+                                                     "observed_hip_torque",
+                                                     "patient_hip_torque"};
   return columns;
 }
 
@@ -110,6 +147,9 @@ WalkLogCells walkLogCells(const sim::TickRow& row) noexcept {
   num(log.band_gap_max);
   num(log.landing_offset.x());
   num(log.landing_offset.y());
+  num(log.observed_torque.cwiseAbs().maxCoeff());
+  num(log.observed_torque[0]);
+  num(row.patient_hip_torque);
   return cells;
 }
 

@@ -382,11 +382,15 @@ void SteppedWalk::State::record(const control::TickLog& log, double tick_time_us
   const double help = simulator.truth().practitioner_force.head<2>().norm();
   result.max_help_force = std::max(result.max_help_force, help);
   const TruthState& truth = simulator.truth();
+  const bool single = log.phase == control::PhaseKind::single_support;
+  const int swing_hip = control::RobotModel::kLegJointCount *
+                        static_cast<int>(control::opposite(log.support));  // hip flexion first
   last_row = {log,
               tick_time_us,
               simulator.fallReason() != FallReason::none,
               help,
               largest_patient_torque,
+              single ? patient_torque[swing_hip] : 0.0,
               truth.sole_position,
               truth.sole_contact,
               truth.com,

@@ -128,9 +128,12 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::PatientLandingConfig), 3 * sizeof(double))
       << "PatientLandingConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::TorqueObserverConfig), 3 * sizeof(double))
+      << "TorqueObserverConfig changed: update io/controller_config.cpp and "
+         "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 31 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1120u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1136u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -85,6 +85,8 @@ sim::TickRow fakeRow(int k) {
   row.fallen = true;
   row.help_force = 7.5 + b;
   row.patient_torque = 12.25 + b;
+  row.patient_hip_torque = -(8.5 + b);
+  log.observed_torque << 3.0 + b, -(11.5 + b), 0.5, 1.0, 2.0, -2.5;
   row.com_truth = {b + 0.25, -(b + 0.26), 0.9};
   row.sole_truth = {Eigen::Vector3d(0.1, 0.1, 0.0125 + b), Eigen::Vector3d(0.2, -0.1, 0.07 - b)};
   return row;
@@ -229,6 +231,9 @@ TEST(WalkLog, RowRoundTrips) {
       {"band_gap_max", log.band_gap_max},
       {"step_offset_x", log.landing_offset.x()},
       {"step_offset_y", log.landing_offset.y()},
+      {"observed_torque", std::abs(log.observed_torque[1])},  // the largest, made so
+      {"observed_hip_torque", log.observed_torque[0]},
+      {"patient_hip_torque", row.patient_hip_torque},
   };
   for (const auto& [name, expected] : numbers) {
     ASSERT_TRUE(value.count(name)) << name;

@@ -25,7 +25,8 @@ bin=$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")
 # Columns the log gained after the baseline was recorded (state the controller already had, now
 # written out): left out of the log's checksum so that the baseline still applies.
 added_columns="force_left force_right sole_left_z sole_right_z hazards fall_warning band_count
-band_gap_min band_gap_max step_offset_x step_offset_y"
+band_gap_min band_gap_max step_offset_x step_offset_y observed_torque observed_hip_torque
+patient_hip_torque"
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 max_jobs=2  # the machine's two cores are shared: never more than two walks at a time

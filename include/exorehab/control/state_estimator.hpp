@@ -16,8 +16,10 @@ namespace exorehab::control {
 struct EstimatorModel {
   std::array<int, 2> sole_frame{-1, -1};  ///< RobotModel frame ids of left_sole, right_sole
   int pelvis_frame = -1;                  ///< frame id of the pelvis origin
-  double sensor_height = 0.02;            ///< F/T sensor origin above the sole bottom [m]
-  double contact_force = 30.0;            ///< vertical force above which a sole is loaded [N]
+  /// The IMU's origin in the pelvis frame [m] (frame `imu`; zero in a model without one).
+  Eigen::Vector3d imu_position = Eigen::Vector3d::Zero();
+  double sensor_height = 0.02;  ///< F/T sensor origin above the sole bottom [m]
+  double contact_force = 30.0;  ///< vertical force above which a sole is loaded [N]
   /// Time constant of the first-order low-pass on the CoM velocity, c'_f += a (c' - c'_f) with
   /// a = dt / (T + dt) [s]; 0 keeps the raw c' = J_com v (whose noise is the joint-rate noise
   /// through the CoM Jacobian, straight into the DCM).

@@ -18,6 +18,7 @@
 #include "exorehab/control/stack_of_tasks.hpp"
 #include "exorehab/control/state_estimator.hpp"
 #include "exorehab/control/support_hull.hpp"
+#include "exorehab/control/torque_observer.hpp"
 #include "exorehab/control/walk_controller_config.hpp"
 #include "exorehab/control/walk_reference.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
@@ -50,6 +51,9 @@ struct TickLog {
   int band_count = 0;                             ///< its number of disjoint ranges [-]
   double band_gap_min = 0.0, band_gap_max = 0.0;  ///< gap between its first two ranges [rad/s]
   Eigen::Vector2d landing_offset = Eigen::Vector2d::Zero();  ///< step adaptation's [m]
+  /// The torque observer's estimate of the swing leg's external joint torques (the patient's,
+  /// and the joints' friction), hip flexion first; zero in double support [N m].
+  ObserverVector observed_torque = ObserverVector::Zero();
   Eigen::Vector2d com = Eigen::Vector2d::Zero(), com_velocity = Eigen::Vector2d::Zero();
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero(), dcm_ref = Eigen::Vector2d::Zero();
   Eigen::Vector2d com_ref = Eigen::Vector2d::Zero();
@@ -164,7 +168,10 @@ struct WalkControllerData {
   Eigen::Vector3d com_target = Eigen::Vector3d::Zero();  ///< CoM of the targets q* [m]
 
   // Torques.
-  Eigen::VectorXd inverse_dynamics;                 ///< M a + h at the targets (nv) [N, N m]
+  TorqueObserverData
+      torque_observer;               ///< the swing leg's external torques (config.torque_observer)
+  Eigen::VectorXd inverse_dynamics;  ///< M a + h at the targets (nv) [N, N m]
+  Eigen::VectorXd feedforward_acceleration;         ///< the a of that inverse dynamics (nv)
   Vector12 feedforward_torques = Vector12::Zero();  ///< inverse-dynamics torques [N m]
   Vector12 joint_torques = Vector12::Zero();        ///< the tick's command [N m]
   double joint_error = 0.0;                         ///< largest |q* - q| over the joints [rad]
@@ -419,6 +426,13 @@ class WalkController {
   /// Share of the weight on the left foot in double support [-].
   double leftLoadShare() const noexcept;
   void computeFeedforward() noexcept;
+  /// The torque observer's tick on the estimate, in single support (config.torque_observer):
+  /// `estimation_robot` updated at the estimated (q, v) for its mass matrix.
+  void observeSwingLeg(const SensorReadings& sensors) noexcept;
+  /// With config.torque_observer.feedforward in single support: the target accelerations with
+  /// the swing leg's share of the observed torque, a_s += M_ss^-1 tau_hat (M of the estimate),
+  /// so that the inverse dynamics carries the swing's reaction on the base and the support.
+  void addObservedSwingAcceleration() noexcept;
   void computeTorques(const SensorReadings& sensors) noexcept;
 
   const WalkControllerModel model_;

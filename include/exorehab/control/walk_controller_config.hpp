@@ -9,6 +9,7 @@
 #include "exorehab/control/patient_landing.hpp"
 #include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/step_adaptation.hpp"
+#include "exorehab/control/torque_observer.hpp"
 #include "exorehab/control/support_hull.hpp"
 #include "exorehab/control/unexpected_ground.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
@@ -92,6 +93,7 @@ struct WalkControllerConfig {
   StepAdaptationConfig step_adaptation;      ///< the swing sole lands where the DCM error asks
   UnexpectedGroundConfig unexpected_ground;  ///< a landing on ground higher than planned
   PatientLandingConfig patient_landing;      ///< a loaded landing the patient has made early
+  TorqueObserverConfig torque_observer;      ///< the swing leg's external torques, observed
   double pace_min = 0.25;  ///< saturation of v_t, fraction of the step's nominal speed [-]
   double pace_max = 1.4;   ///< [-] (README: above it the fastest swings landed late)
   /// Shrink of the sole for the planner, the LIP CoP and the transfers (forward: toe and heel,

@@ -27,7 +27,11 @@
 //   band_count (the band's number of disjoint ranges, 0 when empty or not planned);
 //   band_gap_min, band_gap_max [rad/s] (with two ranges or more, the gap between the first two:
 //   the band is [band_min, band_gap_min] and [band_gap_max, band_max]; 0, 0 otherwise);
-//   step_offset_x, step_offset_y [m] (the step adaptation's landing offset; 0 while off).
+//   step_offset_x, step_offset_y [m] (the step adaptation's landing offset; 0 while off);
+//   observed_torque [N m] (the torque observer's largest |tau_hat| on the swing leg: the
+//   patient's torque plus the joints' friction, as the controller estimates it; 0 in double
+//   support); observed_hip_torque [N m] (its swing hip flexion); patient_hip_torque [N m] (the
+//   simulated patient's swing hip flexion torque, never seen by the controller).
 //
 // Not on the real-time path: allocates and throws.
 #pragma once
@@ -54,7 +58,7 @@ using Json = nlohmann::ordered_json;
 const std::vector<std::string_view>& walkLogColumns();
 
 /// Number of columns of log.csv.
-inline constexpr std::size_t kWalkLogColumnCount = 53;
+inline constexpr std::size_t kWalkLogColumnCount = 56;
 
 /// One cell of a log.csv row: a number, a whole number (step, fallen) or a word (phase, support,
 /// planner_status, tick_status; a static string).

@@ -135,8 +135,9 @@ struct TickRow {
   control::TickLog log;
   double tick_us = 0.0;  ///< whole controller tick [us]
   bool fallen = false;
-  double help_force = 0.0;                              ///< practitioner's horizontal force [N]
-  double patient_torque = 0.0;                          ///< largest |tau_u| of the tick [N m]
+  double help_force = 0.0;          ///< practitioner's horizontal force [N]
+  double patient_torque = 0.0;      ///< largest |tau_u| of the tick [N m]
+  double patient_hip_torque = 0.0;  ///< tau_u of the swing leg's hip flexion (0 in double support)
   std::array<Eigen::Vector3d, 2> sole_truth{};          ///< simulator's sole frames [m]
   std::array<bool, 2> contact_truth{};                  ///< simulator's sole contacts
   Eigen::Vector3d com_truth = Eigen::Vector3d::Zero();  ///< [m]
