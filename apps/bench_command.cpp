@@ -597,6 +597,10 @@ void setupBenchWalk(CLI::App& sub, BenchWalkOptions& options, bool tick) {
   }
 }
 
+}  // namespace
+void setupBenchPush(CLI::App& push);
+namespace {
+
 void setupBench(CLI::App& bench) {
   bench.require_subcommand(1);
   static BenchPlanOptions plan_options;
@@ -611,10 +615,16 @@ void setupBench(CLI::App& bench) {
   CLI::App* sim = bench.add_subcommand(
       "sim", "Simulation speed of a 10-step walk: simulated / wall time (goal: >= 20x)");
   setupBenchWalk(*sim, sim_options, /*tick=*/false);
+  CLI::App* push = bench.add_subcommand(
+      "push",
+      "The push margin: the largest 100 ms pelvis push a nominal 10-step walk survives, per "
+      "strategy and direction (bisected; --sweep walks every S N too)");
+  setupBenchPush(*push);
 }
 
 const RegisterCommand registered{
-    {"bench", "Timing experiments: bench plan (E3), bench tick, bench sim", setupBench}};
+    {"bench", "Timing and margin experiments: bench plan (E3), bench tick, bench sim, bench push",
+     setupBench}};
 
 }  // namespace
 }  // namespace exorehab::apps

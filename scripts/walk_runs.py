@@ -1,5 +1,5 @@
 """One `exorehab walk` and its outcome, for the measurement scripts of this folder
-(push_margin.py, segment_lengths.py), which run many of them in parallel threads."""
+(segment_lengths.py), which runs many of them in parallel threads."""
 import json
 import os
 import subprocess

@@ -55,17 +55,17 @@ TEST(TorqueObserverWalk, FollowsThePatientsHipTorqueWithoutNoise) {
   EXPECT_GT(a.mean_torque, 5.0);  // the patient does push
   // Left over: the 40 ms lag, the joints' friction (about 1 N m), the swing sole's contacts at
   // its take-off and landing.
-  // Measured: 2.4 N m of error on a mean torque of 9.5 N m, correlation 0.976.
-  EXPECT_LT(a.mean_error, 0.35 * a.mean_torque) << a.mean_torque;
-  EXPECT_GT(a.correlation, 0.95);
+  // Measured (K = 25 1/s): 3.9 N m of error on a mean torque of 9.5 N m, correlation 0.934.
+  EXPECT_LT(a.mean_error, 0.5 * a.mean_torque) << a.mean_torque;
+  EXPECT_GT(a.correlation, 0.9);
 }
 
 TEST(TorqueObserverWalk, FollowsItThroughTheDefaultSensorNoise) {
   const Agreement a = hipAgreement(false, true);
   // The encoders' rate noise (0.01 rad/s) through the leg's inertia and the gain: measured
-  // 5.3 N m of error on 9.3 N m, correlation 0.876.
-  EXPECT_LT(a.mean_error, 0.65 * a.mean_torque) << a.mean_torque;
-  EXPECT_GT(a.correlation, 0.8);
+  // 4.6 N m of error on 9.3 N m, correlation 0.902.
+  EXPECT_LT(a.mean_error, 0.6 * a.mean_torque) << a.mean_torque;
+  EXPECT_GT(a.correlation, 0.85);
 }
 
 TEST(TorqueObserverWalk, OffItEstimatesNothing) {

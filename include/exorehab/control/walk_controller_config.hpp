@@ -9,8 +9,8 @@
 #include "exorehab/control/patient_landing.hpp"
 #include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/step_adaptation.hpp"
-#include "exorehab/control/torque_observer.hpp"
 #include "exorehab/control/support_hull.hpp"
+#include "exorehab/control/torque_observer.hpp"
 #include "exorehab/control/unexpected_ground.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
 
