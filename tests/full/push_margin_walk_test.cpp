@@ -1,4 +1,4 @@
-// The push margin on the MuJoCo model (README, "Push margin"; scripts/push_margin.py measures
+// The push margin on the MuJoCo model (README, "Push margin"; `exorehab bench push` measures
 // it by bisection): a 100 ms pelvis push at mid single support of step 3 of a nominal 10-step OP
 // walk. Physics (the simulator's fall check) is the reference. The walk must survive (complete
 // or stop safely, never fall) a push of 85 % of the margin measured in each direction, so a
