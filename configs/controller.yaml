@@ -31,6 +31,8 @@ take_off:                 # when a double support before a step may end
   max_wait: 0.8           # longest wait past its planned duration for the DCM [s]; 0: none
                           # (README: 0.3, 0.5 and 0.8 s measured on the fault campaign)
   dcm_tolerance: 0.03     # the step starts once |xi - xi*| is this small [m]
+  forward_allowance: 0.1   # ... not counting a DCM lead along the walk up to this, which the
+                          # step carries (README "Push margin": backward 278 -> 295 N) [m]
 period: 0.001             # control period [s]; the simulator's control period is used in walks
 
 guide:                    # virtual guide of the swing leg, eq. (1)

@@ -514,7 +514,13 @@ bool WalkController::doubleSupportDone(double elapsed) const noexcept {
   const TakeOffConfig& take_off = model_.config.take_off;
   const bool before_step = data_.phase_index + 1 < static_cast<int>(model_.reference.phases.size());
   if (!before_step || elapsed >= duration + take_off.max_wait) return true;
-  return (measuredDcm() - data_.reference.lip.dcm).norm() <= take_off.dcm_tolerance;
+  return takeOffDcmError(measuredDcm() - data_.reference.lip.dcm, take_off.forward_allowance) <=
+         take_off.dcm_tolerance;
+}
+
+double takeOffDcmError(const Eigen::Vector2d& error, double forward_allowance) noexcept {
+  const double forward = error.x() > 0.0 ? std::max(error.x() - forward_allowance, 0.0) : error.x();
+  return std::hypot(forward, error.y());
 }
 
 Eigen::Vector2d WalkController::measuredDcm() const noexcept {

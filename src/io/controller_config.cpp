@@ -223,6 +223,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
   t.push_back({"planned_transfer.pace_max", &c.planned_transfer.pace_max, 0.0, 20.0, true, "-"});
   t.push_back({"take_off.max_wait", &c.take_off.max_wait, 0.0, 5.0, false, "s"});
   t.push_back({"take_off.dcm_tolerance", &c.take_off.dcm_tolerance, 0.0, 1.0, true, "m"});
+  t.push_back({"take_off.forward_allowance", &c.take_off.forward_allowance, 0.0, 1.0, false, "m"});
   t.push_back({"period", &c.period, 0.0, 0.1, true, "s"});
   t.push_back({"guide.stiffness", &c.guide.stiffness, 0.0, 1e5, false, "N m/rad"});
   t.push_back({"guide.damping", &c.guide.damping, 0.0, 1e4, true, "N m s/rad"});

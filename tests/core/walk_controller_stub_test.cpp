@@ -171,6 +171,22 @@ TEST(WalkControllerPhases, WithoutTouchDownTheStepEndsAfterTheWaitOrTheLongestSt
   }
 }
 
+// The take-off weighs the DCM's error but a lead along the walk up to the allowance: the DCM
+// ahead of xi* is the next step's to carry (a backward push leaves it ahead after the landing).
+// Against the distances written out by hand.
+TEST(WalkControllerPhases, TheTakeOffDiscountsOnlyTheDcmsLeadUpToTheAllowance) {
+  constexpr double kAllowance = 0.1;  // [m]
+  // A lead within the allowance counts nothing; beyond it only the excess.
+  EXPECT_DOUBLE_EQ(takeOffDcmError({0.08, 0.0}, kAllowance), 0.0);
+  EXPECT_NEAR(takeOffDcmError({0.14, 0.0}, kAllowance), 0.04, 1e-15);
+  // A lag counts whole, and so does the lateral error: sqrt(0.03^2 + 0.04^2) = 0.05.
+  EXPECT_DOUBLE_EQ(takeOffDcmError({-0.03, 0.04}, kAllowance), 0.05);
+  EXPECT_NEAR(takeOffDcmError({0.13, 0.04}, kAllowance), 0.05, 1e-15);
+  EXPECT_DOUBLE_EQ(takeOffDcmError({0.05, -0.02}, kAllowance), 0.02);
+  // Without an allowance it is the plain distance |xi - xi*|.
+  EXPECT_DOUBLE_EQ(takeOffDcmError({0.03, 0.04}, 0.0), 0.05);
+}
+
 // OP slows the swing where the patient pushes, so that the patient's sigma reaches the path's
 // end before sigma*. A sole loaded then, before sigma* = L_max, has landed (patient_landing):
 // the single support ends at the first tick that reads it, sigma* short of L_max; without the

@@ -114,7 +114,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::PlannedTransferConfig), 3 * sizeof(double))
       << "PlannedTransferConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::TakeOffConfig), 2 * sizeof(double))
+  EXPECT_EQ(sizeof(control::TakeOffConfig), 3 * sizeof(double))
       << "TakeOffConfig changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(control::FootForceControlConfig), 6 * sizeof(double))
       << "FootForceControlConfig changed: update io/controller_config.cpp and "
@@ -133,7 +133,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 31 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1136u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1152u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }
