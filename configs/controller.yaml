@@ -117,6 +117,9 @@ unexpected_ground:        # a swing sole landing on ground higher than planned (
   min_height: 0.005       # with the sole's lowest corner this far above the support sole [m]
   press_depth: 0.005      # the landed sole is then held this far below where it stands, so that
                           # it stays loaded despite the odometry's millimetres of error [m]
+  rest_on_flat_sole: true # the stop that follows rests on the other sole: the CoM at its point
+                          # nearest the usual rest, the CoP kept on it (the raised sole may stand
+                          # on the bump's edge; README "A stop that rests on the flat sole")
 
 patient_landing:          # a loaded landing the patient has made before the granted path's end
   enabled: true           # (docs/design.md, "Landing"): the single support ends there

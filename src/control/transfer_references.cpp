@@ -36,6 +36,14 @@ Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
   return actual_mid - nominal_mid;
 }
 
+Eigen::Vector2d restCom(const WalkReference& nominal, const ReferenceInput& input) noexcept {
+  const WalkReference::SamplePoint end = nominal.samplePoint(nominal.duration());
+  const Eigen::Vector2d over_both = nominal.interpolate(nominal.com, end) +
+                                    finalFeetShift(nominal, input.soles);
+  // On one sole, feet_hull is that sole alone: the nearest point of it, the least way to go.
+  return input.rest_sole >= 0 ? projectOntoHull(input.feet_hull, over_both) : over_both;
+}
+
 void MovedNominalTransfer::startPhase(const ReferenceInput& /*input*/,
                                       ReferenceState& /*state*/) noexcept {
   // Nothing to plan: the controller's reset of the plan report leaves the log's "none".
@@ -60,6 +68,7 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
     const Eigen::Vector2d shift = finalFeetShift(nominal_, input.soles);
     lip.com += shift;
     lip.cop += shift;
+    if (finished) lip.com = lip.cop = restCom(nominal_, input);
   } else if (phase.step > 0) {
     // Between two steps: the single supports are planned relative to the actual support
     // soles, so the transfer is too. The landing error of the sole giving the weight is blended
@@ -231,9 +240,8 @@ void PlannedTransfer::startPhase(const ReferenceInput& input, ReferenceState& st
 }
 
 LipReference PlannedTransfer::restReference(const ReferenceInput& input) const noexcept {
-  const WalkReference::SamplePoint end = nominal_.samplePoint(nominal_.duration());
   LipReference rest;
-  rest.com = nominal_.interpolate(nominal_.com, end) + finalFeetShift(nominal_, input.soles);
+  rest.com = restCom(nominal_, input);
   rest.cop = rest.com;
   rest.dcm = rest.com;
   return rest;

@@ -563,6 +563,7 @@ bool WalkController::raisedLanding(const ReferenceStep& step, int swing) noexcep
       lowestCornerHeight(data_.estimator.state.sole[swing], model_.reference.sole_polygon);
   if (!raisedTouchDown(config, share, true, lowest, data_.support_origin.z())) return false;
   data_.raised_landing = true;
+  data_.raised_sole = swing;
   raise(Hazard::unexpected_ground, data_.safety);
   return true;
 }
@@ -815,7 +816,14 @@ ReferenceInput WalkController::referenceInput(double now, double target_velocity
           .target_velocity = target_velocity,
           .pace_ratio = data_.patient_ratio,
           .patient_time = patient_time,
-          .previous_step_pace = data_.previous_step_pace};
+          .previous_step_pace = data_.previous_step_pace,
+          .rest_sole = restSole()};
+}
+
+int WalkController::restSole() const noexcept {
+  const bool on_flat_sole = data_.stop_transfer && data_.raised_sole >= 0 &&
+                            model_.config.unexpected_ground.rest_on_flat_sole;
+  return on_flat_sole ? 1 - data_.raised_sole : -1;
 }
 
 void WalkController::holdFeetHulls() noexcept {
@@ -825,8 +833,12 @@ void WalkController::holdFeetHulls() noexcept {
 
 SupportHull WalkController::feetHull(SoleMargin margin) const noexcept {
   const planning::SupportPolygon& sole = model_.reference.sole_polygon;
-  return hullOfTwoSoles(placedSole(sole, data_.held_soles[0].position, margin),
-                        placedSole(sole, data_.held_soles[1].position, margin));
+  // Resting on one sole: its rectangle twice, the hull of that sole alone.
+  const int rest = restSole();
+  const int first = rest >= 0 ? rest : 0;
+  const int second = rest >= 0 ? rest : 1;
+  return hullOfTwoSoles(placedSole(sole, data_.held_soles[first].position, margin),
+                        placedSole(sole, data_.held_soles[second].position, margin));
 }
 
 void WalkController::commandCop() noexcept {

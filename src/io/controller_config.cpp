@@ -171,6 +171,7 @@ void addUnexpectedGround(std::vector<ControllerParameterEntry>& t,
   t.push_back({"unexpected_ground.min_path_share", &c.min_path_share, 0.0, 1.0, false, "-"});
   t.push_back({"unexpected_ground.min_height", &c.min_height, 0.0, 0.1, false, "m"});
   t.push_back({"unexpected_ground.press_depth", &c.press_depth, 0.0, 0.05, false, "m"});
+  t.push_back({"unexpected_ground.rest_on_flat_sole", &c.rest_on_flat_sole, 0.0, 0.0, false, ""});
 }
 
 /// The safety monitor's keys (`safety.*`, docs/safety.md).

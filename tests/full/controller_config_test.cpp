@@ -122,7 +122,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::StepAdaptationConfig), 8 * sizeof(double))
       << "StepAdaptationConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 4 * sizeof(double))
+  EXPECT_EQ(sizeof(control::UnexpectedGroundConfig), 5 * sizeof(double))
       << "UnexpectedGroundConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::PatientLandingConfig), 3 * sizeof(double))
@@ -133,7 +133,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
          "configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 31 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1152u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1168u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "exorehab/sim/walk_runner.hpp"
 #include "six_step_walk.hpp"
@@ -33,10 +34,14 @@ sim::WalkResult bumpWalk(control::Strategy strategy, bool detector, sim::TickRow
   return sim::runWalk(setup);
 }
 
-TEST(UnexpectedGround, ABumpUnderALandingFellsTheWalkWithoutTheDetector) {
+// Without the detector the step goes on to the path's end on the bump: the walk fails (it fell
+// until the take-off left the DCM's lead out; since, a sole_rise stop that cannot stand still
+// ends it incomplete, its time up).
+TEST(UnexpectedGround, ABumpUnderALandingFailsTheWalkWithoutTheDetector) {
   sim::TickRow last;
   const sim::WalkResult r = bumpWalk(control::Strategy::online_planning, false, last);
-  EXPECT_NE(r.fall, sim::FallReason::none);
+  EXPECT_FALSE(r.completed);
+  EXPECT_FALSE(r.stopped_safely);
   EXPECT_EQ(r.hazards_seen & control::bit(control::Hazard::unexpected_ground), 0u);
 }
 
@@ -63,6 +68,50 @@ TEST(UnexpectedGround, ABumpUnderALandingStopsTheWalkOnBothFeet) {
     EXPECT_LT(com.x(), x_max + 0.293) << name;
     EXPECT_GT(com.y(), last.sole_truth[1].y()) << name;
     EXPECT_LT(com.y(), last.sole_truth[0].y()) << name;
+  }
+}
+
+/// The same walk with a bump whose edge lies under the left sole's inner front part only (the
+/// fault campaign's cases 699, 854 and 1577): its top starts 0.21 m ahead of the heel, and its
+/// side edge at `edge_y` [m], within the sole's inner edge (y 0.039 m at this landing). The stop
+/// rests on the right sole or, without `rest_on_flat_sole`, between both.
+sim::WalkResult partialBumpWalk(double edge_y, bool rest_on_flat_sole, sim::TickRow& last) {
+  sim::WalkSetup setup = sixStepWalk();
+  setup.controller.unexpected_ground.rest_on_flat_sole = rest_on_flat_sole;
+  constexpr double kLength = 0.35, kWidth = 0.2;  // [m]
+  constexpr double kStartAhead = 0.553;           // 0.21 m ahead of the heel (x 0.343 m) [m]
+  setup.simulator.faults.ground.bump = {.height = 0.018,
+                                        .x = kStartAhead + 0.5 * kLength,
+                                        .y = edge_y - 0.5 * kWidth,
+                                        .length = kLength,
+                                        .width = kWidth};
+  recordLastTick(setup, last);
+  return sim::runWalk(setup);
+}
+
+// Standing with the landed sole across the bump's edge, its real support is only what of it is
+// on the bump, and a rest over both feet commands the CoP where the sole has none: the robot
+// tips slowly over that edge until the walk's time is up (incomplete). Resting on the flat sole
+// stands still on it.
+TEST(UnexpectedGround, ABumpUnderPartOfALandingStopsOnTheFlatSole) {
+  for (const double edge_y : {0.045, 0.1}) {
+    sim::TickRow last;
+    const sim::WalkResult r = partialBumpWalk(edge_y, true, last);
+    EXPECT_EQ(r.fall, sim::FallReason::none) << edge_y << ": fell at " << r.fall_time;
+    EXPECT_TRUE(r.stopped_safely) << edge_y;
+    EXPECT_EQ(r.stop_reason, control::Hazard::unexpected_ground) << edge_y;
+    EXPECT_LT(r.fall_warning_time, 0.0) << edge_y;
+    EXPECT_EQ(last.log.status, control::TickStatus::stopped) << edge_y;
+    // The CoM over the right sole's rectangle (frame 0.057 m ahead of its heel, 0.061 m across).
+    const Eigen::Vector3d& right = last.sole_truth[1];
+    const Eigen::Vector2d com = last.com_truth.head<2>();
+    EXPECT_GT(com.x(), right.x() - 0.057) << edge_y;
+    EXPECT_LT(com.x(), right.x() + 0.293) << edge_y;
+    EXPECT_LT(std::abs(com.y() - right.y()), 0.061) << edge_y;
+    EXPECT_TRUE(last.contact_truth[1]) << edge_y;
+    sim::TickRow between;
+    const sim::WalkResult over_both = partialBumpWalk(edge_y, false, between);
+    EXPECT_FALSE(over_both.stopped_safely) << edge_y << ": the rest over both feet tips";
   }
 }
 

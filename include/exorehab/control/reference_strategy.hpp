@@ -72,6 +72,9 @@ struct ReferenceInput {
   double pace_ratio;          ///< r = v_t / s'(tau*), the patient's ratio to the nominal speed [-]
   double patient_time;        ///< the pre-recorded pace's clock in the step [s]; NaN without one
   double previous_step_pace;  ///< nominal / actual duration of the last single support [-]
+  /// A stop's rest over one sole (by Side: the other landed on unexpected ground); -1: over both
+  /// (the nominal final stance moved with the feet).
+  int rest_sole = -1;
 };
 
 /// One reference strategy. Constructed at configuration time (may allocate and throw);

@@ -19,6 +19,12 @@ Eigen::Vector2d landingError(const WalkReference& nominal,
 Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
                                const std::array<FramePlacement, 2>& feet) noexcept;
 
+/// Where a stop and the standing after it rest the CoM [m, world]: the nominal final CoM moved
+/// by finalFeetShift; when `input.rest_sole` names one sole (the other landed on unexpected
+/// ground), the point of that sole inside the margin nearest to it (`input.feet_hull` is then
+/// that sole alone). O(vertices).
+Eigen::Vector2d restCom(const WalkReference& nominal, const ReferenceInput& input) noexcept;
+
 /// The nominal transfer replayed on the nominal clock, moved to where the feet are: between two
 /// steps the landing error of the sole giving the weight is blended linearly into that of the
 /// sole taking it (with s(t) = (1 - w) d_from + w d_to, c* + s, c*' + s', u* + s is again a LIP

@@ -192,6 +192,9 @@ struct WalkControllerData {
   /// The last single support ended on a touch-down on higher ground (unexpected_ground): the
   /// double support holds that sole where it stands.
   bool raised_landing = false;
+  /// The sole (by Side) that last landed on higher ground; -1: none. A stop rests on the other
+  /// (unexpected_ground.rest_on_flat_sole).
+  int raised_sole = -1;
   /// The estimator's IMU tilt offset at the first take-off (identity before it).
   Eigen::Quaterniond take_off_imu_offset = Eigen::Quaterniond::Identity();
   double com_ground_level = 0.0;  ///< the CoM height target's ground level [m]
@@ -393,6 +396,8 @@ class WalkController {
   bool doubleSupportDone(double elapsed) const noexcept;
   /// xi = c + c' / omega of the estimate [m].
   Eigen::Vector2d measuredDcm() const noexcept;
+  /// The sole a stop rests on alone (by Side; the other landed on higher ground), or -1.
+  int restSole() const noexcept;
   /// The foot force control's offsets of the held soles (config.foot_force), after u_d.
   void controlFootForces() noexcept;
   void referenceSingleSupport(const SensorReadings& sensors, double pace_ratio,
