@@ -38,8 +38,8 @@ Eigen::Vector2d finalFeetShift(const WalkReference& nominal,
 
 Eigen::Vector2d restCom(const WalkReference& nominal, const ReferenceInput& input) noexcept {
   const WalkReference::SamplePoint end = nominal.samplePoint(nominal.duration());
-  const Eigen::Vector2d over_both = nominal.interpolate(nominal.com, end) +
-                                    finalFeetShift(nominal, input.soles);
+  const Eigen::Vector2d over_both =
+      nominal.interpolate(nominal.com, end) + finalFeetShift(nominal, input.soles);
   // On one sole, feet_hull is that sole alone: the nearest point of it, the least way to go.
   return input.rest_sole >= 0 ? projectOntoHull(input.feet_hull, over_both) : over_both;
 }
