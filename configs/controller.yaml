@@ -217,6 +217,8 @@ safety:                   # hazard detection and the safe stop (docs/safety.md)
   ground_tilt_time: 0.2   # own attitude tilted more than this [rad] for this long [s]: the ground
                           # is too steep to walk on (1.5 deg: the walk's measured limit,
                           # docs/faults.md; 2 deg until this release)
+  max_uphill_tilt: 0.0236 # ... or its toe more than this above its heel [rad] (1.35 deg: the
+                          # sole has 5.7 cm of room behind its frame; README "An uphill limit")
   actuator_deficit: 10.0  # a drive's delivered torque further than this from every command of
   actuator_deficit_time: 0.05  # the last 6 ticks (clamped to its rating) this long: it cannot
                           # deliver (a cut limit, lost power) [N m], [s]; 0 off

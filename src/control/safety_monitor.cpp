@@ -248,8 +248,10 @@ void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support
 void checkGroundTilt(const SafetyConfig& config, const Eigen::Matrix3d& sole_rotation,
                      bool sole_loaded, bool standing_at_start, double now,
                      SafetyMonitorData& data) noexcept {
-  const double tilt = std::acos(std::clamp(sole_rotation(2, 2), -1.0, 1.0));  // [rad]
-  const bool steep = standing_at_start && sole_loaded && tilt > config.max_ground_tilt;
+  const double tilt = std::acos(std::clamp(sole_rotation(2, 2), -1.0, 1.0));    // [rad]
+  const double uphill = std::asin(std::clamp(sole_rotation(2, 0), -1.0, 1.0));  // toe up [rad]
+  const bool steep = standing_at_start && sole_loaded &&
+                     (tilt > config.max_ground_tilt || uphill > config.max_uphill_tilt);
   if (heldFor(steep, now, config.ground_tilt_time, data.steep_since)) {
     raise(Hazard::ground_too_steep, data);
   }

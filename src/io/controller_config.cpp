@@ -179,6 +179,7 @@ void addSafety(std::vector<ControllerParameterEntry>& t, control::SafetyConfig& 
   t.push_back({"safety.safe_stop", &c.safe_stop, 0.0, 0.0, false, ""});
   t.push_back({"safety.solve_stuck_joints", &c.solve_stuck_joints, 0.0, 0.0, false, ""});
   t.push_back({"safety.max_ground_tilt", &c.max_ground_tilt, 0.0, 1.5, false, "rad"});
+  t.push_back({"safety.max_uphill_tilt", &c.max_uphill_tilt, 0.0, 1.5, false, "rad"});
   t.push_back({"safety.ground_tilt_time", &c.ground_tilt_time, 0.0, 10.0, false, "s"});
   t.push_back({"safety.actuator_deficit", &c.actuator_deficit, 0.0, 1000.0, false, "N m"});
   t.push_back({"safety.actuator_deficit_time", &c.actuator_deficit_time, 0.0, 10.0, false, "s"});

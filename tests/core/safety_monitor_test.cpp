@@ -247,6 +247,32 @@ TEST(SafetyMonitor, ASoleTiltedPastTheLimitAtTheStartIsGroundTooSteep) {
   EXPECT_TRUE(found(kStoppingHazards, Hazard::ground_too_steep));
 }
 
+// Uphill the limit is max_uphill_tilt on the rise of the sole's forward axis, asin(R_zx): a
+// sole pitched about y by -theta (toe up) has R_zx = sin(theta); pitched toe down, or rolled,
+// only max_ground_tilt applies.
+TEST(SafetyMonitor, ASoleRisingUphillPastItsOwnLimitIsGroundTooSteep) {
+  const SafetyConfig config;
+  ASSERT_LT(config.max_uphill_tilt, config.max_ground_tilt - 0.001);
+  const auto steep = [&](const Eigen::Vector3d& axis, double angle) {
+    const Eigen::Matrix3d r = Eigen::AngleAxisd(angle, axis).toRotationMatrix();
+    SafetyMonitorData data;
+    const int ticks = static_cast<int>(std::lround(config.ground_tilt_time / kPeriod)) + 3;
+    for (int k = 0; k < ticks; ++k) {
+      checkGroundTilt(config, r, true, true, k * kPeriod, data);
+      closeTick(k * kPeriod, data);
+    }
+    return found(data.seen, Hazard::ground_too_steep);
+  };
+  const double between = 0.5 * (config.max_uphill_tilt + config.max_ground_tilt);
+  const Eigen::Vector3d toe_up = -Eigen::Vector3d::UnitY();
+  EXPECT_NEAR(Eigen::AngleAxisd(between, toe_up).toRotationMatrix()(2, 0), std::sin(between),
+              1e-15);
+  EXPECT_TRUE(steep(toe_up, between)) << "uphill past its limit";
+  EXPECT_FALSE(steep(toe_up, config.max_uphill_tilt - 0.002)) << "uphill within it";
+  EXPECT_FALSE(steep(-toe_up, between)) << "downhill: the toe has room";
+  EXPECT_FALSE(steep(Eigen::Vector3d::UnitX(), between)) << "rolled: max_ground_tilt";
+}
+
 // The deficit of a drive, max(lowest - delivered, delivered - highest, 0), written out.
 TEST(SafetyMonitor, TorqueDeficitIsTheDistanceFromTheAskedInterval) {
   EXPECT_DOUBLE_EQ(torqueDeficit(90.0, 110.0, 100.0), 0.0);

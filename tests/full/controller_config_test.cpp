@@ -131,7 +131,7 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::TorqueObserverConfig), 3 * sizeof(double))
       << "TorqueObserverConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
-  EXPECT_EQ(sizeof(control::SafetyConfig), 31 * sizeof(double))
+  EXPECT_EQ(sizeof(control::SafetyConfig), 32 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(WalkControllerConfig), 1168u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "

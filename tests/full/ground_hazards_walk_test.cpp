@@ -115,11 +115,15 @@ TEST(UnexpectedGround, ABumpUnderPartOfALandingStopsOnTheFlatSole) {
   }
 }
 
-/// A 6-step OP walk at the nominal pace on a floor pitched `pitch_deg` (> 0 uphill), the
-/// ground-tilt limit at `max_ground_tilt` [rad]; `last` gets the walk's last tick.
-sim::WalkResult slopeWalk(double pitch_deg, double max_ground_tilt, sim::TickRow& last) {
+/// A 6-step OP walk at the nominal pace on a floor pitched `pitch_deg` (> 0 uphill), with the
+/// default ground-tilt limits or none; `last` gets the walk's last tick.
+sim::WalkResult slopeWalk(double pitch_deg, bool tilt_limits, sim::TickRow& last) {
   sim::WalkSetup setup = sixStepWalk();
-  setup.controller.safety.max_ground_tilt = max_ground_tilt;
+  if (!tilt_limits) {
+    constexpr double kNoLimit = 1.5;  // [rad]
+    setup.controller.safety.max_ground_tilt = kNoLimit;
+    setup.controller.safety.max_uphill_tilt = kNoLimit;
+  }
   setup.simulator.faults.ground.slope_pitch_deg = pitch_deg;
   recordLastTick(setup, last);
   return sim::runWalk(setup);
@@ -127,11 +131,10 @@ sim::WalkResult slopeWalk(double pitch_deg, double max_ground_tilt, sim::TickRow
 
 TEST(GroundTooSteep, AThreeDegreeUphillFellsTheWalkUnlessItIsFoundAtTheStart) {
   const control::SafetyConfig defaults;
-  constexpr double kNoLimit = 1.5;  // [rad]
   sim::TickRow last;
-  const sim::WalkResult walked = slopeWalk(3.0, kNoLimit, last);
+  const sim::WalkResult walked = slopeWalk(3.0, false, last);
   EXPECT_NE(walked.fall, sim::FallReason::none);
-  const sim::WalkResult stopped = slopeWalk(3.0, defaults.max_ground_tilt, last);
+  const sim::WalkResult stopped = slopeWalk(3.0, true, last);
   EXPECT_EQ(stopped.fall, sim::FallReason::none) << "fell at " << stopped.fall_time;
   EXPECT_TRUE(stopped.stopped_safely);
   EXPECT_EQ(stopped.stop_reason, control::Hazard::ground_too_steep);
@@ -141,11 +144,24 @@ TEST(GroundTooSteep, AThreeDegreeUphillFellsTheWalkUnlessItIsFoundAtTheStart) {
   EXPECT_EQ(last.log.status, control::TickStatus::stopped);
 }
 
+// Between the uphill limit (1.4 deg) and the whole tilt's (1.5 deg): uphill is refused at the
+// start, the same slope downhill is walked (the sole has its room ahead of its frame).
+TEST(GroundTooSteep, UphillPastItsLimitIsRefusedAndTheSameDownhillWalked) {
+  sim::TickRow last;
+  const sim::WalkResult up = slopeWalk(1.45, true, last);
+  EXPECT_TRUE(up.stopped_safely);
+  EXPECT_EQ(up.stop_reason, control::Hazard::ground_too_steep);
+  EXPECT_EQ(up.steps_completed, 0);
+  const sim::WalkResult down = slopeWalk(-1.45, true, last);
+  EXPECT_TRUE(down.completed);
+  EXPECT_EQ(down.hazards_seen & control::bit(control::Hazard::ground_too_steep), 0u);
+}
+
 TEST(GroundTooSteep, AOneDegreeSlopeIsWalked) {
   const control::SafetyConfig defaults;
   for (const double pitch : {1.0, -1.0}) {
     sim::TickRow last;
-    const sim::WalkResult r = slopeWalk(pitch, defaults.max_ground_tilt, last);
+    const sim::WalkResult r = slopeWalk(pitch, true, last);
     EXPECT_TRUE(r.completed) << pitch << " deg";
     EXPECT_EQ(r.hazards_seen & control::bit(control::Hazard::ground_too_steep), 0u) << pitch;
   }

@@ -118,6 +118,12 @@ struct SafetyConfig {
   /// horizontal [rad] (1.5 deg: the walk's measured limit; the fault campaign drawn with seed
   /// 21 fell on 5 of its slopes of 1.5-2.1 deg, docs/faults.md; 2 deg until this release) ...
   double max_ground_tilt = 0.026;
+  /// ... or its forward axis rises more than this (uphill) [rad]. The sole has 5.7 cm of room
+  /// behind its frame and 29 cm ahead, so uphill is the short side: in three fault campaign
+  /// draws every uphill walk of 1.42 deg or more fell and every one of 1.38 deg or less
+  /// completed (README, "An uphill limit"). 1.35 deg: at 1.4 deg the walks of 1.42 and 1.44 deg
+  /// were not caught, their sole's measured rise not above it for 0.2 s in a row.
+  double max_uphill_tilt = 0.0236;
   double ground_tilt_time = 0.2;  ///< ... this long [s]
   /// A drive's delivered torque (its reading) lies further than this from every torque it was
   /// asked for over the last kTorqueHistoryTicks ticks, each clamped to its rated limit [N m]
@@ -255,8 +261,8 @@ void checkImuOdometry(const SafetyConfig& config, const Eigen::Matrix3d& support
 
 /// Ground too steep to walk on: before the first step (`standing_at_start`), the loaded sole's
 /// tilt from the vertical, acos(R_zz) (R its rotation through the IMU's own attitude and the
-/// encoders, without the estimator's tilt offset), above max_ground_tilt for longer than
-/// ground_tilt_time.
+/// encoders, without the estimator's tilt offset), above max_ground_tilt, or its rise along the
+/// sole's forward axis, asin(R_zx), above max_uphill_tilt, for longer than ground_tilt_time.
 void checkGroundTilt(const SafetyConfig& config, const Eigen::Matrix3d& sole_rotation,
                      bool sole_loaded, bool standing_at_start, double now,
                      SafetyMonitorData& data) noexcept;
