@@ -61,14 +61,16 @@ void MovedNominalTransfer::update(const ReferenceInput& input, ReferenceState& s
       finished ? 0.0 : (phase.end - phase.start) / std::max(phase_duration, kMinimumPhaseDuration);
   lip.com = nominal_.interpolate(nominal_.com, at);
   lip.com_velocity = scale * nominal_.interpolate(nominal_.com_velocity, at);
-  lip.cop = finished ? lip.com : nominal_.interpolate(nominal_.cop, at);
-  if (phase.step >= static_cast<int>(nominal_.steps.size()) || finished) {
-    // Final transfer and standing: relative to where the feet actually are, not where the
-    // nominal footsteps put them (a few cm of landing error would leave the CoM off-centre).
+  lip.cop = nominal_.interpolate(nominal_.cop, at);
+  if (finished) {
+    // Standing, at rest where the stop rests (restCom: relative to where the feet are).
+    lip.com = lip.cop = restCom(nominal_, input);
+  } else if (phase.step >= static_cast<int>(nominal_.steps.size())) {
+    // Final transfer: relative to where the feet actually are, not where the nominal
+    // footsteps put them (a few cm of landing error would leave the CoM off-centre).
     const Eigen::Vector2d shift = finalFeetShift(nominal_, input.soles);
     lip.com += shift;
     lip.cop += shift;
-    if (finished) lip.com = lip.cop = restCom(nominal_, input);
   } else if (phase.step > 0) {
     // Between two steps: the single supports are planned relative to the actual support
     // soles, so the transfer is too. The landing error of the sole giving the weight is blended

@@ -144,7 +144,7 @@ TEST(GroundTooSteep, AThreeDegreeUphillFellsTheWalkUnlessItIsFoundAtTheStart) {
   EXPECT_EQ(last.log.status, control::TickStatus::stopped);
 }
 
-// Between the uphill limit (1.4 deg) and the whole tilt's (1.5 deg): uphill is refused at the
+// Between the uphill limit (1.35 deg) and the whole tilt's (1.5 deg): uphill is refused at the
 // start, the same slope downhill is walked (the sole has its room ahead of its frame).
 TEST(GroundTooSteep, UphillPastItsLimitIsRefusedAndTheSameDownhillWalked) {
   sim::TickRow last;
@@ -158,7 +158,6 @@ TEST(GroundTooSteep, UphillPastItsLimitIsRefusedAndTheSameDownhillWalked) {
 }
 
 TEST(GroundTooSteep, AOneDegreeSlopeIsWalked) {
-  const control::SafetyConfig defaults;
   for (const double pitch : {1.0, -1.0}) {
     sim::TickRow last;
     const sim::WalkResult r = slopeWalk(pitch, true, last);

@@ -25,9 +25,9 @@ struct UnexpectedGroundConfig {
   /// bump-only campaign, docs/faults.md).
   double press_depth = 0.005;
   /// The stop that follows rests over the other sole, the one on the expected ground: its rest
-  /// point at that sole's centre and the CoP kept on it. The raised sole's real support is only
-  /// what of it stands on the bump, which the controller does not know (README, "A stop that
-  /// rests on the flat sole").
+  /// point at that sole's point (inside the margin) nearest the usual rest, the CoP kept on it. The
+  /// raised sole's real support is only what of it stands on the bump, which the controller does
+  /// not know (README, "A stop that rests on the flat sole").
   bool rest_on_flat_sole = true;
 };
 

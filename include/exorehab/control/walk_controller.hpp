@@ -449,12 +449,12 @@ class WalkController {
   std::unique_ptr<ReferenceStrategy> stop_reference_;            ///< the safe stop's transfer
 };
 
-/// Lower-case names for logs.
 /// The DCM error a take-off weighs (TakeOffConfig): for e = xi - xi* [m] with e_x along the walk
 /// (the footstep plan walks along world x), |(e_x - clamp(e_x, 0, a), e_y)| with a =
 /// `forward_allowance` [m]; a lead of the DCM up to a is the next step's to carry. O(1).
 double takeOffDcmError(const Eigen::Vector2d& error, double forward_allowance) noexcept;
 
+/// Lower-case names for logs.
 const char* toString(Strategy strategy) noexcept;
 const char* toString(PhaseKind phase) noexcept;
 

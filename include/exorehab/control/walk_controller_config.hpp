@@ -71,11 +71,11 @@ struct PlannedTransferConfig {
 /// support before a step lasts its planned duration and then, while the measured DCM is further
 /// than `dcm_tolerance` from the reference's, at most `max_wait` more, holding the DCM reference.
 /// A DCM ahead of the reference along the walk is the step's to carry: up to `forward_allowance`
-/// of the error's component along the next support sole's heading is not counted.
+/// of the error's component along the walk (world x, as the footstep plan walks) is not counted.
 struct TakeOffConfig {
   double max_wait = 0.8;           ///< longest wait past the planned duration [s]; 0: none
   double dcm_tolerance = 0.03;     ///< |xi - xi*| at which the step may start [m]
-  double forward_allowance = 0.1;  ///< DCM lead along the heading not counted in |xi - xi*| [m]
+  double forward_allowance = 0.1;  ///< DCM lead along x not counted in |xi - xi*| [m]
 };
 
 /// Configuration of the controller (all of it can come from configs/controller.yaml).
