@@ -110,6 +110,19 @@ step_adaptation:          # the swing sole lands where the DCM error carries the
   max_inward: 0.0         # largest offset toward the support sole (the legs' clearance) [m]
   max_rate: 0.5           # the offset moves at most this fast [m/s]
 
+swing_height:             # the swing sole's height kept in the world near the path's end
+  enabled: true           # (docs/design.md, "Swing height"): the set point moved down by the
+                          # gap between the target model's sole and the estimated one
+  from_path_share: 0.6    # the correction starts at this share of the path [-] ...
+  ramp_share: 0.2         # ... and is whole this much later [-]
+  gain: 1.0               # share of the gap corrected [-]
+  max_correction: 0.02    # largest correction either way [m]
+  filter_time: 0.02       # low-pass time constant of the gap [s]; 0: none
+  max_support_tilt: 0.12  # the gap measured only while the support sole's estimated tilt is
+                          # within this [rad] (a 200 N push rolls it 3 deg; an IMU that jumps
+                          # tilts it by its error)
+  max_rate: 0.1           # the correction moves at most this fast [m/s]
+
 unexpected_ground:        # a swing sole landing on ground higher than planned (docs/safety.md)
   enabled: true           # false: the single support goes on to the path's end
   min_path_share: 0.6     # a touch-down counts as one on higher ground from this share of the

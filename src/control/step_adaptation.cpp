@@ -38,13 +38,17 @@ double adaptationWeight(double path_share) noexcept {
 }
 
 Vector6 legOffset(const Matrix6& swing_jacobian, const Eigen::Vector2d& offset) noexcept {
+  return legOffset(swing_jacobian, Eigen::Vector3d(offset.x(), offset.y(), 0.0));
+}
+
+Vector6 legOffset(const Matrix6& swing_jacobian, const Eigen::Vector3d& offset) noexcept {
   const double scale = swing_jacobian.colwise().norm().maxCoeff();
   const Eigen::PartialPivLU<Matrix6> lu(swing_jacobian);
   if (!(scale > 0.0) || !(std::abs(lu.determinant()) > kSingularJacobian * std::pow(scale, 6))) {
     return Vector6::Zero();
   }
   Vector6 twist = Vector6::Zero();
-  twist.head<2>() = offset;
+  twist.head<3>() = offset;
   return lu.solve(twist);
 }
 

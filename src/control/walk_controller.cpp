@@ -558,6 +558,10 @@ bool WalkController::singleSupportDone(const ReferenceStep& step, double now,
 bool WalkController::raisedLanding(const ReferenceStep& step, int swing) noexcept {
   const UnexpectedGroundConfig& config = model_.config.unexpected_ground;
   if (!config.enabled) return false;
+  // Heights seen through an attitude that tilts the loaded support sole past the IMU / odometry
+  // limit are not the ground's: that disagreement stops the walk itself within
+  // imu_disagreement_time, and a stop on higher ground would press a sole onto nothing.
+  if (data_.safety.disagreement_since >= 0.0) return false;
   const double share = data_.reference.path / step.swing_path.length();
   const double lowest =
       lowestCornerHeight(data_.estimator.state.sole[swing], model_.reference.sole_polygon);
@@ -624,6 +628,9 @@ void WalkController::startPhase(int index, double now) noexcept {
   data_.patient_path = 0.0;
   data_.path_end_time = -1.0;
   data_.raised_landing = false;
+  data_.swing_height_gap = 0.0;
+  data_.landing_press = {};
+  data_.swing_height_dz = 0.0;
   data_.patient_clock = 0.0;
   data_.patient_ratio = 1.0;  // nominal until the path moves fast enough to measure it
   data_.support_origin = data_.estimator.anchor;

@@ -71,6 +71,9 @@ void WalkController::integrateTargets(double now) noexcept {
   const double dt = model_.config.period;
   target_robot_.update(data_.q_target, data_.v_target);
   if (model_.config.step_adaptation.enabled && inSingleSupport()) adaptStep();
+  if (model_.config.swing_height.enabled) {
+    inSingleSupport() ? correctSwingHeight() : pressLandingSole();
+  }
   const ReferencePhase& phase = currentPhase();
   fillContactLevel(inSingleSupport(), phase.support);
   fillComLevel();
@@ -102,6 +105,52 @@ void WalkController::adaptStep() noexcept {
   data_.swing_set_point.position += legOffset(jacobian, offset);
 }
 
+bool WalkController::swingHeightTrusted() const noexcept {
+  const EstimatedState& estimate = data_.estimator.state;
+  if (!estimate.valid) return false;
+  const int support = static_cast<int>(data_.estimator.anchor_side);
+  return supportTiltTrusted(model_.config.swing_height, estimate.sole[support].rotation(2, 2));
+}
+
+double WalkController::updateSwingHeight(int sole, double path_share) noexcept {
+  const SwingHeightConfig& config = model_.config.swing_height;
+  const double dt = model_.config.period;
+  if (swingHeightTrusted()) {
+    const double target =
+        target_robot_.framePlacement(model_.estimator.sole_frame[sole]).position.z();
+    const double gap = target - data_.estimator.state.sole[sole].position.z();
+    data_.swing_height_gap = filteredSwingHeightGap(config, dt, data_.swing_height_gap, gap);
+  }
+  const double wanted = swingHeightCorrection(config, path_share, data_.swing_height_gap);
+  data_.swing_height_dz = rateLimitedSwingHeight(config, dt, data_.swing_height_dz, wanted);
+  return data_.swing_height_dz;
+}
+
+void WalkController::correctSwingHeight() noexcept {
+  const ReferencePhase& phase = currentPhase();
+  const int swing = static_cast<int>(opposite(phase.support));
+  const double length = model_.reference.steps[phase.step].swing_path.length();
+  const double dz = updateSwingHeight(swing, length > 0.0 ? data_.reference.path / length : 1.0);
+  if (dz == 0.0) return;  // the path as it is, and no Jacobian to compute
+  target_robot_.frameJacobian(model_.estimator.sole_frame[swing], data_.frame_jacobian);
+  const Matrix6 jacobian =
+      data_.frame_jacobian.block<6, 6>(0, kBaseVelocities + kLegJoints * swing);
+  data_.swing_set_point.position += legOffset(jacobian, Eigen::Vector3d(0.0, 0.0, dz));
+}
+
+void WalkController::pressLandingSole() noexcept {
+  const int index = data_.phase_index;
+  if (data_.finished || index == 0 ||
+      model_.reference.phases[index - 1].kind != PhaseKind::single_support) {
+    return;
+  }
+  const int landed = static_cast<int>(opposite(model_.reference.phases[index - 1].support));
+  const EstimatedState& estimate = data_.estimator.state;
+  if (estimate.normal_force[landed] > model_.config.touch_down_force) return;  // the press kept
+  // The single support's correction goes on, whole: the sole is at the path's end.
+  data_.landing_press[landed] = updateSwingHeight(landed, 1.0);
+}
+
 void WalkController::fillContactLevel(bool single, Side support) noexcept {
   // L0: feet on the ground held in place; in single support, the swing leg on P(sigma*).
   const TaskGains& g = model_.config.tasks;
@@ -118,10 +167,11 @@ void WalkController::fillContactLevel(bool single, Side support) noexcept {
     data_.contact_jacobian.middleRows<kFrameRows>(kFrameRows * data_.contact_count++) =
         data_.frame_jacobian;
     const FramePlacement current = target_robot_.framePlacement(frame);
-    const FramePlacement hold =
+    FramePlacement hold =
         footForceControlOn()
             ? adjustedSole(data_.held_soles[side], static_cast<Side>(side), data_.foot_force)
             : data_.held_soles[side];
+    hold.position.z() += data_.landing_press[side];
     Eigen::Matrix<double, kFrameRows, 1> error;
     error.head<3>() = hold.position - current.position;
     error.tail<3>() = rotationError(hold.rotation, current.rotation);

@@ -145,6 +145,18 @@ std::string formatVector(const Vector& vector) {
   return text + "]";
 }
 
+/// The swing height's keys (`swing_height.*`, docs/design.md "Swing height").
+void addSwingHeight(std::vector<ControllerParameterEntry>& t, control::SwingHeightConfig& c) {
+  t.push_back({"swing_height.enabled", &c.enabled, 0.0, 0.0, false, ""});
+  t.push_back({"swing_height.from_path_share", &c.from_path_share, 0.0, 1.0, false, "-"});
+  t.push_back({"swing_height.ramp_share", &c.ramp_share, 0.0, 1.0, false, "-"});
+  t.push_back({"swing_height.gain", &c.gain, 0.0, 2.0, false, "-"});
+  t.push_back({"swing_height.max_correction", &c.max_correction, 0.0, 0.1, false, "m"});
+  t.push_back({"swing_height.filter_time", &c.filter_time, 0.0, 1.0, false, "s"});
+  t.push_back({"swing_height.max_support_tilt", &c.max_support_tilt, 0.0, 1.6, false, "rad"});
+  t.push_back({"swing_height.max_rate", &c.max_rate, 0.0, 10.0, false, "m/s"});
+}
+
 /// The step adaptation's keys (`step_adaptation.*`, docs/design.md "Step adaptation").
 void addStepAdaptation(std::vector<ControllerParameterEntry>& t, control::StepAdaptationConfig& c) {
   t.push_back({"step_adaptation.enabled", &c.enabled, 0.0, 0.0, false, ""});
@@ -261,6 +273,7 @@ std::vector<ControllerParameterEntry> controllerParameterTable(WalkControllerCon
                false, "m"});
   t.push_back({"foot_force.max_tilt", &c.foot_force.max_tilt, 0.0, 0.5, false, "rad"});
   addStepAdaptation(t, c.step_adaptation);
+  addSwingHeight(t, c.swing_height);
   addUnexpectedGround(t, c.unexpected_ground);
   addPatientLanding(t, c.patient_landing);
   t.push_back({"pace_min", &c.pace_min, 0.0, 10.0, true, "-"});

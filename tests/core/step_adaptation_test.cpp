@@ -94,8 +94,8 @@ TEST(StepAdaptation, TheLegOffsetMovesTheSoleByTheOffsetWithoutTurningIt) {
 TEST(StepAdaptation, ASingularLegIsNotMoved) {
   Matrix6 jacobian = Matrix6::Identity();
   jacobian.col(3) = jacobian.col(2);  // two joints with the same effect: rank 5
-  EXPECT_EQ(legOffset(jacobian, {0.05, 0.0}), Vector6::Zero());
-  EXPECT_EQ(legOffset(Matrix6::Zero(), {0.05, 0.0}), Vector6::Zero());
+  EXPECT_EQ(legOffset(jacobian, Eigen::Vector2d(0.05, 0.0)), Vector6::Zero());
+  EXPECT_EQ(legOffset(Matrix6::Zero(), Eigen::Vector2d(0.05, 0.0)), Vector6::Zero());
 }
 
 }  // namespace

@@ -131,9 +131,11 @@ TEST(ControllerConfig, TableCoversEveryField) {
   EXPECT_EQ(sizeof(control::TorqueObserverConfig), 3 * sizeof(double))
       << "TorqueObserverConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml";
+  EXPECT_EQ(sizeof(control::SwingHeightConfig), 8 * sizeof(double))
+      << "SwingHeightConfig changed: update io/controller_config.cpp and configs/controller.yaml";
   EXPECT_EQ(sizeof(control::SafetyConfig), 32 * sizeof(double))
       << "SafetyConfig changed: update io/controller_config.cpp and configs/controller.yaml";
-  EXPECT_EQ(sizeof(WalkControllerConfig), 1168u)
+  EXPECT_EQ(sizeof(WalkControllerConfig), 1232u)
       << "WalkControllerConfig changed: update io/controller_config.cpp and "
          "configs/controller.yaml (and this size)";
 }

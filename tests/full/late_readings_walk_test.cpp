@@ -12,10 +12,11 @@ namespace {
 using namespace exorehab;
 
 /// A 10-step OP walk at the nominal pace with `ticks` of latency on every reading, the late
-/// readings' reaction (the clock and the eased damping) on or off, and the stop after
-/// `stop_after` [s] of late readings (0: walked on).
-sim::WalkResult lateWalk(int ticks, bool react, double stop_after = 0.0) {
+/// readings' reaction (the clock and the eased damping) on or off, the stop after `stop_after`
+/// [s] of late readings (0: walked on), and the swing height (docs/design.md) on or off.
+sim::WalkResult lateWalk(int ticks, bool react, double stop_after = 0.0, bool swing_height = true) {
   sim::WalkSetup setup;
+  setup.controller.swing_height.enabled = swing_height;
   setup.pace = sim::parsePace("nominal");
   setup.keep_log = false;
   setup.simulator.faults.sensors.latency_ticks = ticks;
@@ -25,11 +26,16 @@ sim::WalkResult lateWalk(int ticks, bool react, double stop_after = 0.0) {
 }
 
 TEST(LateReadings, ThreeTicksOfLatencyFellTheWalkUnlessTheDampingIsEased) {
-  const sim::WalkResult unaware = lateWalk(3, false);
+  // Without the swing height, the walk in which the easing was measured: with it, the unaware
+  // walk completes too (the fault campaign's latency cases measure both together).
+  const sim::WalkResult unaware = lateWalk(3, false, 0.0, false);
   EXPECT_NE(unaware.fall, sim::FallReason::none);
-  const sim::WalkResult eased = lateWalk(3, true);
+  const sim::WalkResult eased = lateWalk(3, true, 0.0, false);
   EXPECT_TRUE(eased.completed) << "fell: " << sim::toString(eased.fall) << " at "
                                << eased.fall_time;
+  const sim::WalkResult defaults = lateWalk(3, true);
+  EXPECT_TRUE(defaults.completed) << "defaults, fell: " << sim::toString(defaults.fall) << " at "
+                                  << defaults.fall_time;
 }
 
 // With the default stop, a latency present from the start is found a late_readings_time after

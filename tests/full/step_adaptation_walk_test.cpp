@@ -21,15 +21,16 @@ sim::WalkSetup tenSteps(bool adaptation) {
   return setup;
 }
 
-// 365 N for 100 ms at mid single support of step 3: the push margin's forward push, above the
-// 350 N a walk without adaptation survives (README, "Push margin").
+// 390 N for 100 ms at mid single support of step 3: the push margin's forward push, above the
+// 373 N a walk without adaptation survives (README, "Push margin"; 365 N until the swing height
+// raised that margin from 345 N).
 sim::WalkSetup pushedForward(bool adaptation) {
   sim::WalkSetup setup = tenSteps(adaptation);
   sim::StepPush push;
   push.step = 3;
   push.phase = 0.5;
   push.duration = 0.1;
-  push.force = Eigen::Vector3d(365.0, 0.0, 0.0);
+  push.force = Eigen::Vector3d(390.0, 0.0, 0.0);
   setup.step_pushes = {push};
   return setup;
 }

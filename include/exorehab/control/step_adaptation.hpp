@@ -60,4 +60,7 @@ double adaptationWeight(double path_share) noexcept;
 /// joints. Zero when J is singular (rank below 6). Cost: one 6 x 6 LU, no allocation.
 Vector6 legOffset(const Matrix6& swing_jacobian, const Eigen::Vector2d& offset) noexcept;
 
+/// The same for a move (dp_x, dp_y, dp_z) of the sole [m]: J dq = (dp, 0, 0, 0).
+Vector6 legOffset(const Matrix6& swing_jacobian, const Eigen::Vector3d& offset) noexcept;
+
 }  // namespace exorehab::control

@@ -146,6 +146,15 @@ struct WalkControllerData {
   /// Step adaptation: where the swing sole starts, from its nominal start: minus the last
   /// step's landing offset (the new support landed there, the swing sole did not move) [m].
   Eigen::Vector2d start_offset = Eigen::Vector2d::Zero();
+  /// Swing height: the target model's swing sole height minus the estimated one, low-passed
+  /// (world) [m]; 0 at each take-off.
+  double swing_height_gap = 0.0;
+  /// Swing height, in the double support after a step: how far below its held placement the
+  /// landed sole is held while it does not carry touch_down_force (the same gap, corrected
+  /// whole), kept once it does, 0 from the next take-off (world) [m].
+  std::array<double, 2> landing_press{};
+  /// Swing height: the correction applied, rate-limited (world) [m]; 0 at each take-off.
+  double swing_height_dz = 0.0;
 
   // DCM admittance, eq. (4).
   Eigen::Vector2d dcm = Eigen::Vector2d::Zero();  ///< measured xi = c + c'/omega [m]
@@ -420,6 +429,17 @@ class WalkController {
   /// Step adaptation (config.step_adaptation): the landing offset from the DCM error, and the
   /// swing set point moved by it and by the take-off's start offset (after the target update).
   void adaptStep() noexcept;
+  /// Swing height (config.swing_height): the swing set point moved vertically by the gap
+  /// between the target model's swing sole and the estimated one, near the path's end.
+  void correctSwingHeight() noexcept;
+  /// Swing height in the double support after a step: landing_press of the sole that swung.
+  void pressLandingSole() noexcept;
+  /// Whether the swing height may follow the estimate this tick: valid, and the anchor sole's
+  /// estimated tilt within the limit (an attitude gone wrong tilts it).
+  bool swingHeightTrusted() const noexcept;
+  /// Swing height: the gap of `sole` measured (when trusted) and filtered, and the correction
+  /// at `path_share` moved toward it at most at max_rate; returns it [m].
+  double updateSwingHeight(int sole, double path_share) noexcept;
   void fillContactLevel(bool single, Side support) noexcept;
   void fillComLevel() noexcept;
   /// The CoM height target's ground level this tick [m]: 0, or with com_height_from_support the

@@ -10,6 +10,7 @@
 #include "exorehab/control/safety_monitor.hpp"
 #include "exorehab/control/step_adaptation.hpp"
 #include "exorehab/control/support_hull.hpp"
+#include "exorehab/control/swing_height.hpp"
 #include "exorehab/control/torque_observer.hpp"
 #include "exorehab/control/unexpected_ground.hpp"
 #include "exorehab/guide/virtual_guide.hpp"
@@ -94,6 +95,7 @@ struct WalkControllerConfig {
   TaskGains tasks;
   FootForceControlConfig foot_force;         ///< force difference control and foot damping
   StepAdaptationConfig step_adaptation;      ///< the swing sole lands where the DCM error asks
+  SwingHeightConfig swing_height;            ///< the swing sole's height kept in the world
   UnexpectedGroundConfig unexpected_ground;  ///< a landing on ground higher than planned
   PatientLandingConfig patient_landing;      ///< a loaded landing the patient has made early
   TorqueObserverConfig torque_observer;      ///< the swing leg's external torques, observed
