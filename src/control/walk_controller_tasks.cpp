@@ -107,7 +107,9 @@ void WalkController::adaptStep() noexcept {
 
 bool WalkController::swingHeightTrusted() const noexcept {
   const EstimatedState& estimate = data_.estimator.state;
-  if (!estimate.valid) return false;
+  // Heights seen through an attitude the safety monitor distrusts are not measured (as the
+  // foot force control's sole tilts).
+  if (!estimate.valid || !footTiltsOn()) return false;
   const int support = static_cast<int>(data_.estimator.anchor_side);
   return supportTiltTrusted(model_.config.swing_height, estimate.sole[support].rotation(2, 2));
 }

@@ -43,6 +43,7 @@ struct StubLoop {
   double time = 0.0;
   std::vector<TickLog> logs;
   std::optional<std::array<double, 2>> forces_override;  ///< the soles' forces, when set [N]
+  double imu_roll = 0.0;  ///< the IMU's attitude turned this far about its forward axis [rad]
 
   static WalkControllerConfig configFor(Strategy strategy) {
     WalkControllerConfig config;
@@ -83,9 +84,12 @@ struct StubLoop {
     return force;
   }
   SensorReadings sensors() const {
-    return exorehab::testing::sensorsFollowingTargets(
+    SensorReadings readings = exorehab::testing::sensorsFollowingTargets(
         controller.targetConfiguration(), controller.data().v_target, time, soleForces(),
         controller.data().joint_torques);
+    readings.imu_orientation = readings.imu_orientation * Eigen::Quaterniond(Eigen::AngleAxisd(
+                                                              imu_roll, Eigen::Vector3d::UnitX()));
+    return readings;
   }
   void run(double duration, double pace_ratio, bool keep_logs = true) {
     const int ticks = static_cast<int>(std::lround(duration / SyntheticWalk::kPeriod));
@@ -223,6 +227,80 @@ TEST(WalkControllerPhases, ALoadedLandingThePatientHasMadeEndsTheSingleSupport) 
       EXPECT_GE(last_single.sigma_ref, length * (1.0 - 1e-9));
     }
   }
+}
+
+/// A stub loop in the double support after step 0 whose swing sole did not land at the path's
+/// end (the support sole carrying the weight), its IMU turned by `roll` [rad] about the forward
+/// axis from 0.3 s into the step: the estimate has the swing sole roll x 0.2 m (the soles'
+/// spacing) from the target model's.
+void toAnUnlandedDoubleSupport(StubLoop& loop, double roll) {
+  std::array<double, 2> on_support{};
+  on_support[static_cast<int>(SyntheticWalk::support(0))] = StubRobot::kMass * StubRobot::kGravity;
+  loop.run(SyntheticWalk::takeOff(0) + 0.3, 1.0, false);  // step 0, past 0.6 of its path
+  ASSERT_EQ(loop.controller.log().phase, PhaseKind::single_support);
+  loop.forces_override = on_support;
+  loop.imu_roll = roll;
+  while (loop.controller.log().phase == PhaseKind::single_support && loop.time < 1.5) {
+    loop.run(SyntheticWalk::kPeriod, 1.0, false);
+  }
+  ASSERT_EQ(loop.controller.log().phase, PhaseKind::double_support);
+}
+
+// The swing height's press of the landed sole (swing_height) in the double support after a
+// step, the estimate 5 mm from the target model's sole: the press follows that gap while the
+// sole carries nothing, is kept, unchanged to the bit, while it carries touch_down_force, and
+// follows the gap again when the sole bounces off the ground (it has not landed yet; a press
+// kept through such bounces lost nine of TR's holding-back walks of the robustness campaign).
+// Once the safety monitor distrusts the IMU's attitude (here its disagreement with the
+// odometry, its threshold lowered under the turn), the gap is no longer measured: a larger turn
+// then moves it no more. A sole loaded from the double support's start is never pressed.
+TEST(WalkControllerPhases, TheLandingPressFollowsTheGapWhileTheLandedSoleCarriesNothing) {
+  WalkControllerConfig config = StubLoop::configFor(Strategy::time_rescaling);
+  config.imu_tilt_correction_time = 0.0;  // the turned IMU is not levelled away
+  constexpr double kRoll = 0.025;  // [rad]: 5 mm over the soles' 0.2 m, within max_support_tilt
+  const double weight = StubRobot::kMass * StubRobot::kGravity;
+  const int landed = static_cast<int>(opposite(SyntheticWalk::support(0)));
+  {
+    StubLoop loop(config);
+    toAnUnlandedDoubleSupport(loop, kRoll);
+    const std::array<double, 2> on_support = *loop.forces_override;
+    loop.run(0.03, 1.0, false);  // the landed sole still in the air
+    const double pressed = loop.controller.data().landing_press[landed];
+    EXPECT_GT(std::abs(pressed), 2e-3) << "the gap of ~5 mm is not being pressed";
+    EXPECT_LE(std::abs(pressed), config.swing_height.max_correction);
+    loop.forces_override = std::array<double, 2>{weight / 2, weight / 2};
+    loop.run(0.01, 1.0, false);  // the landing: the sole carries half the weight
+    const double kept = loop.controller.data().landing_press[landed];
+    loop.imu_roll = 0.0;  // the gap gone while it is loaded: the press stays
+    loop.run(0.02, 1.0, false);
+    EXPECT_EQ(loop.controller.data().landing_press[landed], kept);
+    loop.forces_override = on_support;  // it bounces off the ground
+    loop.run(0.05, 1.0, false);
+    ASSERT_EQ(loop.controller.log().phase, PhaseKind::double_support);
+    ASSERT_FALSE(loop.controller.stopping());
+    // The gap back to 0 and the press after it (at most max_rate): 50 ms move it at least the
+    // 20 ms low-pass's share of the way.
+    EXPECT_LT(std::abs(loop.controller.data().landing_press[landed]), std::abs(kept) - 1e-3);
+  }
+  {
+    WalkControllerConfig distrusting = config;
+    distrusting.safety.imu_disagreement = 0.5 * kRoll;  // [rad]: the turn is a disagreement
+    StubLoop loop(distrusting);
+    toAnUnlandedDoubleSupport(loop, kRoll);
+    ASSERT_NE(loop.controller.safety().seen & bit(Hazard::imu_odometry_disagreement), 0u);
+    const double frozen = loop.controller.data().swing_height_gap;
+    loop.imu_roll = 2.0 * kRoll;
+    loop.run(0.05, 1.0, false);
+    EXPECT_EQ(loop.controller.data().swing_height_gap, frozen);
+  }
+  StubLoop loaded(config);  // the swing sole lands at the path's end
+  loaded.run(SyntheticWalk::takeOff(0) + 0.3, 1.0, false);
+  loaded.imu_roll = kRoll;
+  while (loaded.controller.log().phase == PhaseKind::single_support && loaded.time < 1.5) {
+    loaded.run(SyntheticWalk::kPeriod, 1.0, false);
+  }
+  loaded.run(0.03, 1.0, false);
+  EXPECT_EQ(loaded.controller.data().landing_press[landed], 0.0);
 }
 
 // After a landing before sigma* = L_max, OP's plan had time left. With
