@@ -151,7 +151,8 @@ struct WalkControllerData {
   double swing_height_gap = 0.0;
   /// Swing height, in the double support after a step: how far below its held placement the
   /// landed sole is held while it does not carry touch_down_force (the same gap, corrected
-  /// whole), kept once it does, 0 from the next take-off (world) [m].
+  /// whole), kept while it does and measured again if it bounces off, 0 from the next take-off
+  /// (world) [m].
   std::array<double, 2> landing_press{};
   /// Swing height: the correction applied, rate-limited (world) [m]; 0 at each take-off.
   double swing_height_dz = 0.0;
@@ -434,8 +435,9 @@ class WalkController {
   void correctSwingHeight() noexcept;
   /// Swing height in the double support after a step: landing_press of the sole that swung.
   void pressLandingSole() noexcept;
-  /// Whether the swing height may follow the estimate this tick: valid, and the anchor sole's
-  /// estimated tilt within the limit (an attitude gone wrong tilts it).
+  /// Whether the swing height may follow the estimate this tick: valid, the IMU's attitude not
+  /// distrusted by the safety monitor (footTiltsOn()), and the anchor sole's estimated tilt
+  /// within the limit (an attitude gone wrong tilts it).
   bool swingHeightTrusted() const noexcept;
   /// Swing height: the gap of `sole` measured (when trusted) and filtered, and the correction
   /// at `path_share` moved toward it at most at max_rate; returns it [m].
