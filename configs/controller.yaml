@@ -9,7 +9,8 @@
 strategy: op              # reference strategy: op (online planning) | tr (time rescaling);
                           # `exorehab walk --strategy` overrides it
 planning_start: previous  # LIP state OP plans from each tick: previous (the previous plan
-                          # evaluated one tick later) | estimated (the estimated CoM state)
+                          # evaluated one tick later; the step's first plan from the transfer's
+                          # last sample) | estimated (the estimated CoM state)
 double_support: nominal   # OP's double support: nominal (the nominal transfer, moved with the
                           # landing errors of both soles) | planned (Problem 1 once at the phase
                           # start, in a rectangle of the soles' hull along the DCM's way, else
@@ -152,9 +153,10 @@ polygon_margin:           # shrink of the sole for OP's planner, its LIP CoP u* 
 touch_down_force: 60      # vertical sole force that counts as touch-down [N]
 touch_down_wait: 0.03     # single support ends this long after sigma* = L_max without a
                           # touch-down [s]
-landing_wait: 0.0         # a double support that starts before the swing sole carries
+landing_wait: 0.1         # a double support that starts before the swing sole carries
                           # touch_down_force holds its transfer's clock until it does, at most
-                          # this long [s]; 0: the clock runs from the phase start
+                          # this long [s]; 0: the clock runs from the phase start (README "This
+                          # release": right push margin 259 N without it, 300 N with it)
 com_height_from_support: true  # the CoM height target above the support sole's estimated
                           # height (the odometry's anchor), not above the ground at the start:
                           # the leg odometry's vertical drift (a segment set too long adds ~2.5 mm

@@ -34,6 +34,12 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
     const planning::PlanSample next = planner_.sample(plan_age_ + period_);
     request.start.x = {next.x.com, next.x.velocity};
     request.start.y = {next.y.com, next.y.velocity};
+  } else if (planning_start_ == PlanningStart::previous_plan) {
+    // Before the step's first plan: the reference of the previous tick, the transfer's last
+    // sample at take-off (after a tick without a plan, the measured state followPlan held).
+    // The estimate at take-off carries the re-anchoring's jump and the push-off's transient.
+    request.start.x = {state.lip.com.x() - origin.x(), state.lip.com_velocity.x()};
+    request.start.y = {state.lip.com.y() - origin.y(), state.lip.com_velocity.y()};
   } else {
     request.start.x = {s.com.x() - origin.x(), s.com_velocity.x()};
     request.start.y = {s.com.y() - origin.y(), s.com_velocity.y()};

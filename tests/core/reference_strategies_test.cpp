@@ -54,6 +54,16 @@ struct Scene {
     }
     hull = convexHull(corners.data(), 8);
   }
+  /// The reference a single support starts from: the transfer's last sample, which OP's first
+  /// plan starts from (planning_start: previous), here the estimate's state.
+  LipReference startReference() const {
+    LipReference lip;
+    lip.com = estimate.com.head<2>();
+    lip.com_velocity = estimate.com_velocity.head<2>();
+    lip.dcm = lip.com + lip.com_velocity / walk.omega;
+    lip.cop = lip.dcm;
+    return lip;
+  }
   const ReferencePhase& phase() const { return walk.phases[phase_index]; }
   ReferenceInput input(double elapsed, double v_t, double patient_time,
                        double pace_ratio = 1.0) const {
@@ -115,6 +125,7 @@ TEST(OnlinePlanning, GrantsAFeasibleRequestAndReachesTheGoalInsideTheSole) {
   scene.nominalAt(step.take_off);
   OnlinePlanningReference reference(scene.config, scene.walk);
   ReferenceState state;
+  state.lip = scene.startReference();
   reference.startPhase(scene.input(0.0, 0.0, kNaN), state);
   const double duration = step.touch_down - step.take_off;
   const double v_t = step.swing_path.length() / duration;
@@ -151,6 +162,7 @@ TEST(OnlinePlanning, NominalProfileTargetKeepsTheNominalSpeedProfile) {
   scene.nominalAt(step.take_off);
   OnlinePlanningReference reference(scene.config, scene.walk);
   ReferenceState state;
+  state.lip = scene.startReference();
   reference.startPhase(scene.input(0.0, 0.0, kNaN), state);
   const exorehab::guide::ArcLengthPath& path = step.swing_path;
   const double dt = scene.config.period;
@@ -188,6 +200,7 @@ TEST(OnlinePlanning, WithoutAPlanGrantsThePaceAndHoldsTheMeasuredState) {
   scene.estimate.com_velocity.x() = 2.0;
   OnlinePlanningReference reference(scene.config, scene.walk);
   ReferenceState state;
+  state.lip = scene.startReference();
   reference.startPhase(scene.input(0.0, 0.0, kNaN), state);
   const double v_t = 1.5;
   state.plan.target_time = step.swing_path.length() / v_t;
@@ -198,6 +211,36 @@ TEST(OnlinePlanning, WithoutAPlanGrantsThePaceAndHoldsTheMeasuredState) {
   const planning::SupportPolygon sole =
       placedSole(step.polygon, scene.origin, scene.config.polygon_margin);
   EXPECT_EQ(state.lip.cop, clampToPolygon(state.lip.dcm, sole));
+}
+
+// The step's first plan, with the estimate 1 cm ahead of the reference the step starts from (as
+// after the odometry's re-anchoring at take-off): planning_start previous plans from that
+// reference, whose state the plan's first sample is; estimated plans from the estimate.
+TEST(OnlinePlanning, TheFirstPlanStartsFromTheStepsStartReferenceOrTheEstimate) {
+  constexpr double kEstimateLead = 0.01;  // [m]
+  for (const PlanningStart start : {PlanningStart::previous_plan, PlanningStart::estimated_state}) {
+    Scene scene;
+    scene.config.planning_start = start;
+    const ReferenceStep& step = scene.walk.steps[0];
+    scene.origin = step.support_sole;
+    scene.nominalAt(step.take_off);
+    const LipReference reference_at_take_off = scene.startReference();
+    scene.estimate.com.x() += kEstimateLead;
+    OnlinePlanningReference reference(scene.config, scene.walk);
+    ReferenceState state;
+    state.lip = reference_at_take_off;
+    reference.startPhase(scene.input(0.0, 0.0, kNaN), state);
+    const exorehab::guide::ArcLengthPath& path = step.swing_path;
+    state.plan.target_time = path.duration();
+    reference.update(scene.input(0.0, path.speed(0.0), kNaN, 1.0), state);
+    ASSERT_TRUE(hasPlan(state.plan.status)) << planning::toString(state.plan.status);
+    const Eigen::Vector2d expected = start == PlanningStart::previous_plan
+                                         ? reference_at_take_off.com
+                                         : Eigen::Vector2d(scene.estimate.com.head<2>());
+    EXPECT_LT((state.lip.com - expected).norm(), 1e-9)
+        << "planning_start " << static_cast<int>(start);
+    EXPECT_LT((state.lip.com_velocity - reference_at_take_off.com_velocity).norm(), 1e-9);
+  }
 }
 
 // Feet where the nominal walk put them: the moved nominal transfer is the nominal one, to the

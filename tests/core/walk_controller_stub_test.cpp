@@ -402,13 +402,10 @@ TEST(WalkControllerPhases, ReferenceAcrossPhaseSwitches) {
           << name << " at " << logs[s].time << " s";
       // Into the transfer, xi* steps by the blend rate; out of it into the next step, for TR
       // (which replays the nominal velocity) too. OP's first plan of a step starts from the
-      // measured state, so its xi* steps at a take-off by the DCM's tracking error there,
-      // |xi - xi*_previous| (which moved with the blend, and is a few millimetres).
-      const bool op_take_off = k != 1 && strategy == Strategy::online_planning;
+      // reference of the tick before (planning_start previous), the transfer's last sample
+      // with the blend's velocity, so its xi* is continuous at a take-off.
       const bool steps = k == 1 || (k == 2 && strategy == Strategy::time_rescaling);
-      const double expected_dcm_step = op_take_off ? (logs[s].dcm - logs[s - 1].dcm_ref).norm()
-                                       : steps     ? blend_step
-                                                   : 0.0;
+      const double expected_dcm_step = steps ? blend_step : 0.0;
       EXPECT_NEAR(jump(s, &TickLog::dcm_ref), expected_dcm_step, 2.0 * in_phase.dcm + 1e-4)
           << name << " at " << logs[s].time << " s";
     }

@@ -34,11 +34,11 @@ sim::WalkResult pushedWalk(const Eigen::Vector3d& force, bool swing_height = tru
   return sim::runWalk(setup);
 }
 
-/// 85 % of OP's measured margins [N] (README: forward 373, backward 316, left 415, right 204).
+/// 85 % of OP's measured margins [N] (README: forward 356, backward 378, left 372, right 300).
 /// The bisection's edge is not a guarantee below it (a 320 N left push stops safely in step 8
 /// while 300 and 340 N complete), so the test asks for no fall, not for completion.
 constexpr double kShare = 0.85;
-constexpr std::array<double, 4> kMargin = {373.0, 316.0, 415.0, 204.0};
+constexpr std::array<double, 4> kMargin = {356.0, 378.0, 372.0, 300.0};
 const std::array<Eigen::Vector3d, 4> kDirection = {
     Eigen::Vector3d::UnitX(), -Eigen::Vector3d::UnitX(), Eigen::Vector3d::UnitY(),
     -Eigen::Vector3d::UnitY()};
@@ -53,8 +53,8 @@ TEST(PushMargin, OpSurvivesPushesBelowItsMeasuredMarginInEveryDirection) {
 }
 
 TEST(PushMargin, ARightPushWellAboveBothStrategiesMarginsIsNotSurvived) {
-  // [N]: OP 204, TR 260 (README). Above the margins the outcome is not monotone in the force
-  // (300 N ends incomplete, standing, when the time is up; 250 and 350 N fall), so the test asks
+  // [N]: OP 300, TR 300 (README). Above the margins the outcome is not always a fall (310 N
+  // ends incomplete, standing, when the time is up; 330, 350 and 400 N fall), so the test asks
   // that the walk neither completes nor stops safely.
   constexpr double kAboveMargins = 350.0;
   const sim::WalkResult r = pushedWalk(-kAboveMargins * Eigen::Vector3d::UnitY());
@@ -79,18 +79,18 @@ double pushedStepLandingDelay(const sim::WalkResult& walk) {
 }
 
 TEST(PushMargin, ARightPushsNextSoleLandsOnTimeWithTheSwingHeight) {
-  // 200 N to the right, above OP's margin without the swing height (183 N, README): the push
-  // rolls the body over the right sole's outer edge, so the left sole ends its path about 1 cm
-  // up in the world while it is on the ground in the target model.
-  const Eigen::Vector3d push = -200.0 * Eigen::Vector3d::UnitY();
+  // 280 N to the right, above OP's margin without the swing height (272 N on this release,
+  // README; 300 N with it): the push rolls the body over the right sole's outer edge, so the
+  // left sole ends its path up in the world while it is on the ground in the target model.
+  const Eigen::Vector3d push = -280.0 * Eigen::Vector3d::UnitY();
   const sim::WalkResult without = pushedWalk(push, false, true);
   const sim::WalkResult with = pushedWalk(push, true, true);
   const double late = pushedStepLandingDelay(without), on_time = pushedStepLandingDelay(with);
-  // Measured: 0.13 s without (the DCM then runs to the left sole's outer edge and the walk
-  // falls), 0.06 s with.
-  EXPECT_GT(late, 0.1) << "without the swing height the sole no longer lands late";
+  // Measured: 0.161 s without (the DCM then runs to the left sole's outer edge and the walk
+  // falls), 0.093 s with, within the 0.1 s the transfer's clock waits for it (landing_wait).
+  EXPECT_GT(late, 0.13) << "without the swing height the sole no longer lands late";
   EXPECT_GE(on_time, 0.0);
-  EXPECT_LT(on_time, 0.08);
+  EXPECT_LT(on_time, 0.1);
   EXPECT_NE(without.fall, sim::FallReason::none);
   EXPECT_TRUE(with.completed) << "fell at " << with.fall_time << " s";
 }

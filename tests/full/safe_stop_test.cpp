@@ -271,7 +271,8 @@ TEST(SafeStop, ADriveReportingLessThanItsStepNeedsStopsTheWalkBeforeTheStep) {
 
 // A left knee encoder stuck for 2 s from 3 s (the position and rate readings held) is found
 // within 21 ms. Read as stuck, the stop cannot be made: the estimator and the joint PD believe
-// the knee is where it stuck, and the walk falls. Solved from the loaded sole lying flat
+// the knee is where it stuck, and the walk falls (before this release; now it is still not at
+// rest when the walk's time is up, `incomplete`). Solved from the loaded sole lying flat
 // (safety.solve_stuck_joints, the default), the stop is made and the robot stands on both feet.
 TEST(SafeStop, AStuckKneeEncoderIsSolvedFromTheFlatSoleAndTheWalkStops) {
   sim::WalkSetup setup = sixStepWalk();
@@ -282,7 +283,7 @@ TEST(SafeStop, AStuckKneeEncoderIsSolvedFromTheFlatSoleAndTheWalkStops) {
   sim::TickRow last;
   recordLastTick(setup, last);
   const sim::WalkResult read = sim::runWalk(setup);
-  EXPECT_NE(read.fall, sim::FallReason::none);
+  EXPECT_FALSE(read.stopped_safely || read.completed);
   EXPECT_EQ(read.stop_reason, control::Hazard::encoder_stuck);
 
   setup.controller.safety.solve_stuck_joints = true;

@@ -14,6 +14,8 @@ namespace exorehab::control {
 /// - nominal_profile: the nominal clock tau* advanced at the granted ratio
 ///   r_g = (T - tau*) / T_opt, sigma* = s(tau*), so that the swing keeps the nominal speed
 ///   profile, scaled, and reaches L_max at T_opt.
+/// With planning_start previous, each solve starts from the previous plan one tick on, and the
+/// step's first from the reference of the tick before (the transfer's last sample at take-off).
 /// A tick without a feasible plan keeps following the previous one at the previous rate; before
 /// the step's first plan, the reference is the measured state (so that the admittance does not
 /// fight the start) and the patient's pace is granted.

@@ -108,7 +108,7 @@ struct WalkControllerConfig {
   double touch_down_wait = 0.03;   ///< SS ends this long after sigma* = L_max without it [s]
   /// A double support that starts before the swing sole carries touch_down_force holds its
   /// transfer's clock until it does, at most this long [s]; 0: the clock runs from the start.
-  double landing_wait = 0.0;
+  double landing_wait = 0.1;
   /// The CoM height target is the gait's height above the support sole's estimated height (the
   /// odometry's anchor) rather than above the ground at the start: the leg odometry's vertical
   /// drift then moves the whole target, not the legs' geometry and the swing sole's landing.
