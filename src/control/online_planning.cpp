@@ -37,7 +37,7 @@ planning::PlanRequest OnlinePlanningReference::request(const ReferenceInput& inp
   } else if (planning_start_ == PlanningStart::previous_plan) {
     // Before the step's first plan: the reference of the previous tick, the transfer's last
     // sample at take-off (after a tick without a plan, the measured state followPlan held).
-    // The estimate at take-off carries the re-anchoring's jump and the push-off's transient.
+    // The estimate at take-off carries the leaving sole's push-off, which the LIP does not model.
     request.start.x = {state.lip.com.x() - origin.x(), state.lip.com_velocity.x()};
     request.start.y = {state.lip.com.y() - origin.y(), state.lip.com_velocity.y()};
   } else {

@@ -214,7 +214,7 @@ TEST(OnlinePlanning, WithoutAPlanGrantsThePaceAndHoldsTheMeasuredState) {
 }
 
 // The step's first plan, with the estimate 1 cm ahead of the reference the step starts from (as
-// after the odometry's re-anchoring at take-off): planning_start previous plans from that
+// when the DCM leaves the transfer off its reference): planning_start previous plans from that
 // reference, whose state the plan's first sample is; estimated plans from the estimate.
 TEST(OnlinePlanning, TheFirstPlanStartsFromTheStepsStartReferenceOrTheEstimate) {
   constexpr double kEstimateLead = 0.01;  // [m]
